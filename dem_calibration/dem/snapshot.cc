@@ -1,0 +1,350 @@
+#include "dem_calibration/dem/snapshot.h"
+
+#include "core/input_error.h"
+
+#include <hdf5.h>
+
+#include <cstdio>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace granflow::dem
+{
+void Snapshot::resize_particles(const std::size_t n)
+{
+  id.resize(n);
+  position.resize(n);
+  velocity.resize(n);
+  angular_velocity.resize(n);
+  radius.resize(n);
+  mass.resize(n);
+  film_volume.resize(n);
+  flags.resize(n);
+}
+
+
+
+void Snapshot::resize_contacts(const std::size_t n)
+{
+  contact_i.resize(n);
+  contact_j.resize(n);
+  contact_point.resize(n);
+  force.resize(n);
+  branch.resize(n);
+  overlap.resize(n);
+  bridge_volume.resize(n);
+  wet.resize(n);
+}
+
+
+
+namespace
+{
+constexpr const char *format_name    = "granflow-dem-snapshot";
+constexpr int         format_version = 1;
+
+/** Closes an HDF5 handle on scope exit. */
+class Handle
+{
+public:
+  Handle(const hid_t id, herr_t (*closer)(hid_t))
+      : id(id)
+      , closer(closer)
+  {
+  }
+  ~Handle()
+  {
+    if (id >= 0)
+      closer(id);
+  }
+  Handle(const Handle &)            = delete;
+  Handle &operator=(const Handle &) = delete;
+          operator hid_t() const { return id; }
+  bool    valid() const { return id >= 0; }
+
+private:
+  hid_t id;
+  herr_t (*closer)(hid_t);
+};
+
+void check(const herr_t status, const std::string &what)
+{
+  if (status < 0)
+    throw std::runtime_error("HDF5 error while " + what);
+}
+
+void write_attribute(const hid_t object, const char *name, const hid_t type, const void *value)
+{
+  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+  Handle attribute(H5Acreate2(object, name, type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  if (!attribute.valid())
+    throw std::runtime_error(std::string("cannot create HDF5 attribute ") + name);
+  check(H5Awrite(attribute, type, value), std::string("writing attribute ") + name);
+}
+
+void write_string_attribute(const hid_t object, const char *name, const std::string &value)
+{
+  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+  check(H5Tset_size(type, value.size() + 1), "setting string size");
+  check(H5Tset_strpad(type, H5T_STR_NULLTERM), "setting string padding");
+  write_attribute(object, name, type, value.c_str());
+}
+
+template <typename T>
+void write_dataset(const hid_t       group,
+                   const char       *name,
+                   const hid_t       type,
+                   const T          *data,
+                   const std::size_t rows,
+                   const std::size_t columns,
+                   const hid_t       properties)
+{
+  const hsize_t dimensions[2] = {rows, columns};
+  Handle        space(H5Screate_simple(columns == 1 ? 1 : 2, dimensions, nullptr), H5Sclose);
+  Handle        dataset(H5Dcreate2(group, name, type, space, H5P_DEFAULT, properties, H5P_DEFAULT),
+                 H5Dclose);
+  if (!dataset.valid())
+    throw std::runtime_error(std::string("cannot create HDF5 dataset ") + name);
+  if (rows > 0)
+    check(H5Dwrite(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+          std::string("writing dataset ") + name);
+}
+
+void write_vectors(const hid_t              group,
+                   const char              *name,
+                   const std::vector<Vec3> &v,
+                   const hid_t              properties)
+{
+  write_dataset(
+      group, name, H5T_NATIVE_DOUBLE, v.empty() ? nullptr : v[0].data(), v.size(), 3, properties);
+}
+
+template <typename T>
+void write_scalars(const hid_t           group,
+                   const char           *name,
+                   const hid_t           type,
+                   const std::vector<T> &v,
+                   const hid_t           properties)
+{
+  write_dataset(group, name, type, v.data(), v.size(), 1, properties);
+}
+
+double read_double_attribute(const hid_t object, const char *name, const std::string &path)
+{
+  if (H5Aexists(object, name) <= 0)
+    throw InputError("DEM snapshot '" + path + "' lacks attribute '" + name + "'");
+  Handle attribute(H5Aopen(object, name, H5P_DEFAULT), H5Aclose);
+  double value = 0;
+  check(H5Aread(attribute, H5T_NATIVE_DOUBLE, &value), std::string("reading ") + name);
+  return value;
+}
+
+std::string read_string_attribute(const hid_t object, const char *name, const std::string &path)
+{
+  if (H5Aexists(object, name) <= 0)
+    throw InputError("DEM snapshot '" + path + "' lacks attribute '" + name + "'");
+  Handle      attribute(H5Aopen(object, name, H5P_DEFAULT), H5Aclose);
+  Handle      file_type(H5Aget_type(attribute), H5Tclose);
+  std::string value(H5Tget_size(file_type), '\0');
+  Handle      memory_type(H5Tcopy(H5T_C_S1), H5Tclose);
+  check(H5Tset_size(memory_type, value.size()), "setting string size");
+  check(H5Aread(attribute, memory_type, value.data()), std::string("reading ") + name);
+  value.resize(value.find('\0') == std::string::npos ? value.size() : value.find('\0'));
+  return value;
+}
+
+/** Read dataset @p name of @p group into @p data, checking it has @p rows x @p columns. */
+template <typename T>
+void read_dataset(const hid_t        group,
+                  const char        *name,
+                  const hid_t        type,
+                  T                 *data,
+                  const std::size_t  rows,
+                  const std::size_t  columns,
+                  const std::string &path)
+{
+  if (H5Lexists(group, name, H5P_DEFAULT) <= 0)
+    throw InputError("DEM snapshot '" + path + "' lacks dataset '" + name + "'");
+  Handle    dataset(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+  Handle    space(H5Dget_space(dataset), H5Sclose);
+  hsize_t   dimensions[2] = {0, 1};
+  const int rank          = H5Sget_simple_extent_dims(space, dimensions, nullptr);
+  if (rank < 1 || dimensions[0] != rows || (rank == 2 ? dimensions[1] : 1) != columns)
+    throw InputError("DEM snapshot '" + path + "': dataset '" + name + "' has the wrong shape");
+  if (rows > 0)
+    check(H5Dread(dataset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+          std::string("reading ") + name);
+}
+
+double *vector_data(std::vector<Vec3> &v)
+{
+  return v.empty() ? nullptr : v[0].data();
+}
+
+std::size_t dataset_rows(const hid_t group, const char *name, const std::string &path)
+{
+  if (H5Lexists(group, name, H5P_DEFAULT) <= 0)
+    throw InputError("DEM snapshot '" + path + "' lacks dataset '" + name + "'");
+  Handle  dataset(H5Dopen2(group, name, H5P_DEFAULT), H5Dclose);
+  Handle  space(H5Dget_space(dataset), H5Sclose);
+  hsize_t dimensions[2] = {0, 0};
+  H5Sget_simple_extent_dims(space, dimensions, nullptr);
+  return dimensions[0];
+}
+} // namespace
+
+
+
+void write_snapshot_hdf5(const std::string &path, const Snapshot &s)
+{
+  const std::size_t n = s.n_particles(), m = s.n_contacts();
+  if (s.position.size() != n || s.velocity.size() != n || s.angular_velocity.size() != n ||
+      s.radius.size() != n || s.mass.size() != n || s.film_volume.size() != n ||
+      s.flags.size() != n || s.contact_j.size() != m || s.contact_point.size() != m ||
+      s.force.size() != m || s.branch.size() != m || s.overlap.size() != m ||
+      s.bridge_volume.size() != m || s.wet.size() != m)
+    throw std::runtime_error("write_snapshot_hdf5: inconsistent array lengths");
+
+  const std::string temporary = path + ".tmp" + std::to_string(getpid());
+  {
+    // No modification times in object headers: equal content gives equal bytes.
+    Handle file_creation(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, file_creation, H5P_DEFAULT), H5Fclose);
+    if (!file.valid())
+      throw std::runtime_error("cannot create HDF5 file " + temporary);
+    Handle group_properties(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+    check(H5Pset_obj_track_times(group_properties, false), "setting group properties");
+    Handle dataset_properties(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+    check(H5Pset_obj_track_times(dataset_properties, false), "setting dataset properties");
+
+    write_string_attribute(file, "format", format_name);
+    write_attribute(file, "version", H5T_NATIVE_INT, &format_version);
+    write_attribute(file, "time", H5T_NATIVE_DOUBLE, &s.time);
+    write_attribute(file, "shear_time", H5T_NATIVE_DOUBLE, &s.shear_time);
+    write_attribute(file, "step", H5T_NATIVE_UINT64, &s.step);
+    const CellGeometry &g = s.geometry;
+    write_string_attribute(file, "geometry_type", g.type);
+    write_attribute(file, "R_i", H5T_NATIVE_DOUBLE, &g.inner_radius);
+    write_attribute(file, "R_s", H5T_NATIVE_DOUBLE, &g.split_radius);
+    write_attribute(file, "R_o", H5T_NATIVE_DOUBLE, &g.outer_radius);
+    write_attribute(file, "H", H5T_NATIVE_DOUBLE, &g.fill_height);
+    write_attribute(file, "wedge_angle", H5T_NATIVE_DOUBLE, &g.wedge_angle);
+    write_attribute(file, "rotation_frequency", H5T_NATIVE_DOUBLE, &g.rotation_frequency);
+    write_attribute(file, "gravity", H5T_NATIVE_DOUBLE, &g.gravity);
+    write_attribute(file, "particle_density", H5T_NATIVE_DOUBLE, &g.particle_density);
+    write_attribute(file, "mean_diameter", H5T_NATIVE_DOUBLE, &g.mean_diameter);
+    write_attribute(file, "box_x", H5T_NATIVE_DOUBLE, &g.box_x);
+    write_attribute(file, "box_y", H5T_NATIVE_DOUBLE, &g.box_y);
+    write_attribute(file, "box_z", H5T_NATIVE_DOUBLE, &g.box_z);
+
+    {
+      Handle p(H5Gcreate2(file, "particles", H5P_DEFAULT, group_properties, H5P_DEFAULT), H5Gclose);
+      write_scalars(p, "id", H5T_NATIVE_INT64, s.id, dataset_properties);
+      write_vectors(p, "position", s.position, dataset_properties);
+      write_vectors(p, "velocity", s.velocity, dataset_properties);
+      write_vectors(p, "angular_velocity", s.angular_velocity, dataset_properties);
+      write_scalars(p, "radius", H5T_NATIVE_DOUBLE, s.radius, dataset_properties);
+      write_scalars(p, "mass", H5T_NATIVE_DOUBLE, s.mass, dataset_properties);
+      write_scalars(p, "film_volume", H5T_NATIVE_DOUBLE, s.film_volume, dataset_properties);
+      write_scalars(p, "flags", H5T_NATIVE_UINT8, s.flags, dataset_properties);
+    }
+    {
+      Handle c(H5Gcreate2(file, "contacts", H5P_DEFAULT, group_properties, H5P_DEFAULT), H5Gclose);
+      write_scalars(c, "i", H5T_NATIVE_INT64, s.contact_i, dataset_properties);
+      write_scalars(c, "j", H5T_NATIVE_INT64, s.contact_j, dataset_properties);
+      write_vectors(c, "contact_point", s.contact_point, dataset_properties);
+      write_vectors(c, "force", s.force, dataset_properties);
+      write_vectors(c, "branch", s.branch, dataset_properties);
+      write_scalars(c, "overlap", H5T_NATIVE_DOUBLE, s.overlap, dataset_properties);
+      write_scalars(c, "bridge_volume", H5T_NATIVE_DOUBLE, s.bridge_volume, dataset_properties);
+      write_scalars(c, "wet", H5T_NATIVE_UINT8, s.wet, dataset_properties);
+    }
+    check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flushing " + temporary);
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0)
+  {
+    std::remove(temporary.c_str());
+    throw std::runtime_error("cannot move " + temporary + " to " + path);
+  }
+}
+
+
+
+Snapshot read_snapshot_hdf5(const std::string &path)
+{
+  if (access(path.c_str(), R_OK) != 0)
+    throw InputError("DEM snapshot '" + path + "' does not exist or is not readable");
+  H5E_auto2_t old_handler;
+  void       *old_data;
+  H5Eget_auto2(H5E_DEFAULT, &old_handler, &old_data);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // report errors ourselves
+  struct Restore
+  {
+    H5E_auto2_t handler;
+    void       *data;
+    ~Restore() { H5Eset_auto2(H5E_DEFAULT, handler, data); }
+  } restore{old_handler, old_data};
+
+  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (!file.valid())
+    throw InputError("'" + path + "' is not an HDF5 file");
+  if (H5Aexists(file, "format") <= 0 || read_string_attribute(file, "format", path) != format_name)
+    throw InputError("'" + path + "' is not a granflow DEM snapshot (attribute 'format')");
+
+  Snapshot s;
+  s.time       = read_double_attribute(file, "time", path);
+  s.shear_time = read_double_attribute(file, "shear_time", path);
+  {
+    Handle attribute(H5Aopen(file, "step", H5P_DEFAULT), H5Aclose);
+    if (!attribute.valid())
+      throw InputError("DEM snapshot '" + path + "' lacks attribute 'step'");
+    check(H5Aread(attribute, H5T_NATIVE_UINT64, &s.step), "reading step");
+  }
+  CellGeometry &g      = s.geometry;
+  g.type               = read_string_attribute(file, "geometry_type", path);
+  g.inner_radius       = read_double_attribute(file, "R_i", path);
+  g.split_radius       = read_double_attribute(file, "R_s", path);
+  g.outer_radius       = read_double_attribute(file, "R_o", path);
+  g.fill_height        = read_double_attribute(file, "H", path);
+  g.wedge_angle        = read_double_attribute(file, "wedge_angle", path);
+  g.rotation_frequency = read_double_attribute(file, "rotation_frequency", path);
+  g.gravity            = read_double_attribute(file, "gravity", path);
+  g.particle_density   = read_double_attribute(file, "particle_density", path);
+  g.mean_diameter      = read_double_attribute(file, "mean_diameter", path);
+  g.box_x              = read_double_attribute(file, "box_x", path);
+  g.box_y              = read_double_attribute(file, "box_y", path);
+  g.box_z              = read_double_attribute(file, "box_z", path);
+
+  if (H5Lexists(file, "particles", H5P_DEFAULT) <= 0 ||
+      H5Lexists(file, "contacts", H5P_DEFAULT) <= 0)
+    throw InputError("DEM snapshot '" + path + "' lacks group particles or contacts");
+  {
+    Handle            p(H5Gopen2(file, "particles", H5P_DEFAULT), H5Gclose);
+    const std::size_t n = dataset_rows(p, "id", path);
+    s.resize_particles(n);
+    read_dataset(p, "id", H5T_NATIVE_INT64, s.id.data(), n, 1, path);
+    read_dataset(p, "position", H5T_NATIVE_DOUBLE, vector_data(s.position), n, 3, path);
+    read_dataset(p, "velocity", H5T_NATIVE_DOUBLE, vector_data(s.velocity), n, 3, path);
+    read_dataset(
+        p, "angular_velocity", H5T_NATIVE_DOUBLE, vector_data(s.angular_velocity), n, 3, path);
+    read_dataset(p, "radius", H5T_NATIVE_DOUBLE, s.radius.data(), n, 1, path);
+    read_dataset(p, "mass", H5T_NATIVE_DOUBLE, s.mass.data(), n, 1, path);
+    read_dataset(p, "film_volume", H5T_NATIVE_DOUBLE, s.film_volume.data(), n, 1, path);
+    read_dataset(p, "flags", H5T_NATIVE_UINT8, s.flags.data(), n, 1, path);
+  }
+  {
+    Handle            c(H5Gopen2(file, "contacts", H5P_DEFAULT), H5Gclose);
+    const std::size_t m = dataset_rows(c, "i", path);
+    s.resize_contacts(m);
+    read_dataset(c, "i", H5T_NATIVE_INT64, s.contact_i.data(), m, 1, path);
+    read_dataset(c, "j", H5T_NATIVE_INT64, s.contact_j.data(), m, 1, path);
+    read_dataset(c, "contact_point", H5T_NATIVE_DOUBLE, vector_data(s.contact_point), m, 3, path);
+    read_dataset(c, "force", H5T_NATIVE_DOUBLE, vector_data(s.force), m, 3, path);
+    read_dataset(c, "branch", H5T_NATIVE_DOUBLE, vector_data(s.branch), m, 3, path);
+    read_dataset(c, "overlap", H5T_NATIVE_DOUBLE, s.overlap.data(), m, 1, path);
+    read_dataset(c, "bridge_volume", H5T_NATIVE_DOUBLE, s.bridge_volume.data(), m, 1, path);
+    read_dataset(c, "wet", H5T_NATIVE_UINT8, s.wet.data(), m, 1, path);
+  }
+  return s;
+}
+} // namespace granflow::dem

@@ -1,0 +1,72 @@
+# granflow: continuum and DEM prediction of dry and wet granular flow in split-bottom cells.
+cmake_minimum_required(VERSION 3.13.4)
+
+# Release unless told otherwise (deal.II would pick Debug for a DebugRelease installation).
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE "Release" CACHE STRING "Build type (Release or Debug)" FORCE)
+endif()
+
+find_package(deal.II 9.4 QUIET HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
+if(NOT ${deal.II_FOUND})
+  message(FATAL_ERROR
+    "granflow needs deal.II >= 9.4 (with PETSc, Trilinos, METIS, MPI, HDF5, p4est).\n"
+    "On Debian 12 run: bash scripts/install_dependencies.sh")
+endif()
+
+# Name every missing feature at once, not one per configure attempt.
+set(_granflow_missing "")
+foreach(_feature PETSC TRILINOS METIS MPI HDF5 P4EST GSL)
+  if(NOT DEAL_II_WITH_${_feature})
+    list(APPEND _granflow_missing ${_feature})
+  endif()
+endforeach()
+if(_granflow_missing)
+  message(FATAL_ERROR
+    "deal.II at ${DEAL_II_PATH} lacks features granflow needs: ${_granflow_missing}.\n"
+    "Configure deal.II with DEAL_II_WITH_<FEATURE>=ON for each, or install Debian's libdeal.ii-dev.")
+endif()
+
+deal_ii_initialize_cached_variables()
+project(granflow VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(GSL REQUIRED)
+find_package(Threads REQUIRED)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+
+# Components; each can be switched off (e.g. to build the others while one is being changed).
+function(granflow_component_option _name _folder _help)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${_folder}/CMakeLists.txt)
+    option(${_name} "${_help}" ON)
+  else()
+    option(${_name} "${_help}" OFF)
+  endif()
+endfunction()
+granflow_component_option(GRANFLOW_WITH_SOLVER solver "Build the continuum solver (solver/)")
+granflow_component_option(GRANFLOW_WITH_DEM dem_calibration/dem "Build the DEM engine")
+granflow_component_option(GRANFLOW_WITH_CALIBRATION dem_calibration/calibration
+  "Build coarse-graining and calibration")
+option(GRANFLOW_BUILD_TESTS "Build the test suite" ON)
+
+add_subdirectory(core)
+add_subdirectory(rheology)
+if(GRANFLOW_WITH_SOLVER)
+  add_subdirectory(solver)
+endif()
+if(GRANFLOW_WITH_DEM)
+  add_subdirectory(dem_calibration/dem)
+endif()
+if(GRANFLOW_WITH_CALIBRATION)
+  add_subdirectory(dem_calibration/calibration)
+endif()
+add_subdirectory(app)
+
+if(GRANFLOW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,90 @@
+// granflow: one executable, one subcommand per task (DESIGN section 5).
+#include "app/commands.h"
+
+#include "core/input_error.h"
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+namespace
+{
+// Exit codes users can script against.
+constexpr int exit_input_error       = 2; // bad parameter file, value or option
+constexpr int exit_computation_error = 3; // e.g. nonlinear solver did not converge
+constexpr int exit_internal_error    = 1;
+} // namespace
+
+
+
+int main(int argc, char **argv)
+{
+  // MPI for the distributed solver; one TBB thread per rank (DEM uses its own threads).
+  dealii::Utilities::MPI::MPI_InitFinalize mpi_initialization(argc, argv, 1);
+  // deal.II's Assert banner is for developers; users get granflow's messages.
+  dealii::deal_II_exceptions::disable_abort_on_exception();
+
+  CLI::App app{"granflow: continuum and DEM prediction of dry and wet granular flow in "
+               "split-bottom shear cells (generalized local rheology).",
+               "granflow"};
+  app.require_subcommand(1);
+  app.footer("Run 'granflow <command> --help' for the options of one command, and "
+             "'granflow <command> --print-parameters' for all its parameters.\n"
+             "Exit codes: 0 success, 2 bad input, 3 computation failed (e.g. not converged), "
+             "1 internal error.");
+
+  granflow::app::add_rheology_command(app);
+#ifdef GRANFLOW_WITH_SOLVER
+  granflow::app::add_solver_commands(app);
+#endif
+#ifdef GRANFLOW_WITH_DEM
+  granflow::app::add_dem_commands(app);
+#endif
+#ifdef GRANFLOW_WITH_CALIBRATION
+  granflow::app::add_calibration_commands(app);
+#endif
+
+  const std::string command_name = argc > 1 ? argv[1] : "";
+  try
+  {
+    app.parse(argc, argv);
+  }
+  catch (const CLI::CallForHelp &e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::CallForAllHelp &e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::ParseError &e)
+  {
+    std::cerr << "granflow: error: " << e.what() << "\n"
+              << "Run 'granflow --help' for usage.\n";
+    return exit_input_error;
+  }
+  catch (const granflow::InputError &e)
+  {
+    std::cerr << "granflow " << command_name << ": input error: " << e.what() << "\n";
+    return exit_input_error;
+  }
+  catch (const granflow::ComputationError &e)
+  {
+    std::cerr << "granflow " << command_name << ": failed: " << e.what() << "\n";
+    return exit_computation_error;
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    std::cerr << "granflow " << command_name << ": internal error:\n" << e.what() << "\n";
+    return exit_internal_error;
+  }
+  catch (const std::exception &e)
+  {
+    std::cerr << "granflow " << command_name << ": error: " << e.what() << "\n";
+    return exit_internal_error;
+  }
+  return 0;
+}

@@ -1,0 +1,46 @@
+// Continuum commands: `granflow solve` and `granflow refine` (thin: the work is in solver/).
+#include "app/commands.h"
+
+#include "solver/solver_parameters.h"
+#include "solver/split_bottom_run.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+namespace granflow::app
+{
+void add_solver_commands(CLI::App &app)
+{
+  {
+    CLI::App *sub = app.add_subcommand(
+        "solve", "Continuum flow in the split-bottom cell (steady axisymmetric, generalized "
+                 "rheology); writes summary.json, shear_band.csv, convergence.csv, fields.");
+    auto options = add_parameter_options(*sub, true);
+    sub->callback([options]() {
+      dealii::ParameterHandler prm;
+      if (!prepare_parameters(*options, prm, solver::SolverParameters::declare_parameters))
+        return;
+      solver::SolverParameters parameters;
+      parameters.parse_parameters(prm);
+      solver::solve_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
+    });
+  }
+  {
+    CLI::App *sub = app.add_subcommand(
+        "refine", "Refinement study: one solve per level (level_K/) and refinement.csv with "
+                  "observed convergence orders.");
+    auto options = add_parameter_options(*sub, true);
+    auto levels  = std::make_shared<unsigned int>(3);
+    sub->add_option("--levels", *levels, "Number of refinement levels (default 3)")
+        ->check(CLI::Range(1u, 8u));
+    sub->callback([options, levels]() {
+      dealii::ParameterHandler prm;
+      if (!prepare_parameters(*options, prm, solver::SolverParameters::declare_parameters))
+        return;
+      solver::SolverParameters parameters;
+      parameters.parse_parameters(prm);
+      solver::refine_split_bottom(parameters, prm, options->input, *levels, MPI_COMM_WORLD);
+    });
+  }
+}
+} // namespace granflow::app

@@ -1,0 +1,10 @@
+# granflow_rheology: constitutive laws as plain C++ (no deal.II except the parameter binding).
+add_library(granflow_rheology STATIC
+  material.cc
+  friction_law.cc
+  volume_fraction.cc
+  shear_viscosity.cc
+  rheology_parameters.cc)
+target_include_directories(granflow_rheology PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(granflow_rheology granflow_core)
+deal_ii_setup_target(granflow_rheology)

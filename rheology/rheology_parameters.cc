@@ -1,0 +1,329 @@
+#include "rheology/rheology_parameters.h"
+
+#include "core/input_error.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace granflow::rheology
+{
+namespace
+{
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::Selection;
+
+std::string to_string(const double x)
+{
+  std::ostringstream s;
+  s.precision(12);
+  s << x;
+  return s.str();
+}
+
+
+
+void require_positive(const double value, const std::string &entry)
+{
+  if (!(value > 0.0))
+    throw InputError("Parameter 'Rheology/" + entry + "' = " + to_string(value) +
+                     " is out of range: it must be > 0.");
+}
+} // namespace
+
+
+
+void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const RheologyParameters defaults;
+  prm.enter_subsection("Rheology");
+  {
+    prm.declare_entry("Model",
+                      defaults.model,
+                      Selection("constant|mu(I)|generalized"),
+                      "Friction law mu: 'constant' (mu = mu_o, rate independent), 'mu(I)' "
+                      "(Eq. 2.14 only, Jop et al.) or 'generalized' (Eq. 2.22: mu_I f_q f_p f_g "
+                      "f_c, each factor switchable in 'Friction').");
+
+    prm.enter_subsection("Material");
+    {
+      const Material &m = defaults.material;
+      prm.declare_entry("Particle diameter",
+                        to_string(m.particle_diameter),
+                        Double(0),
+                        "Mean particle diameter d [m]. Must be > 0.");
+      prm.declare_entry("Particle density",
+                        to_string(m.particle_density),
+                        Double(0),
+                        "Particle (solid) density rho_p [kg/m^3]. Must be > 0.");
+      prm.declare_entry("Contact stiffness",
+                        to_string(m.contact_stiffness),
+                        Double(0),
+                        "Normal contact stiffness k of the DEM contact law [N/m]; sets "
+                        "p* = p d / k (Eq. 2.11). Must be > 0.");
+      prm.declare_entry("Gravity",
+                        to_string(m.gravity),
+                        Double(0),
+                        "Gravitational acceleration g [m/s^2]; sets p_g* = p/(rho_p d g) "
+                        "(Eq. 2.15) and the lithostatic pressure. Must be > 0.");
+      prm.declare_entry("Surface tension",
+                        to_string(m.surface_tension),
+                        Double(0),
+                        "Surface tension sigma of the interstitial liquid [N/m]; 0 = dry. "
+                        "Sets f_max = pi d sigma cos(theta) (Eq. 4.12) and Bo (Eq. 2.18).");
+      prm.declare_entry(
+          "Contact angle", "20", Double(0, 90), "Liquid-solid contact angle theta [deg], 0..90.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Friction");
+    {
+      const FrictionCoefficients &c = defaults.friction;
+      prm.declare_entry("mu_o",
+                        to_string(c.mu_o),
+                        Double(0),
+                        "Quasi-static friction coefficient mu_o [-] (Eq. 2.14; 0.16 dry, 0.15 "
+                        "with the cohesion factor, Eq. 2.21).");
+      prm.declare_entry("mu_inf",
+                        to_string(c.mu_inf),
+                        Double(0),
+                        "Dynamic friction limit mu_inf [-] (Eq. 2.14).");
+      prm.declare_entry("I_o",
+                        to_string(c.I_o),
+                        Double(0),
+                        "Inertial-number scale I_o [-] of mu_I (Eq. 2.14). Must be > 0.");
+      prm.declare_entry("I_star",
+                        to_string(c.I_star),
+                        Double(0),
+                        "Creep inertial number I* [-] of f_q = 1 - exp(-(I/I*)^alpha1) "
+                        "(Eq. 2.17). Must be > 0.");
+      prm.declare_entry("alpha1",
+                        to_string(c.alpha1),
+                        Double(0),
+                        "Creep exponent alpha1 [-] (Eq. 2.17). Must be > 0.");
+      prm.declare_entry("p_o_star",
+                        to_string(c.p_o_star),
+                        Double(0),
+                        "Softness limit p_o* [-] of f_p = 1 - (p*/p_o*)^beta (Eq. 2.12); f_p "
+                        "<= 0 beyond it. Must be > 0.");
+      prm.declare_entry("beta",
+                        to_string(c.beta),
+                        Double(0),
+                        "Softness exponent beta [-] (Eq. 2.12). Must be > 0.");
+      prm.declare_entry("a_prime",
+                        to_string(c.a_prime),
+                        Double(0, 1),
+                        "Relative friction drop a' [-] at the free surface, f_g = 1 - a' "
+                        "exp(-p_g*/p_go*) (Eq. 2.16), 0..1.");
+      prm.declare_entry("p_go_star",
+                        to_string(c.p_go_star),
+                        Double(0),
+                        "Surface pressure scale p_go* [-] (Eq. 2.16). Must be > 0.");
+      prm.declare_entry(
+          "a", to_string(c.a), Double(0), "Bond-number slope a [-] of f_c = 1 + a Bo (Eq. 2.21).");
+
+      const FactorSwitches &s = defaults.switches;
+      auto                  b = [](bool x) { return std::string(x ? "true" : "false"); };
+      prm.declare_entry("Inertial correction",
+                        b(s.inertial),
+                        Bool(),
+                        "Use mu_I(I) (Eq. 2.14); false: mu_I = mu_o. 'generalized' model only.");
+      prm.declare_entry("Creep correction",
+                        b(s.creep),
+                        Bool(),
+                        "Use the creep factor f_q(I) (Eq. 2.17). 'generalized' model only.");
+      prm.declare_entry("Softness correction",
+                        b(s.softness),
+                        Bool(),
+                        "Use the softness factor f_p(p*) (Eq. 2.12). 'generalized' model only.");
+      prm.declare_entry("Surface correction",
+                        b(s.surface),
+                        Bool(),
+                        "Use the free-surface factor f_g(p_g*) (Eq. 2.16). 'generalized' model "
+                        "only.");
+      prm.declare_entry("Cohesion correction",
+                        b(s.cohesion),
+                        Bool(),
+                        "Use the cohesion factor f_c(Bo) (Eq. 2.21). 'generalized' model only; "
+                        "has no effect when Surface tension = 0 (Bo = 0).");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Volume fraction");
+    {
+      const VolumeFractionCoefficients &v = defaults.volume_fraction_coefficients;
+      prm.declare_entry("Model",
+                        "constant",
+                        Selection("constant|closure"),
+                        "Volume fraction phi in the lithostatic pressure: 'constant' (the value "
+                        "below) or 'closure' (phi(I, p*, Bo) of Eq. 3.4).");
+      prm.declare_entry("Constant volume fraction",
+                        to_string(defaults.constant_volume_fraction),
+                        Double(0, 1),
+                        "phi [-] for Model = constant, 0..1 (0.6 in the thesis' "
+                        "analytic estimate, Sec. 2.7.1).");
+      prm.declare_entry("phi_o",
+                        to_string(v.phi_o),
+                        Double(0, 1),
+                        "Critical volume fraction phi_o [-] (Eq. 3.4, Table 3.2), 0..1.");
+      prm.declare_entry("I_c",
+                        to_string(v.I_c),
+                        Double(0),
+                        "Dilation inertial number I_c [-], f_I = 1 - I/I_c. Must be > 0.");
+      prm.declare_entry("p_c_star",
+                        to_string(v.p_c_star),
+                        Double(0),
+                        "Compaction pressure p_c* [-], f_p = 1 + (1+Bo)p*/p_c* (Eq. 3.2). Must "
+                        "be > 0.");
+      prm.declare_entry("Bo_c",
+                        to_string(v.Bo_c),
+                        Double(0),
+                        "Limiting Bond number Bo_c [-] of f_c = 1 - (Bo/Bo_c)^alpha_phi "
+                        "(Eq. 3.3). Must be > 0.");
+      prm.declare_entry("alpha_phi",
+                        to_string(v.alpha_phi),
+                        Double(0),
+                        "Bond exponent alpha_phi [-] (Eq. 3.3). Must be > 0.");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Regularization");
+    {
+      const Regularization &r = defaults.regularization;
+      prm.declare_entry("Strain rate floor",
+                        to_string(r.strain_rate_floor),
+                        Double(0),
+                        "gdot_0 [1/s] in gdot_reg = sqrt(gdot^2 + gdot_0^2): bounds eta_s where "
+                        "the material is static. Must be > 0.");
+      prm.declare_entry("Pressure floor",
+                        to_string(r.pressure_floor),
+                        Double(0),
+                        "p_min [Pa]: the rheology uses max(p, p_min), so I and Bo stay finite at "
+                        "the free surface. Must be > 0.");
+      prm.declare_entry("Minimum viscosity",
+                        to_string(r.viscosity_min),
+                        Double(0),
+                        "Lower bound eta_min of eta_s [Pa s]. Must be > 0.");
+      prm.declare_entry("Maximum viscosity",
+                        to_string(r.viscosity_max),
+                        Double(0),
+                        "Upper bound eta_max of eta_s [Pa s]. Must exceed the minimum.");
+    }
+    prm.leave_subsection();
+  }
+  prm.leave_subsection();
+}
+
+
+
+void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Rheology");
+  {
+    model = prm.get("Model");
+
+    prm.enter_subsection("Material");
+    {
+      material.particle_diameter = prm.get_double("Particle diameter");
+      material.particle_density  = prm.get_double("Particle density");
+      material.contact_stiffness = prm.get_double("Contact stiffness");
+      material.gravity           = prm.get_double("Gravity");
+      material.surface_tension   = prm.get_double("Surface tension");
+      material.contact_angle     = prm.get_double("Contact angle") * M_PI / 180.0;
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Friction");
+    {
+      friction.mu_o      = prm.get_double("mu_o");
+      friction.mu_inf    = prm.get_double("mu_inf");
+      friction.I_o       = prm.get_double("I_o");
+      friction.I_star    = prm.get_double("I_star");
+      friction.alpha1    = prm.get_double("alpha1");
+      friction.p_o_star  = prm.get_double("p_o_star");
+      friction.beta      = prm.get_double("beta");
+      friction.a_prime   = prm.get_double("a_prime");
+      friction.p_go_star = prm.get_double("p_go_star");
+      friction.a         = prm.get_double("a");
+      switches.inertial  = prm.get_bool("Inertial correction");
+      switches.creep     = prm.get_bool("Creep correction");
+      switches.softness  = prm.get_bool("Softness correction");
+      switches.surface   = prm.get_bool("Surface correction");
+      switches.cohesion  = prm.get_bool("Cohesion correction");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Volume fraction");
+    {
+      volume_fraction_model    = prm.get("Model") == "closure" ? VolumeFractionModel::closure
+                                                               : VolumeFractionModel::constant;
+      constant_volume_fraction = prm.get_double("Constant volume fraction");
+      volume_fraction_coefficients.phi_o     = prm.get_double("phi_o");
+      volume_fraction_coefficients.I_c       = prm.get_double("I_c");
+      volume_fraction_coefficients.p_c_star  = prm.get_double("p_c_star");
+      volume_fraction_coefficients.Bo_c      = prm.get_double("Bo_c");
+      volume_fraction_coefficients.alpha_phi = prm.get_double("alpha_phi");
+    }
+    prm.leave_subsection();
+
+    prm.enter_subsection("Regularization");
+    {
+      regularization.strain_rate_floor = prm.get_double("Strain rate floor");
+      regularization.pressure_floor    = prm.get_double("Pressure floor");
+      regularization.viscosity_min     = prm.get_double("Minimum viscosity");
+      regularization.viscosity_max     = prm.get_double("Maximum viscosity");
+    }
+    prm.leave_subsection();
+  }
+  prm.leave_subsection();
+
+  // Cross-parameter checks: strict positivity the Double patterns cannot express.
+  require_positive(material.particle_diameter, "Material/Particle diameter");
+  require_positive(material.particle_density, "Material/Particle density");
+  require_positive(material.contact_stiffness, "Material/Contact stiffness");
+  require_positive(material.gravity, "Material/Gravity");
+  require_positive(friction.I_o, "Friction/I_o");
+  require_positive(friction.I_star, "Friction/I_star");
+  require_positive(friction.alpha1, "Friction/alpha1");
+  require_positive(friction.p_o_star, "Friction/p_o_star");
+  require_positive(friction.beta, "Friction/beta");
+  require_positive(friction.p_go_star, "Friction/p_go_star");
+  require_positive(volume_fraction_coefficients.I_c, "Volume fraction/I_c");
+  require_positive(volume_fraction_coefficients.p_c_star, "Volume fraction/p_c_star");
+  require_positive(volume_fraction_coefficients.Bo_c, "Volume fraction/Bo_c");
+  require_positive(volume_fraction_coefficients.alpha_phi, "Volume fraction/alpha_phi");
+  require_positive(regularization.strain_rate_floor, "Regularization/Strain rate floor");
+  require_positive(regularization.pressure_floor, "Regularization/Pressure floor");
+  require_positive(regularization.viscosity_min, "Regularization/Minimum viscosity");
+  if (!(regularization.viscosity_max > regularization.viscosity_min))
+    throw InputError("Parameter 'Rheology/Regularization/Maximum viscosity' = " +
+                     to_string(regularization.viscosity_max) +
+                     " is out of range: it must exceed 'Minimum viscosity' = " +
+                     to_string(regularization.viscosity_min) + ".");
+}
+
+
+
+std::shared_ptr<const FrictionLaw> RheologyParameters::create_friction_law() const
+{
+  return rheology::create_friction_law(model, friction, switches);
+}
+
+
+
+ShearViscosity RheologyParameters::create_shear_viscosity() const
+{
+  return ShearViscosity(material, create_friction_law(), regularization);
+}
+
+
+
+double RheologyParameters::volume_fraction(const DimensionlessNumbers &numbers) const
+{
+  if (volume_fraction_model == VolumeFractionModel::constant)
+    return constant_volume_fraction;
+  return rheology::volume_fraction(volume_fraction_coefficients, numbers).phi;
+}
+} // namespace granflow::rheology

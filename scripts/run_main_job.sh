@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Fresh machine to first result: install dependencies, build, run the main job.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_dependencies.sh
+bash scripts/build.sh
+./build/granflow rheology parameter_files/rheology_example.prm --gdot 0.5 --pressure 400

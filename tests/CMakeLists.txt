@@ -1,0 +1,30 @@
+# granflow test suite: unit tests (GoogleTest), command-line tests, verification and regression.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Run a command, check its exit code and that its output matches a regular expression:
+# granflow_add_cli_test(NAME name EXIT_CODE n MATCH regex COMMAND args...)
+function(granflow_add_cli_test)
+  cmake_parse_arguments(T "" "NAME;EXIT_CODE;MATCH;LABEL" "COMMAND" ${ARGN})
+  add_test(NAME ${T_NAME}
+    COMMAND ${CMAKE_COMMAND}
+      -DEXPECTED_EXIT=${T_EXIT_CODE} -DEXPECTED_MATCH=${T_MATCH}
+      "-DCOMMAND=${T_COMMAND}"
+      -P ${CMAKE_SOURCE_DIR}/tests/cli/expect.cmake)
+  if(T_LABEL)
+    set_tests_properties(${T_NAME} PROPERTIES LABELS ${T_LABEL})
+  endif()
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(rheology)
+add_subdirectory(cli)
+if(GRANFLOW_WITH_SOLVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists.txt)
+  add_subdirectory(solver)
+endif()
+if(GRANFLOW_WITH_DEM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)
+  add_subdirectory(dem)
+endif()
+if(GRANFLOW_WITH_CALIBRATION AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/calibration/CMakeLists.txt)
+  add_subdirectory(calibration)
+endif()

@@ -1,0 +1,174 @@
+// Tests of input handling and atomic output (core/).
+#include "core/atomic_file.h"
+#include "core/input_error.h"
+#include "core/parameter_input.h"
+#include "core/run_directory.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace granflow;
+
+namespace
+{
+std::string read_file(const std::string &path)
+{
+  std::ifstream      in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+
+
+std::filesystem::path fresh_directory(const std::string &name)
+{
+  const auto dir = std::filesystem::temp_directory_path() / ("granflow_core_test_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+
+
+void declare(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Geometry");
+  prm.declare_entry("Outer radius", "0.11", dealii::Patterns::Double(0), "R_o [m]");
+  prm.enter_subsection("Mesh");
+  prm.declare_entry("Refinements", "3", dealii::Patterns::Integer(0, 10), "global refinements");
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+} // namespace
+
+
+
+TEST(AtomicFile, WritesAndReplaces)
+{
+  const auto dir  = fresh_directory("atomic");
+  const auto path = (dir / "a.csv").string();
+  write_file_atomically(path, "x,y\n1,2\n");
+  EXPECT_EQ(read_file(path), "x,y\n1,2\n");
+  write_file_atomically(path, "x,y\n3,4\n");
+  EXPECT_EQ(read_file(path), "x,y\n3,4\n");
+  // no temporary left behind
+  int n = 0;
+  for ([[maybe_unused]] const auto &e : std::filesystem::directory_iterator(dir))
+    ++n;
+  EXPECT_EQ(n, 1);
+}
+
+
+
+TEST(AtomicFile, UncommittedOutputLeavesOldFile)
+{
+  const auto dir  = fresh_directory("uncommitted");
+  const auto path = (dir / "summary.json").string();
+  write_file_atomically(path, "old");
+  {
+    AtomicOutputFile file(path);
+    file.stream() << "half written";
+    // destroyed without commit(), e.g. by an exception
+  }
+  EXPECT_EQ(read_file(path), "old");
+  {
+    AtomicOutputFile file(path);
+    file.stream() << "new";
+    file.commit();
+  }
+  EXPECT_EQ(read_file(path), "new");
+  EXPECT_THROW(write_file_atomically((dir / "missing" / "x").string(), "x"), std::runtime_error);
+}
+
+
+
+TEST(ParameterInput, FileThenOverrides)
+{
+  const auto dir      = fresh_directory("prm");
+  const auto prm_file = (dir / "run.prm").string();
+  std::ofstream(prm_file) << "subsection Geometry\n  set Outer radius = 0.2\n"
+                             "  subsection Mesh\n    set Refinements = 4\n  end\nend\n";
+  dealii::ParameterHandler prm;
+  declare(prm);
+  read_parameters(prm, {prm_file, {"Geometry/Mesh/Refinements=6"}});
+  prm.enter_subsection("Geometry");
+  EXPECT_EQ(prm.get_double("Outer radius"), 0.2);
+  prm.enter_subsection("Mesh");
+  EXPECT_EQ(prm.get_integer("Refinements"), 6);
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+
+
+TEST(ParameterInput, ErrorsNameTheEntry)
+{
+  const auto dir        = fresh_directory("prm_errors");
+  auto       message_of = [&](const ParameterInput &input)
+  {
+    dealii::ParameterHandler prm;
+    declare(prm);
+    try
+    {
+      read_parameters(prm, input);
+    }
+    catch (const InputError &e)
+    {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // out of range from --set
+  auto m = message_of({"", {"Geometry/Mesh/Refinements=12"}});
+  EXPECT_NE(m.find("Geometry/Mesh/Refinements"), std::string::npos) << m;
+  EXPECT_NE(m.find("12"), std::string::npos) << m;
+  EXPECT_NE(m.find("0...10"), std::string::npos) << m;
+  // unknown entry and unknown subsection
+  m = message_of({"", {"Geometry/Inner radius=0.01"}});
+  EXPECT_NE(m.find("unknown parameter 'Geometry/Inner radius'"), std::string::npos) << m;
+  m = message_of({"", {"Geometri/Outer radius=0.01"}});
+  EXPECT_NE(m.find("unknown subsection 'Geometri'"), std::string::npos) << m;
+  // no '='
+  m = message_of({"", {"Geometry/Outer radius"}});
+  EXPECT_NE(m.find("expected"), std::string::npos) << m;
+  // bad value and unknown entry in a file
+  const auto bad_value = (dir / "bad_value.prm").string();
+  std::ofstream(bad_value) << "subsection Geometry\n  set Outer radius = -1\nend\n";
+  m = message_of({bad_value, {}});
+  EXPECT_NE(m.find("Outer radius"), std::string::npos) << m;
+  EXPECT_NE(m.find("-1"), std::string::npos) << m;
+  const auto unknown = (dir / "unknown.prm").string();
+  std::ofstream(unknown) << "subsection Geometry\n  set Radius = 1\nend\n";
+  m = message_of({unknown, {}});
+  EXPECT_NE(m.find("Radius"), std::string::npos) << m;
+  // missing file
+  m = message_of({(dir / "nope.prm").string(), {}});
+  EXPECT_NE(m.find("Cannot open parameter file"), std::string::npos) << m;
+}
+
+
+
+TEST(RunDirectory, RecordsInputAndFullParameters)
+{
+  const auto dir      = fresh_directory("run");
+  const auto prm_file = (dir / "in.prm").string();
+  std::ofstream(prm_file) << "subsection Geometry\n  set Outer radius = 0.3\nend\n";
+  dealii::ParameterHandler prm;
+  declare(prm);
+  const ParameterInput input{prm_file, {"Geometry/Mesh/Refinements=5"}};
+  read_parameters(prm, input);
+  RunDirectory run((dir / "out" / "nested").string());
+  run.record_parameters(input, prm);
+  const auto original = read_file(run.file("original.prm"));
+  EXPECT_NE(original.find("set Outer radius = 0.3"), std::string::npos);
+  EXPECT_NE(original.find("--set \"Geometry/Mesh/Refinements=5\""), std::string::npos);
+  const auto full = read_file(run.file("parameters.prm"));
+  EXPECT_NE(full.find("Refinements = 5"), std::string::npos) << full;
+  EXPECT_NE(full.find("Outer radius = 0.3"), std::string::npos) << full;
+}

@@ -51,6 +51,8 @@ granflow_component_option(GRANFLOW_WITH_SOLVER solver "Build the continuum solve
 granflow_component_option(GRANFLOW_WITH_DEM dem_calibration/dem "Build the DEM engine")
 granflow_component_option(GRANFLOW_WITH_CALIBRATION dem_calibration/calibration
   "Build coarse-graining and calibration")
+granflow_component_option(GRANFLOW_WITH_PTV dem_calibration/ptv
+  "Build the particle-tracking (PTV) surface-band tool")
 option(GRANFLOW_BUILD_TESTS "Build the test suite" ON)
 
 add_subdirectory(core)
@@ -63,6 +65,9 @@ if(GRANFLOW_WITH_DEM)
 endif()
 if(GRANFLOW_WITH_CALIBRATION)
   add_subdirectory(dem_calibration/calibration)
+endif()
+if(GRANFLOW_WITH_PTV)
+  add_subdirectory(dem_calibration/ptv)
 endif()
 add_subdirectory(app)
 

@@ -3,7 +3,7 @@
 set(_sources granflow.cc parameter_options.cc rheology_command.cc)
 set(_libraries granflow_rheology granflow_core)
 set(_definitions "")
-foreach(_component SOLVER DEM CALIBRATION)
+foreach(_component SOLVER DEM CALIBRATION PTV)
   if(GRANFLOW_WITH_${_component})
     list(APPEND _sources ${GRANFLOW_${_component}_COMMAND_SOURCES})
     list(APPEND _libraries ${GRANFLOW_${_component}_LIBRARIES})

@@ -58,4 +58,7 @@ void add_dem_commands(CLI::App &app);
 
 /** @brief Coarse-graining and calibration commands: cg, calibrate (calibration_commands.cc). */
 void add_calibration_commands(CLI::App &app);
+
+/** @brief Particle-tracking velocimetry: ptv (ptv_commands.cc). */
+void add_ptv_commands(CLI::App &app);
 } // namespace granflow::app

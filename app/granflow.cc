@@ -46,6 +46,9 @@ int main(int argc, char **argv)
 #ifdef GRANFLOW_WITH_CALIBRATION
   granflow::app::add_calibration_commands(app);
 #endif
+#ifdef GRANFLOW_WITH_PTV
+  granflow::app::add_ptv_commands(app);
+#endif
 
   const std::string command_name = argc > 1 ? argv[1] : "";
   try

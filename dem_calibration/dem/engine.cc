@@ -1,0 +1,1334 @@
+#include "dem_calibration/dem/engine.h"
+
+#include "core/input_error.h"
+
+#include <algorithm>
+#include <cstring>
+#include <istream>
+#include <limits>
+#include <numeric>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+namespace granflow::dem
+{
+namespace
+{
+inline int code_x(const int c)
+{
+  return c % 3 - 1;
+}
+inline int code_y(const int c)
+{
+  return c / 3 % 3 - 1;
+}
+inline int code_z(const int c)
+{
+  return c / 9 - 1;
+}
+inline int make_code(const int kx, const int ky, const int kz)
+{
+  return (kx + 1) + 3 * (ky + 1) + 9 * (kz + 1);
+}
+
+/** Euclidean distance of @p x to the half plane {theta = alpha, r >= 0} (all z). */
+double distance_to_half_plane(const V3 &x, const double alpha)
+{
+  const double c = std::cos(alpha), s = std::sin(alpha);
+  const double along         = x.x * c + x.y * s;
+  const double perpendicular = -x.x * s + x.y * c;
+  return along >= 0 ? std::abs(perpendicular) : std::sqrt(x.x * x.x + x.y * x.y);
+}
+} // namespace
+
+
+
+double ContactParameters::max_interaction_gap() const
+{
+  switch (adhesion)
+  {
+    case AdhesionModel::none:
+      return 0;
+    case AdhesionModel::willett:
+    {
+      const double v = liquid_migration ? max_bridge_volume : bridge_volume;
+      return (1 + contact_angle / 2) * std::cbrt(v); // Eq. 5.3
+    }
+    case AdhesionModel::linear:
+      return linear_adhesive_stiffness > 0 ? linear_max_force / linear_adhesive_stiffness : 0;
+  }
+  return 0;
+}
+
+
+
+void Periodicity::setup()
+{
+  for (int c = 0; c < 27; ++c)
+  {
+    Transform t;
+    if (kind == Kind::wedge)
+    {
+      const double a = code_x(c) * angle;
+      t.c            = std::cos(a);
+      t.s            = std::sin(a);
+      if (code_x(c) == 0)
+        t.c = 1, t.s = 0;
+    }
+    else if (kind == Kind::box)
+      t.t = {code_x(c) * length[0], code_y(c) * length[1], code_z(c) * length[2]};
+    transforms[c] = t;
+  }
+}
+
+
+
+int Periodicity::compose(const int c, const int m_a, const int m_b)
+{
+  const int kx = code_x(c) + code_x(m_a) - code_x(m_b);
+  const int ky = code_y(c) + code_y(m_a) - code_y(m_b);
+  const int kz = code_z(c) + code_z(m_a) - code_z(m_b);
+  if (std::abs(kx) > 1 || std::abs(ky) > 1 || std::abs(kz) > 1)
+    return -1;
+  return make_code(kx, ky, kz);
+}
+
+
+
+Engine::Engine(const unsigned int n_threads_)
+    : n_threads(std::max(1u, n_threads_))
+{
+  periodicity.setup();
+  sums.resize(n_threads);
+  thread_force.resize(n_threads);
+  thread_torque.resize(n_threads);
+  for (unsigned int t = 1; t < n_threads; ++t)
+    workers.emplace_back(&Engine::worker, this, t);
+}
+
+
+
+Engine::~Engine()
+{
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    stopping = true;
+  }
+  wake.notify_all();
+  for (auto &w : workers)
+    w.join();
+}
+
+
+
+void Engine::worker(const unsigned int thread)
+{
+  std::uint64_t seen = 0;
+  for (;;)
+  {
+    std::function<void(unsigned int)> *work = nullptr;
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      wake.wait(lock, [&] { return stopping || generation != seen; });
+      if (stopping)
+        return;
+      seen = generation;
+      work = &job;
+    }
+    (*work)(thread);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (--busy == 0)
+        done.notify_one();
+    }
+  }
+}
+
+
+
+void Engine::parallel(const std::function<void(unsigned int)> &work)
+{
+  if (n_threads == 1)
+  {
+    work(0);
+    return;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    job  = work;
+    busy = n_threads - 1;
+    ++generation;
+  }
+  wake.notify_all();
+  work(0);
+  std::unique_lock<std::mutex> lock(mutex);
+  done.wait(lock, [&] { return busy == 0; });
+}
+
+
+
+std::size_t
+Engine::add_particle(const V3 &x, const double r, const std::uint8_t f, const V3 &v, const V3 &w)
+{
+  const std::size_t i = position.size();
+  position.push_back(x);
+  reference.push_back(x);
+  velocity.push_back(v);
+  angular_velocity.push_back(w);
+  force.push_back({});
+  torque.push_back({});
+  radius.push_back(r);
+  const double m = density * 4.0 / 3.0 * M_PI * r * r * r;
+  mass.push_back(m);
+  const bool fixed = f & particle_flags::fixed;
+  inverse_mass.push_back(fixed ? 0.0 : 1.0 / m);
+  inverse_inertia.push_back(fixed ? 0.0 : 1.0 / (0.4 * m * r * r));
+  film.push_back(0);
+  id.push_back(static_cast<std::int64_t>(i)); // particles are never removed: ids stay unique
+  flags.push_back(f);
+  lists_valid = false;
+  return i;
+}
+
+
+
+std::size_t Engine::n_free() const
+{
+  return std::count_if(
+      flags.begin(), flags.end(), [](std::uint8_t f) { return !(f & particle_flags::fixed); });
+}
+
+
+
+std::size_t Engine::index_of(const std::int64_t i) const
+{
+  const auto it = std::find(id.begin(), id.end(), i);
+  if (it == id.end())
+    throw std::out_of_range("no particle with id " + std::to_string(i));
+  return it - id.begin();
+}
+
+
+
+double Engine::collision_time(const double k, const double gamma, const double m_eff)
+{
+  const double w2 = k / m_eff - std::pow(gamma / (2 * m_eff), 2);
+  return w2 > 0 ? M_PI / std::sqrt(w2) : std::numeric_limits<double>::infinity();
+}
+
+
+
+double Engine::smallest_collision_time() const
+{
+  // The lightest pair: the two lightest free particles, or the lightest against a wall.
+  double m1 = std::numeric_limits<double>::infinity(), m2 = m1;
+  bool   has_wall = false;
+  for (std::size_t i = 0; i < size(); ++i)
+  {
+    if (flags[i] & particle_flags::fixed)
+    {
+      has_wall = true;
+      continue;
+    }
+    if (mass[i] < m1)
+      m2 = m1, m1 = mass[i];
+    else if (mass[i] < m2)
+      m2 = mass[i];
+  }
+  double       t = std::numeric_limits<double>::infinity();
+  const double k = contact.normal_stiffness, g = contact.normal_damping;
+  if (std::isfinite(m2))
+    t = std::min(t, collision_time(k, g, m1 * m2 / (m1 + m2)));
+  if (has_wall && std::isfinite(m1))
+    t = std::min(t, collision_time(k, g, m1));
+  if (std::isfinite(m1) && !std::isfinite(m2))
+    t = std::min(t, collision_time(k, g, m1 / 2));
+  // the tangential spring oscillates too; its period must be resolved as well
+  if (contact.tangential_stiffness > 0 && std::isfinite(m1))
+    t = std::min(t, collision_time(contact.tangential_stiffness, 0, m1 / 2) * std::sqrt(2.0 / 7.0));
+  return t;
+}
+
+
+
+double Engine::interaction_range() const
+{
+  return contact.max_interaction_gap();
+}
+
+
+
+void Engine::update_partition()
+{
+  partition.assign(n_threads + 1, 0);
+  const std::size_t n     = size();
+  const std::size_t total = pairs.size();
+  std::size_t       i     = 0;
+  for (unsigned int t = 1; t < n_threads; ++t)
+  {
+    const std::size_t target = total * t / n_threads;
+    while (i < n && first[i] < target)
+      ++i;
+    partition[t] = i;
+  }
+  partition[n_threads] = n;
+}
+
+
+
+void Engine::sort_particles(const std::vector<std::uint32_t> &order)
+{
+  auto permute = [&](auto &v)
+  {
+    auto copy = v;
+    for (std::size_t k = 0; k < order.size(); ++k)
+      v[k] = copy[order[k]];
+  };
+  permute(position);
+  permute(reference);
+  permute(velocity);
+  permute(angular_velocity);
+  permute(force);
+  permute(torque);
+  permute(radius);
+  permute(mass);
+  permute(inverse_mass);
+  permute(inverse_inertia);
+  permute(film);
+  permute(id);
+  permute(flags);
+}
+
+
+
+void Engine::build_lists()
+{
+  const std::size_t  n = size();
+  const Periodicity &P = periodicity;
+
+  // 1. Bring every particle back into the domain; remember the image shift applied.
+  std::vector<std::uint8_t> shift(n, Periodicity::identity);
+  if (P.kind == Periodicity::Kind::wedge)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      double theta = std::atan2(position[i].y, position[i].x);
+      if (theta < 0)
+        theta += 2 * M_PI;
+      if (theta < P.angle)
+        continue;
+      const double middle = 0.5 * (P.angle + 2 * M_PI);
+      shift[i]            = make_code(theta < middle ? -1 : 1, 0, 0);
+    }
+  }
+  else if (P.kind == Periodicity::Kind::box)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      int          k[3] = {0, 0, 0};
+      const double x[3] = {position[i].x, position[i].y, position[i].z};
+      for (int d = 0; d < 3; ++d)
+        if (P.periodic[d])
+          k[d] = x[d] < 0 ? 1 : (x[d] >= P.length[d] ? -1 : 0);
+      shift[i] = make_code(k[0], k[1], k[2]);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (shift[i] != Periodicity::identity)
+    {
+      const auto &T       = P.transforms[shift[i]];
+      position[i]         = T.apply(position[i]);
+      reference[i]        = T.apply(reference[i]);
+      velocity[i]         = T.rotate(velocity[i]);
+      angular_velocity[i] = T.rotate(angular_velocity[i]);
+    }
+
+  // 2. Keep the history of active pairs, keyed by ids and image (composed with the shifts).
+  struct History
+  {
+    std::int64_t a, b;
+    int          image;
+    std::uint8_t state;
+    V3           spring;
+    double       bridge;
+    bool         operator<(const History &o) const
+    {
+      return a != o.a ? a < o.a : (b != o.b ? b < o.b : image < o.image);
+    }
+  };
+  std::vector<History> old;
+  if (lists_valid)
+  {
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+    {
+      const Pair &p = pairs[k];
+      if (!p.state)
+        continue;
+      const std::uint32_t a     = pair_owner[k];
+      const int           image = Periodicity::compose(p.image, shift[a], shift[p.j]);
+      if (image < 0)
+        throw ComputationError("a contact spans more than one periodic image; the periodic "
+                               "domain is too small for the particle size");
+      const V3 spring = P.transforms[shift[a]].rotate(p.spring);
+      old.push_back({id[a], id[p.j], image, p.state, spring, p.bridge});
+    }
+    std::sort(old.begin(), old.end());
+  }
+
+  const double range = interaction_range();
+  double       r_max = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    r_max = std::max(r_max, radius[i]);
+  const double cut    = 2 * r_max + range + skin;
+  const double margin = cut;
+
+  // 3. Ghost images near the periodic boundaries.
+  ghost_position.clear();
+  ghost_index.clear();
+  ghost_image.clear();
+  if (P.kind == Periodicity::Kind::wedge)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (distance_to_half_plane(position[i], 0) <= margin)
+      {
+        const int c = make_code(1, 0, 0);
+        ghost_position.push_back(P.transforms[c].apply(position[i]));
+        ghost_index.push_back(i);
+        ghost_image.push_back(c);
+      }
+      if (distance_to_half_plane(position[i], P.angle) <= margin)
+      {
+        const int c = make_code(-1, 0, 0);
+        ghost_position.push_back(P.transforms[c].apply(position[i]));
+        ghost_index.push_back(i);
+        ghost_image.push_back(c);
+      }
+    }
+  }
+  else if (P.kind == Periodicity::Kind::box)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double x[3] = {position[i].x, position[i].y, position[i].z};
+      int          low[3], high[3];
+      for (int d = 0; d < 3; ++d)
+      {
+        low[d] = high[d] = 0;
+        if (P.periodic[d])
+        {
+          if (x[d] < margin)
+            high[d] = 1;
+          if (x[d] > P.length[d] - margin)
+            low[d] = -1;
+        }
+      }
+      for (int kz = low[2]; kz <= high[2]; ++kz)
+        for (int ky = low[1]; ky <= high[1]; ++ky)
+          for (int kx = low[0]; kx <= high[0]; ++kx)
+          {
+            const int c = make_code(kx, ky, kz);
+            if (c == Periodicity::identity)
+              continue;
+            ghost_position.push_back(P.transforms[c].apply(position[i]));
+            ghost_index.push_back(i);
+            ghost_image.push_back(c);
+          }
+    }
+  }
+
+  // 4. Linked cells over the bounding box of particles and ghosts.
+  const std::size_t n_ghosts = ghost_position.size();
+  V3                lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  auto              extend = [&](const V3 &x)
+  {
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+  };
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (!std::isfinite(position[i].x + position[i].y + position[i].z))
+      throw ComputationError("particle " + std::to_string(id[i]) +
+                             " has a non-finite position: the time step is too large or the "
+                             "contact parameters are unstable");
+    extend(position[i]);
+  }
+  for (const V3 &x : ghost_position)
+    extend(x);
+  double h = cut;
+  int    nc[3];
+  for (;;)
+  {
+    nc[0] = std::max(1, static_cast<int>((hi.x - lo.x) / h));
+    nc[1] = std::max(1, static_cast<int>((hi.y - lo.y) / h));
+    nc[2] = std::max(1, static_cast<int>((hi.z - lo.z) / h));
+    if (double(nc[0]) * nc[1] * nc[2] <= 4e6)
+      break;
+    h *= 1.5;
+  }
+  const double inv_h[3] = {nc[0] / std::max(hi.x - lo.x, 1e-300) * (1 - 1e-12),
+                           nc[1] / std::max(hi.y - lo.y, 1e-300) * (1 - 1e-12),
+                           nc[2] / std::max(hi.z - lo.z, 1e-300) * (1 - 1e-12)};
+  auto         cell_of  = [&](const V3 &x, int &cx, int &cy, int &cz)
+  {
+    cx = std::min(nc[0] - 1, std::max(0, static_cast<int>((x.x - lo.x) * inv_h[0])));
+    cy = std::min(nc[1] - 1, std::max(0, static_cast<int>((x.y - lo.y) * inv_h[1])));
+    cz = std::min(nc[2] - 1, std::max(0, static_cast<int>((x.z - lo.z) * inv_h[2])));
+    return cx + nc[0] * (cy + nc[1] * cz);
+  };
+  const std::size_t n_cells = std::size_t(nc[0]) * nc[1] * nc[2];
+
+  // 5. Now and then, sort the particles by cell for locality (ghosts refer to indices: redo).
+  if (sort_interval > 0 && list_builds % sort_interval == 0)
+  {
+    std::vector<std::uint64_t> key(n);
+    int                        cx, cy, cz;
+    for (std::size_t i = 0; i < n; ++i)
+      key[i] = cell_of(position[i], cx, cy, cz);
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(),
+                     order.end(),
+                     [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    std::vector<std::uint32_t> new_index(n);
+    for (std::size_t k = 0; k < n; ++k)
+      new_index[order[k]] = k;
+    sort_particles(order);
+    for (auto &g : ghost_index)
+      g = new_index[g];
+  }
+
+  std::vector<std::uint32_t> entry_cell(n + n_ghosts);
+  cell_start.assign(n_cells + 1, 0);
+  {
+    int cx, cy, cz;
+    for (std::size_t e = 0; e < n + n_ghosts; ++e)
+    {
+      entry_cell[e] = cell_of(e < n ? position[e] : ghost_position[e - n], cx, cy, cz);
+      ++cell_start[entry_cell[e] + 1];
+    }
+  }
+  for (std::size_t c = 0; c < n_cells; ++c)
+    cell_start[c + 1] += cell_start[c];
+  cell_entries.resize(n + n_ghosts);
+  {
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t e = 0; e < n + n_ghosts; ++e)
+      cell_entries[fill[entry_cell[e]]++] = e;
+  }
+
+  // 6. Pairs (id[i] < id[j], not both walls) within r_i + r_j + range + skin.
+  first.assign(n + 1, 0);
+  pairs.clear();
+  for (std::size_t a = 0; a < n; ++a)
+  {
+    const V3     xa      = position[a];
+    const double ra      = radius[a];
+    const bool   a_fixed = flags[a] & particle_flags::fixed;
+    int          cx, cy, cz;
+    cell_of(xa, cx, cy, cz);
+    for (int dz = -1; dz <= 1; ++dz)
+    {
+      const int z = cz + dz;
+      if (z < 0 || z >= nc[2])
+        continue;
+      for (int dy = -1; dy <= 1; ++dy)
+      {
+        const int y = cy + dy;
+        if (y < 0 || y >= nc[1])
+          continue;
+        for (int dx = -1; dx <= 1; ++dx)
+        {
+          const int x = cx + dx;
+          if (x < 0 || x >= nc[0])
+            continue;
+          const std::size_t c = x + nc[0] * (y + nc[1] * std::size_t(z));
+          for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k)
+          {
+            const std::uint32_t e = cell_entries[k];
+            std::uint32_t       b;
+            int                 image;
+            V3                  xb;
+            if (e < n)
+              b = e, image = Periodicity::identity, xb = position[e];
+            else
+              b = ghost_index[e - n], image = ghost_image[e - n], xb = ghost_position[e - n];
+            if (b == a || id[a] > id[b] || (a_fixed && (flags[b] & particle_flags::fixed)))
+              continue;
+            const V3     d     = xb - xa;
+            const double reach = ra + radius[b] + range + skin;
+            if (dot(d, d) >= reach * reach)
+              continue;
+            Pair p;
+            p.j      = b;
+            p.image  = image;
+            p.state  = 0;
+            p.spring = {};
+            p.bridge = 0;
+            pairs.push_back(p);
+          }
+        }
+      }
+    }
+    first[a + 1] = pairs.size();
+  }
+
+  // 7. Restore the history.
+  pair_owner.resize(pairs.size());
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)
+      pair_owner[k] = a;
+  std::size_t restored = 0;
+  if (!old.empty())
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+    {
+      Pair         &p = pairs[k];
+      const History key{id[pair_owner[k]], id[p.j], p.image, 0, {}, 0};
+      const auto    it = std::lower_bound(old.begin(), old.end(), key);
+      if (it != old.end() && it->a == key.a && it->b == key.b && it->image == key.image)
+      {
+        p.state  = it->state;
+        p.spring = it->spring;
+        p.bridge = it->bridge;
+        ++restored;
+      }
+    }
+  if (restored != old.size())
+    throw ComputationError("neighbour list lost " + std::to_string(old.size() - restored) +
+                           " active contacts (a particle moved more than the skin in one step)");
+
+  // 8. Reverse index (pairs in which a particle is j), for liquid redistribution.
+  reverse_first.assign(n + 1, 0);
+  for (const Pair &p : pairs)
+    ++reverse_first[p.j + 1];
+  for (std::size_t i = 0; i < n; ++i)
+    reverse_first[i + 1] += reverse_first[i];
+  reverse_pairs.resize(pairs.size());
+  {
+    std::vector<std::uint32_t> fill(reverse_first.begin(), reverse_first.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      reverse_pairs[fill[pairs[k].j]++] = k;
+  }
+
+  pair_force.assign(pairs.size(), V3{});
+  list_position = position;
+  for (unsigned int t = 0; t < n_threads; ++t)
+  {
+    thread_force[t].resize(n);
+    thread_torque[t].resize(n);
+  }
+  update_partition();
+  lists_valid = true;
+  ++list_builds;
+}
+
+
+
+void Engine::compute_forces(const unsigned int thread,
+                            const std::size_t  begin,
+                            const std::size_t  end)
+{
+  std::vector<V3> &F = thread_force[thread];
+  std::vector<V3> &T = thread_torque[thread];
+  std::fill(F.begin(), F.end(), V3{});
+  std::fill(T.begin(), T.end(), V3{});
+  ThreadSums &sum   = sums[thread];
+  sum.elastic       = 0;
+  sum.contacts      = 0;
+  sum.bridges       = 0;
+  sum.bridge_liquid = 0;
+  sum.formations.clear();
+  sum.ruptures.clear();
+  sum.rupture_volumes.clear();
+
+  const ContactParameters &C          = contact;
+  const double             k          = C.normal_stiffness;
+  const double             gamma      = C.normal_damping;
+  const double             kt         = C.tangential_stiffness;
+  const double             gt         = C.tangential_damping;
+  const double             mu         = C.sliding_friction;
+  const double             dt         = time_step;
+  const bool               tangential = kt > 0;
+  const double             inv_kt     = tangential ? 1 / kt : 0;
+  const AdhesionModel      model      = C.adhesion;
+  const bool               migration  = C.liquid_migration && model == AdhesionModel::willett;
+  // Willett: f_max = 2 pi r_eff sigma cos(theta) (DESIGN 3.5); rupture S_c = (1 + theta/2) V^(1/3)
+  const double willett_force  = 2 * M_PI * C.surface_tension * std::cos(C.contact_angle);
+  const double rupture_factor = 1 + C.contact_angle / 2;
+  const double lin_force      = C.linear_max_force;
+  const double lin_k          = C.linear_adhesive_stiffness;
+  const double lin_rupture    = lin_k > 0 ? lin_force / lin_k : 0;
+  const auto  &transforms     = periodicity.transforms;
+
+  const V3     *x  = position.data();
+  const V3     *v  = velocity.data();
+  const V3     *w  = angular_velocity.data();
+  const double *R  = radius.data();
+  Pair         *pp = pairs.data();
+
+  for (std::size_t a = begin; a < end; ++a)
+  {
+    const V3     xa = x[a], va = v[a], wa = w[a];
+    const double ra = R[a];
+    V3           fa, ta;
+    for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
+    {
+      Pair               &p       = pp[q];
+      const std::uint32_t b       = p.j;
+      const bool          shifted = p.image != Periodicity::identity;
+      V3                  xb      = x[b];
+      if (shifted)
+        xb = transforms[p.image].apply(xb);
+      const V3     d  = xb - xa;
+      const double r2 = dot(d, d);
+      const double rb = R[b];
+      const double rs = ra + rb;
+      if (r2 >= rs * rs && !(p.state & wet))
+      {
+        if (p.state)
+        {
+          p.state  = 0;
+          p.spring = {};
+        }
+        continue;
+      }
+      const double r     = std::sqrt(r2);
+      const V3     n     = (1 / r) * d; // from a to b
+      const double delta = rs - r;
+      V3           fab; // force on a by b
+      double       adhesion = 0;
+      if (delta > 0)
+      {
+        V3 vb = v[b], wb = w[b];
+        if (shifted)
+        {
+          vb = transforms[p.image].rotate(vb);
+          wb = transforms[p.image].rotate(wb);
+        }
+        const V3     dv = va - vb;
+        const double vn = dot(dv, n);             // rate of overlap
+        const double fn = k * delta + gamma * vn; // Eq. 4.8
+        fab             = (-fn) * n;
+        double elastic  = 0.5 * k * delta * delta;
+        if (tangential)
+        {
+          const V3 vrel = dv + cross(ra * wa + rb * wb, n);
+          const V3 vt   = vrel - dot(vrel, n) * n;
+          V3       xi   = p.spring;
+          xi -= dot(xi, n) * n; // keep the spring in the tangent plane
+          xi += dt * vt;
+          V3           ft    = (-kt) * xi - gt * vt;
+          const double limit = mu * std::max(fn, 0.0);
+          const double ft2   = dot(ft, ft);
+          if (ft2 > limit * limit)
+          {
+            ft = (ft2 > 0 ? limit / std::sqrt(ft2) : 0.0) * ft; // Coulomb sliding
+            xi = (-inv_kt) * (ft + gt * vt);
+          }
+          p.spring = xi;
+          elastic += 0.5 * kt * dot(xi, xi);
+          fab += ft;
+          const V3 nxf = cross(n, ft);
+          ta += ra * nxf;
+          const V3 tb = rb * nxf;
+          T[b] += shifted ? transforms[p.image].rotate_back(tb) : tb;
+        }
+        p.state |= touching;
+        sum.elastic += elastic;
+        ++sum.contacts;
+        // Adhesion while touching: bridges form at contact and pull with f_max.
+        if (model == AdhesionModel::willett)
+        {
+          if (p.state & wet)
+            adhesion = willett_force * 2 * ra * rb / rs;
+          else if (migration)
+            sum.formations.push_back(q);
+          else
+          {
+            p.state |= wet;
+            p.bridge = C.bridge_volume;
+            adhesion = willett_force * 2 * ra * rb / rs;
+          }
+        }
+        else if (model == AdhesionModel::linear)
+        {
+          p.state |= wet;
+          adhesion = lin_force; // Eq. 4.9
+        }
+      }
+      else
+      {
+        // a bridge across a gap S = -delta
+        if (p.state & touching)
+        {
+          p.state &= ~touching;
+          p.spring = {};
+        }
+        const double S = -delta;
+        if (model == AdhesionModel::willett)
+        {
+          const double vol = p.bridge;
+          if (S >= rupture_factor * std::cbrt(vol)) // Eq. 5.3
+          {
+            p.state &= ~wet;
+            p.bridge = 0;
+            if (migration)
+            {
+              sum.ruptures.push_back(q);
+              sum.rupture_volumes.push_back(vol);
+            }
+          }
+          else
+          {
+            const double reff = 2 * ra * rb / rs;
+            const double s    = S * std::sqrt(reff / vol);
+            adhesion          = willett_force * reff / (1 + 1.05 * s + 2.5 * s * s); // Eq. 5.1
+          }
+        }
+        else if (model == AdhesionModel::linear)
+        {
+          if (S >= lin_rupture) // Eq. 4.16
+            p.state &= ~wet;
+          else
+            adhesion = lin_force - lin_k * S; // Eq. 4.15 with delta = -S
+        }
+      }
+      if (p.state & wet)
+      {
+        ++sum.bridges;
+        sum.bridge_liquid += p.bridge;
+      }
+      fab += adhesion * n;
+      pair_force[q] = fab;
+      fa += fab;
+      F[b] -= shifted ? transforms[p.image].rotate_back(fab) : fab;
+    }
+    F[a] += fa;
+    T[a] += ta;
+  }
+}
+
+
+
+void Engine::compute_all_forces()
+{
+  parallel([&](unsigned int t) { compute_forces(t, partition[t], partition[t + 1]); });
+}
+
+
+
+void Engine::process_liquid_events()
+{
+  const double vmax = contact.max_bridge_volume;
+  // Wet bridges of particle m other than pair `skip`: its own pairs and those where it is j.
+  auto for_wet_pairs = [&](std::uint32_t m, auto &&f)
+  {
+    for (std::uint32_t q = first[m]; q < first[m + 1]; ++q)
+      if (pairs[q].state & wet)
+        f(pairs[q]);
+    for (std::uint32_t r = reverse_first[m]; r < reverse_first[m + 1]; ++r)
+      if (pairs[reverse_pairs[r]].state & wet)
+        f(pairs[reverse_pairs[r]]);
+  };
+  // Ruptures (Eq. 5.6): half the volume to each side, V_b/(2 N_c^m) to each wet bridge of m,
+  // capped at V_max; what does not fit, and everything if m has no bridge, goes to m's film.
+  for (unsigned int t = 0; t < n_threads; ++t)
+  {
+    const ThreadSums &s = sums[t];
+    for (std::size_t e = 0; e < s.ruptures.size(); ++e)
+    {
+      const std::uint32_t q       = s.ruptures[e];
+      const double        volume  = s.rupture_volumes[e];
+      const double        half[2] = {0.5 * volume, volume - 0.5 * volume};
+      const std::uint32_t ends[2] = {pair_owner[q], pairs[q].j};
+      ++events.ruptures;
+      for (int side = 0; side < 2; ++side)
+      {
+        const std::uint32_t m     = ends[side];
+        std::size_t         count = 0;
+        for_wet_pairs(m, [&](Pair &) { ++count; });
+        if (count == 0)
+        {
+          film[m] += half[side];
+          continue;
+        }
+        const double share = half[side] / count;
+        double       left  = half[side];
+        std::size_t  k     = 0;
+        for_wet_pairs(m,
+                      [&](Pair &p)
+                      {
+                        const double give = ++k == count ? left : share;
+                        left -= give;
+                        const double added = std::min(give, std::max(0.0, vmax - p.bridge));
+                        p.bridge += added;
+                        film[m] += give - added;
+                      });
+      }
+    }
+  }
+  // Formations (Eq. 5.4): V_b = min(V_f^i + V_f^j, V_max), the rest stays on the films in
+  // proportion to what each had.
+  for (unsigned int t = 0; t < n_threads; ++t)
+    for (const std::uint32_t q : sums[t].formations)
+    {
+      Pair               &p     = pairs[q];
+      const std::uint32_t a     = pair_owner[q];
+      const std::uint32_t b     = p.j;
+      const double        total = film[a] + film[b];
+      if ((p.state & wet) || !(total > 0))
+        continue;
+      const double bridge = std::min(total, vmax);
+      const double rest   = total - bridge;
+      const double fa     = rest * (film[a] / total);
+      film[a]             = fa;
+      film[b]             = rest - fa;
+      p.bridge            = bridge;
+      p.state |= wet;
+      ++events.formations;
+    }
+}
+
+
+
+void Engine::run(const std::uint64_t n_run)
+{
+  if (!lists_valid)
+  {
+    build_lists();
+    compute_all_forces();
+    const std::size_t nn = size();
+    for (std::size_t i = 0; i < nn; ++i)
+    {
+      V3 f, t;
+      for (unsigned int th = 0; th < n_threads; ++th)
+        f += thread_force[th][i], t += thread_torque[th][i];
+      if (!(flags[i] & particle_flags::fixed))
+        f += mass[i] * gravity;
+      force[i] = f, torque[i] = t;
+    }
+  }
+  const std::size_t   n  = size();
+  const double        dt = time_step;
+  std::vector<double> max_move(n_threads);
+  for (std::uint64_t s = 0; s < n_run; ++s)
+  {
+    if (walls_moving)
+      wall_time += dt;
+    const double angle = wall_motion.angular_velocity * wall_time;
+    const double ca = std::cos(angle), sa = std::sin(angle);
+    const V3     wall_shift = wall_time * wall_motion.velocity;
+    const double omega      = walls_moving ? wall_motion.angular_velocity : 0.0;
+    const V3     vwall      = walls_moving ? wall_motion.velocity : V3{};
+    // First half kick and drift; kinematic walls.
+    parallel(
+        [&](unsigned int t)
+        {
+          const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+          double            m2 = 0;
+          for (std::size_t i = begin; i < end; ++i)
+          {
+            const std::uint8_t f = flags[i];
+            if (!(f & particle_flags::fixed))
+            {
+              velocity[i] += (0.5 * dt * inverse_mass[i]) * force[i];
+              angular_velocity[i] += (0.5 * dt * inverse_inertia[i]) * torque[i];
+              position[i] += dt * velocity[i];
+            }
+            else if ((f & particle_flags::rotating) && walls_moving)
+            {
+              const V3 &r         = reference[i];
+              position[i]         = V3{ca * r.x - sa * r.y, sa * r.x + ca * r.y, r.z} + wall_shift;
+              velocity[i]         = V3{-omega * position[i].y, omega * position[i].x, 0} + vwall;
+              angular_velocity[i] = V3{0, 0, omega};
+            }
+            else if (f & particle_flags::rotating)
+            {
+              velocity[i]         = {};
+              angular_velocity[i] = {};
+            }
+            const V3 m = position[i] - list_position[i];
+            m2         = std::max(m2, dot(m, m));
+          }
+          max_move[t] = m2;
+        });
+    const double moved = *std::max_element(max_move.begin(), max_move.end());
+    if (4 * moved > skin * skin)
+      build_lists();
+    compute_all_forces();
+    // Reduce the thread buffers in a fixed order; second half kick.
+    parallel(
+        [&](unsigned int t)
+        {
+          const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+          for (std::size_t i = begin; i < end; ++i)
+          {
+            V3 f = thread_force[0][i], tq = thread_torque[0][i];
+            for (unsigned int th = 1; th < n_threads; ++th)
+              f += thread_force[th][i], tq += thread_torque[th][i];
+            force[i]  = f;
+            torque[i] = tq;
+            if (!(flags[i] & particle_flags::fixed))
+            {
+              force[i] += mass[i] * gravity;
+              velocity[i] += (0.5 * dt * inverse_mass[i]) * force[i];
+              angular_velocity[i] += (0.5 * dt * inverse_inertia[i]) * torque[i];
+            }
+          }
+        });
+    if (contact.liquid_migration && contact.adhesion == AdhesionModel::willett)
+      process_liquid_events();
+    ++n_steps;
+    current_time = n_steps * dt; // no drift from summing dt
+  }
+}
+
+
+
+void Engine::set_films(const double v)
+{
+  for (std::size_t i = 0; i < size(); ++i)
+    film[i] = (flags[i] & particle_flags::fixed) ? 0.0 : v;
+  for (Pair &p : pairs)
+    p.state &= ~wet, p.bridge = 0;
+}
+
+
+
+std::size_t Engine::set_bridges(const double total)
+{
+  if (!lists_valid)
+    build_lists();
+  const double vmax   = contact.max_bridge_volume;
+  const double factor = 1 + contact.contact_angle / 2;
+  // gap of every free-free pair
+  std::vector<std::pair<double, std::uint32_t>> gaps;
+  for (std::size_t a = 0; a < size(); ++a)
+  {
+    if (flags[a] & particle_flags::fixed)
+      continue;
+    for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
+    {
+      const Pair &p = pairs[q];
+      if (flags[p.j] & particle_flags::fixed)
+        continue;
+      V3 xb = position[p.j];
+      if (p.image != Periodicity::identity)
+        xb = periodicity.transforms[p.image].apply(xb);
+      const V3 d = xb - position[a];
+      gaps.push_back({std::sqrt(dot(d, d)) - radius[a] - radius[p.j], q});
+    }
+  }
+  std::sort(gaps.begin(), gaps.end());
+  auto count_within = [&](double volume)
+  {
+    const double sc = factor * std::cbrt(volume);
+    return std::size_t(std::lower_bound(gaps.begin(), gaps.end(), std::make_pair(sc, 0u)) -
+                       gaps.begin());
+  };
+  std::size_t count = count_within(vmax);
+  for (int iteration = 0; iteration < 100 && count > 0; ++iteration)
+  {
+    const std::size_t next = count_within(std::min(vmax, total / count));
+    if (next == count || next == 0)
+      break;
+    count = next;
+  }
+  set_films(0);
+  if (count == 0)
+  {
+    set_films(total / std::max<std::size_t>(1, n_free()));
+    return 0;
+  }
+  const double each = std::min(vmax, total / count);
+  for (std::size_t k = 0; k < count; ++k)
+  {
+    Pair &p = pairs[gaps[k].second];
+    p.state |= wet;
+    p.bridge = each;
+  }
+  const double rest = total - each * count;
+  if (rest > 0)
+  {
+    const double per = rest / n_free();
+    for (std::size_t i = 0; i < size(); ++i)
+      if (!(flags[i] & particle_flags::fixed))
+        film[i] = per;
+  }
+  return count;
+}
+
+
+
+std::pair<double, double> Engine::liquid() const
+{
+  double films = 0, bridges = 0;
+  for (const double f : film)
+    films += f;
+  for (const Pair &p : pairs)
+    if (p.state & wet)
+      bridges += p.bridge;
+  return {films, bridges};
+}
+
+
+
+EnergyReport Engine::energy()
+{
+  EnergyReport e;
+  for (std::size_t i = 0; i < size(); ++i)
+  {
+    if (flags[i] & particle_flags::fixed)
+      continue;
+    e.kinetic += 0.5 * mass[i] * dot(velocity[i], velocity[i]);
+    e.rotational += 0.5 / inverse_inertia[i] * dot(angular_velocity[i], angular_velocity[i]);
+    e.gravitational -= mass[i] * dot(gravity, position[i]);
+  }
+  for (const ThreadSums &s : sums)
+  {
+    e.elastic += s.elastic;
+    e.contacts += s.contacts;
+    e.bridges += s.bridges;
+  }
+  const auto l     = liquid();
+  e.liquid_films   = l.first;
+  e.liquid_bridges = l.second;
+  return e;
+}
+
+
+
+std::pair<double, double> Engine::wall_torques() const
+{
+  double moving = 0, fixed = 0;
+  for (std::size_t i = 0; i < size(); ++i)
+    if (flags[i] & particle_flags::fixed)
+    {
+      const double tz = position[i].x * force[i].y - position[i].y * force[i].x + torque[i].z;
+      (flags[i] & particle_flags::rotating ? moving : fixed) += tz;
+    }
+  return {moving, fixed};
+}
+
+
+
+std::pair<V3, V3> Engine::wall_forces() const
+{
+  V3 moving, fixed;
+  for (std::size_t i = 0; i < size(); ++i)
+    if (flags[i] & particle_flags::fixed)
+      (flags[i] & particle_flags::rotating ? moving : fixed) += force[i];
+  return {moving, fixed};
+}
+
+
+
+void Engine::fill_snapshot(Snapshot &s)
+{
+  const std::size_t n = size();
+  s.resize_particles(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    s.id[i]               = id[i];
+    s.position[i]         = {{position[i].x, position[i].y, position[i].z}};
+    s.velocity[i]         = {{velocity[i].x, velocity[i].y, velocity[i].z}};
+    s.angular_velocity[i] = {{angular_velocity[i].x, angular_velocity[i].y, angular_velocity[i].z}};
+    s.radius[i]           = radius[i];
+    s.mass[i]             = mass[i];
+    s.film_volume[i]      = film[i];
+    s.flags[i]            = flags[i];
+  }
+  s.resize_contacts(0);
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
+    {
+      const Pair &p = pairs[q];
+      if (!p.state)
+        continue;
+      V3 xb = position[p.j];
+      if (p.image != Periodicity::identity)
+        xb = periodicity.transforms[p.image].apply(xb);
+      const V3     d       = xb - position[a];
+      const double r       = std::sqrt(dot(d, d));
+      const double overlap = radius[a] + radius[p.j] - r;
+      const V3     c       = position[a] + ((radius[a] - 0.5 * overlap) / r) * d;
+      const V3    &f       = pair_force[q];
+      s.contact_i.push_back(id[a]);
+      s.contact_j.push_back(id[p.j]);
+      s.contact_point.push_back({{c.x, c.y, c.z}});
+      s.force.push_back({{f.x, f.y, f.z}});
+      s.branch.push_back({{-d.x, -d.y, -d.z}});
+      s.overlap.push_back(overlap);
+      s.bridge_volume.push_back((p.state & wet) ? p.bridge : 0.0);
+      s.wet.push_back((p.state & wet) ? 1 : 0);
+    }
+}
+
+
+
+namespace
+{
+template <typename T>
+void put(std::ostream &out, const T &value)
+{
+  out.write(reinterpret_cast<const char *>(&value), sizeof(T));
+}
+template <typename T>
+void put(std::ostream &out, const std::vector<T> &v)
+{
+  put(out, std::uint64_t(v.size()));
+  out.write(reinterpret_cast<const char *>(v.data()), sizeof(T) * v.size());
+}
+template <typename T>
+void get(std::istream &in, T &value)
+{
+  in.read(reinterpret_cast<char *>(&value), sizeof(T));
+  if (!in)
+    throw InputError("checkpoint is truncated or corrupt");
+}
+template <typename T>
+void get(std::istream &in, std::vector<T> &v)
+{
+  std::uint64_t n = 0;
+  get(in, n);
+  if (n > (std::uint64_t(1) << 36))
+    throw InputError("checkpoint is corrupt (array size)");
+  v.resize(n);
+  in.read(reinterpret_cast<char *>(v.data()), sizeof(T) * n);
+  if (!in)
+    throw InputError("checkpoint is truncated or corrupt");
+}
+constexpr std::uint64_t checkpoint_magic = 0x6772616e666c6f77ULL; // "granflow"
+} // namespace
+
+
+
+void Engine::save(std::ostream &out) const
+{
+  put(out, checkpoint_magic);
+  put(out, std::uint32_t(1));
+  put(out, contact);
+  put(out, periodicity.kind);
+  put(out, periodicity.angle);
+  put(out, periodicity.length);
+  put(out, periodicity.periodic);
+  put(out, wall_motion);
+  put(out, gravity);
+  put(out, density);
+  put(out, skin);
+  put(out, sort_interval);
+  put(out, wall_time);
+  put(out, walls_moving);
+  put(out, time_step);
+  put(out, current_time);
+  put(out, n_steps);
+  put(out, list_builds);
+  put(out, lists_valid);
+  put(out, events);
+  put(out, position);
+  put(out, reference);
+  put(out, velocity);
+  put(out, angular_velocity);
+  put(out, force);
+  put(out, torque);
+  put(out, radius);
+  put(out, mass);
+  put(out, inverse_mass);
+  put(out, inverse_inertia);
+  put(out, film);
+  put(out, id);
+  put(out, flags);
+  put(out, list_position);
+  put(out, first);
+  put(out, pairs);
+  put(out, pair_force);
+  // sums of the last evaluation (energies of the current state), in the order energy() adds
+  double        elastic  = 0;
+  std::uint64_t contacts = 0, bridges = 0;
+  for (const ThreadSums &s : sums)
+  {
+    elastic += s.elastic;
+    contacts += s.contacts;
+    bridges += s.bridges;
+  }
+  put(out, elastic);
+  put(out, contacts);
+  put(out, bridges);
+}
+
+
+
+void Engine::load(std::istream &in)
+{
+  std::uint64_t magic   = 0;
+  std::uint32_t version = 0;
+  get(in, magic);
+  get(in, version);
+  if (magic != checkpoint_magic || version != 1)
+    throw InputError("not a granflow DEM checkpoint (or a different version)");
+  get(in, contact);
+  get(in, periodicity.kind);
+  get(in, periodicity.angle);
+  get(in, periodicity.length);
+  get(in, periodicity.periodic);
+  periodicity.setup();
+  get(in, wall_motion);
+  get(in, gravity);
+  get(in, density);
+  get(in, skin);
+  get(in, sort_interval);
+  get(in, wall_time);
+  get(in, walls_moving);
+  get(in, time_step);
+  get(in, current_time);
+  get(in, n_steps);
+  get(in, list_builds);
+  get(in, lists_valid);
+  get(in, events);
+  get(in, position);
+  get(in, reference);
+  get(in, velocity);
+  get(in, angular_velocity);
+  get(in, force);
+  get(in, torque);
+  get(in, radius);
+  get(in, mass);
+  get(in, inverse_mass);
+  get(in, inverse_inertia);
+  get(in, film);
+  get(in, id);
+  get(in, flags);
+  get(in, list_position);
+  get(in, first);
+  get(in, pairs);
+  get(in, pair_force);
+  for (ThreadSums &s : sums)
+    s.elastic = 0, s.contacts = 0, s.bridges = 0;
+  get(in, sums[0].elastic);
+  get(in, sums[0].contacts);
+  get(in, sums[0].bridges);
+  const std::size_t n = size();
+  pair_owner.resize(pairs.size());
+  for (std::size_t a = 0; a < n; ++a)
+    for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)
+      pair_owner[k] = a;
+  reverse_first.assign(n + 1, 0);
+  for (const Pair &p : pairs)
+    ++reverse_first[p.j + 1];
+  for (std::size_t i = 0; i < n; ++i)
+    reverse_first[i + 1] += reverse_first[i];
+  reverse_pairs.resize(pairs.size());
+  {
+    std::vector<std::uint32_t> fill(reverse_first.begin(), reverse_first.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      reverse_pairs[fill[pairs[k].j]++] = k;
+  }
+  for (unsigned int t = 0; t < n_threads; ++t)
+  {
+    thread_force[t].assign(n, V3{});
+    thread_torque[t].assign(n, V3{});
+  }
+  update_partition();
+}
+} // namespace granflow::dem

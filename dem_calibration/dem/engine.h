@@ -1,0 +1,364 @@
+#pragma once
+
+#include "dem_calibration/dem/snapshot.h"
+
+#include <array>
+#include <cmath>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace granflow::dem
+{
+/** @brief A small 3-vector with the arithmetic the contact laws need. */
+struct V3
+{
+  double x = 0, y = 0, z = 0;
+};
+inline V3 operator+(const V3 &a, const V3 &b)
+{
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline V3 operator-(const V3 &a, const V3 &b)
+{
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline V3 operator*(const double s, const V3 &a)
+{
+  return {s * a.x, s * a.y, s * a.z};
+}
+inline V3 &operator+=(V3 &a, const V3 &b)
+{
+  a.x += b.x;
+  a.y += b.y;
+  a.z += b.z;
+  return a;
+}
+inline V3 &operator-=(V3 &a, const V3 &b)
+{
+  a.x -= b.x;
+  a.y -= b.y;
+  a.z -= b.z;
+  return a;
+}
+inline double dot(const V3 &a, const V3 &b)
+{
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline V3 cross(const V3 &a, const V3 &b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+
+/** @brief Adhesive interaction between particles. */
+enum class AdhesionModel
+{
+  /** @brief Dry: repulsion and friction only. */
+  none,
+  /** @brief Willett liquid bridge (DESIGN 3.5, Eqs. 5.1-5.3). */
+  willett,
+  /** @brief Linear irreversible adhesion (Eqs. 4.15-4.16). */
+  linear
+};
+
+/**
+ * @brief Contact law parameters (SI). Normal: f_n = k delta + gamma_o d(delta)/dt (Eq. 4.8);
+ * tangential: linear history spring k_t with damping gamma_t and Coulomb limit
+ * mu_p max(f_n, 0) (the repulsive normal force); no rolling resistance.
+ */
+struct ContactParameters
+{
+  /** @brief Normal stiffness k (N/m). */
+  double normal_stiffness = 120;
+  /** @brief Normal viscous damping gamma_o (kg/s). */
+  double normal_damping = 0.5e-3;
+  /** @brief Tangential stiffness k_t (N/m). */
+  double tangential_stiffness = 120 * 2.0 / 7.0;
+  /** @brief Tangential viscous damping gamma_t (kg/s). */
+  double tangential_damping = 0;
+  /** @brief Sliding friction coefficient mu_p. */
+  double sliding_friction = 0.01;
+
+  /** @brief The adhesion model. */
+  AdhesionModel adhesion = AdhesionModel::none;
+  /** @brief Surface tension sigma (N/m), Willett. */
+  double surface_tension = 0.02;
+  /** @brief Contact angle theta (rad), Willett. */
+  double contact_angle = 20.0 * M_PI / 180.0;
+  /** @brief Bridge volume V_b (m^3) of every bridge without liquid migration, Willett. */
+  double bridge_volume = 75e-12;
+  /** @brief Maximum adhesive force (f_a^max)_lin (N), linear model (Eq. 4.15). */
+  double linear_max_force = 0;
+  /** @brief Adhesive stiffness k_c (N/m), linear model (Eq. 4.15). */
+  double linear_adhesive_stiffness = 0;
+
+  /** @brief Liquid migration (Eqs. 5.4-5.6): bridge volumes from films; needs willett. */
+  bool liquid_migration = false;
+  /** @brief Bridge limit volume V_max = beta r_p^3 (m^3). */
+  double max_bridge_volume = 40e-12;
+
+  /** @brief Largest separation at which a bridge can still hold (m): S_c of the model. */
+  double max_interaction_gap() const;
+};
+
+/**
+ * @brief Periodic images: none, an angular wedge 0 <= theta < angle about the z axis, or a box
+ * periodic in some of x, y, z. An image code c in [0, 27) stands for the shift
+ * (k_x, k_y, k_z) = (c % 3 - 1, c / 3 % 3 - 1, c / 9 - 1); for the wedge only k_x is used and
+ * means a rotation by k_x * angle about z. Code 13 is the identity.
+ */
+struct Periodicity
+{
+  /** @brief What is periodic. */
+  enum class Kind
+  {
+    none,
+    wedge,
+    box
+  } kind = Kind::none;
+  /** @brief Wedge opening angle (rad). */
+  double angle = 0;
+  /** @brief Box lengths (m) and which directions are periodic. */
+  std::array<double, 3> length   = {{0, 0, 0}};
+  std::array<bool, 3>   periodic = {{false, false, false}};
+
+  /** @brief The image code of the identity. */
+  static constexpr int identity = 13;
+  /** @brief A rigid map x -> R_z(angle) x + t (rotation about z by cos/sin, then shift). */
+  struct Transform
+  {
+    double c = 1, s = 0;
+    V3     t;
+    V3     apply(const V3 &x) const
+    {
+      return {c * x.x - s * x.y + t.x, s * x.x + c * x.y + t.y, x.z + t.z};
+    }
+    V3 rotate(const V3 &v) const { return {c * v.x - s * v.y, s * v.x + c * v.y, v.z}; }
+    V3 rotate_back(const V3 &v) const { return {c * v.x + s * v.y, -s * v.x + c * v.y, v.z}; }
+  };
+  /** @brief The transforms of all 27 codes (filled by setup()). */
+  std::array<Transform, 27> transforms;
+  /** @brief Fill transforms from kind, angle, length. */
+  void setup();
+  /** @brief Code of the composed shift k(c) + m_a - m_b (both m as codes); -1 if out of range. */
+  static int compose(int c, int m_a, int m_b);
+};
+
+/** @brief Kinematics of wall particles: x(t) = R_z(angle(t)) x_ref + velocity * time. */
+struct WallMotion
+{
+  /** @brief Angular velocity of moving wall particles about z (rad/s). */
+  double angular_velocity = 0;
+  /** @brief Translational velocity of moving wall particles (m/s). */
+  V3 velocity;
+};
+
+/** @brief Counters of one time step or accumulated (liquid events). */
+struct LiquidEventCounts
+{
+  std::uint64_t formations = 0;
+  std::uint64_t ruptures   = 0;
+};
+
+/** @brief Energies and counts of the current state. */
+struct EnergyReport
+{
+  double        kinetic = 0, rotational = 0, elastic = 0, gravitational = 0;
+  std::uint64_t contacts = 0, bridges = 0;
+  double        liquid_films = 0, liquid_bridges = 0;
+};
+
+/**
+ * @brief The DEM engine: spheres with linked-cell Verlet lists (skin), velocity Verlet with
+ * rotations, linear spring-dashpot contacts with tangential history, adhesion, liquid migration,
+ * periodic images and kinematic wall particles, multithreaded over a fixed number of threads.
+ *
+ * Particles are kept as structure of arrays and re-sorted by cell now and then for cache
+ * locality; every particle keeps its stable id. Results are deterministic for a given input and
+ * thread count (fixed work partition, fixed reduction order, liquid events handled serially in
+ * pair order).
+ */
+class Engine
+{
+public:
+  /** @brief A new empty system with @p n_threads threads (>= 1). */
+  explicit Engine(unsigned int n_threads = 1);
+  ~Engine();
+  Engine(const Engine &)            = delete;
+  Engine &operator=(const Engine &) = delete;
+
+  /** @name Set-up */
+  ///@{
+  /** @brief Contact law. Call before the first step. */
+  ContactParameters contact;
+  /** @brief Periodic images (call periodicity.setup() after changing it). */
+  Periodicity periodicity;
+  /** @brief Wall particle motion. */
+  WallMotion wall_motion;
+  /** @brief Gravity vector (m/s^2). */
+  V3 gravity{0, 0, -9.81};
+  /** @brief Particle density (kg/m^3), for masses of added particles. */
+  double density = 2000;
+  /** @brief Verlet skin (m): lists are rebuilt when a particle moved more than skin/2. */
+  double skin = 2e-4;
+  /** @brief Re-sort particles by cell every this many list builds (0: never). */
+  unsigned int sort_interval = 20;
+
+  /** @brief Add a particle; returns its index. Wall particles carry particle_flags. */
+  std::size_t add_particle(const V3    &position,
+                           double       radius,
+                           std::uint8_t flags            = 0,
+                           const V3    &velocity         = {},
+                           const V3    &angular_velocity = {});
+  /** @brief Set the time step (s). */
+  void set_time_step(double dt) { time_step = dt; }
+  ///@}
+
+  /** @brief The collision time of the linear spring-dashpot for two particles of mass m_i,
+   * m_j (infinite mass: pass 0 inverse): pi / sqrt(k/m_eff - (gamma/(2 m_eff))^2). */
+  static double collision_time(double k, double gamma, double m_eff);
+  /** @brief The smallest collision time over all pairs of free particles (and free-wall). */
+  double smallest_collision_time() const;
+
+  /** @brief Advance @p n steps. */
+  void run(std::uint64_t n);
+  /** @brief Advance one step. */
+  void step() { run(1); }
+
+  /** @name Liquid */
+  ///@{
+  /** @brief Initial condition A: every free particle gets film volume @p v, no bridges. */
+  void set_films(double v);
+  /** @brief Initial condition B: @p total liquid spread evenly over all pairs within their
+   * rupture distance (the distance fixed-point iterated, bridges capped at V_max, the rest to
+   * films evenly); returns the number of bridges made. */
+  std::size_t set_bridges(double total);
+  /** @brief Liquid in films and in bridges (m^3). */
+  std::pair<double, double> liquid() const;
+  /** @brief Bridge formations and ruptures so far. */
+  const LiquidEventCounts &liquid_events() const { return events; }
+  ///@}
+
+  /** @name State */
+  ///@{
+  double        time() const { return current_time; }
+  std::uint64_t steps() const { return n_steps; }
+  double        dt() const { return time_step; }
+  std::size_t   size() const { return position.size(); }
+  std::size_t   n_free() const;
+  std::uint64_t n_list_builds() const { return list_builds; }
+  /** @brief Energies and counts; elastic energy and counts are those of the last force
+   * evaluation (i.e. the current state after a step). */
+  EnergyReport energy();
+  /** @brief Torque about the z axis on moving and on static wall particles (N m), from the
+   * forces of the last step: sum over wall particles of (x cross f + t)_z. */
+  std::pair<double, double> wall_torques() const;
+  /** @brief Sum of the forces on moving and on static wall particles (N). */
+  std::pair<V3, V3> wall_forces() const;
+  /** @brief Fill the particle and contact arrays of @p s (geometry and times untouched). */
+  void fill_snapshot(Snapshot &s);
+  /** @brief Index of the particle with @p id (linear search; for tests). */
+  std::size_t index_of(std::int64_t id) const;
+  /** @brief Mass of the particles with index @p i. */
+  double mass_of(std::size_t i) const { return mass[i]; }
+  ///@}
+
+  /** @name Wall motion control */
+  ///@{
+  /** @brief Elapsed time of wall motion (s): moving walls are at R_z(omega tau) x_ref + v tau. */
+  double wall_time = 0;
+  /** @brief Whether walls move (false during preparation). */
+  bool walls_moving = false;
+  ///@}
+
+  /** @name Checkpoints: the complete state, so that a continued run is bitwise identical */
+  ///@{
+  void save(std::ostream &out) const;
+  void load(std::istream &in);
+  ///@}
+
+  /** @name Per-particle arrays (structure of arrays; index order changes on re-sorting) */
+  ///@{
+  std::vector<V3>           position, velocity, angular_velocity, force, torque;
+  std::vector<V3>           reference; ///< wall particles: x_ref; others unused
+  std::vector<double>       radius, mass, inverse_mass, inverse_inertia, film;
+  std::vector<std::int64_t> id;
+  std::vector<std::uint8_t> flags;
+  ///@}
+
+  /** @brief One pair of the neighbour list, with its contact history. */
+  struct Pair
+  {
+    std::uint32_t j;     ///< index of the second particle (id[i] < id[j])
+    std::uint8_t  image; ///< periodic image code of j seen from i
+    std::uint8_t  state; ///< bit 0: touching (spring active), bit 1: wet (bridge exists)
+    std::uint16_t pad = 0;
+    V3            spring; ///< tangential spring xi, in the frame of i
+    double        bridge; ///< bridge volume (m^3)
+  };
+  static constexpr std::uint8_t touching = 1, wet = 2;
+
+  /** @brief Force on i by j of each pair at the last force evaluation. */
+  std::vector<V3> pair_force;
+  /** @brief CSR neighbour list: pairs of particle i are pairs[first[i] .. first[i+1]). */
+  std::vector<std::uint32_t> first;
+  std::vector<Pair>          pairs;
+
+  /** @brief Build the neighbour list now (also done automatically). */
+  void build_lists();
+
+private:
+  void   compute_forces(unsigned int thread, std::size_t begin, std::size_t end);
+  void   compute_all_forces();
+  void   process_liquid_events();
+  void   parallel(const std::function<void(unsigned int)> &work);
+  void   worker(unsigned int thread);
+  void   sort_particles(const std::vector<std::uint32_t> &order);
+  void   update_partition();
+  double interaction_range() const;
+
+  unsigned int                      n_threads;
+  std::vector<std::thread>          workers;
+  std::mutex                        mutex;
+  std::condition_variable           wake, done;
+  std::uint64_t                     generation = 0;
+  unsigned int                      busy       = 0;
+  bool                              stopping   = false;
+  std::function<void(unsigned int)> job;
+
+  double          time_step    = 1e-6;
+  double          current_time = 0;
+  std::uint64_t   n_steps      = 0;
+  std::uint64_t   list_builds  = 0;
+  bool            lists_valid  = false;
+  std::vector<V3> list_position; ///< positions at the last list build
+
+  // per-thread force and torque buffers and partial sums
+  std::vector<std::vector<V3>> thread_force, thread_torque;
+  struct ThreadSums
+  {
+    double                     elastic  = 0;
+    std::uint64_t              contacts = 0, bridges = 0;
+    double                     bridge_liquid     = 0;
+    double                     max_displacement2 = 0;
+    std::vector<std::uint32_t> formations, ruptures;
+    std::vector<double>        rupture_volumes;
+    char                       pad[64];
+  };
+  std::vector<ThreadSums>    sums;
+  std::vector<std::size_t>   partition;
+  std::vector<std::uint32_t> pair_owner;                   ///< first particle of each pair
+  std::vector<std::uint32_t> reverse_first, reverse_pairs; ///< pairs where a particle is j
+  LiquidEventCounts          events;
+
+  // scratch for list builds (kept to avoid reallocation)
+  std::vector<std::uint32_t> cell_start, cell_entries;
+  std::vector<V3>            ghost_position;
+  std::vector<std::uint32_t> ghost_index;
+  std::vector<std::uint8_t>  ghost_image;
+};
+} // namespace granflow::dem

@@ -13,34 +13,40 @@ void add_solver_commands(CLI::App &app)
 {
   {
     CLI::App *sub = app.add_subcommand(
-        "solve", "Continuum flow in the split-bottom cell (steady axisymmetric, generalized "
-                 "rheology); writes summary.json, shear_band.csv, convergence.csv, fields.");
+        "solve",
+        "Continuum flow in the split-bottom cell (steady axisymmetric, generalized "
+        "rheology); writes summary.json, shear_band.csv, convergence.csv, fields.");
     auto options = add_parameter_options(*sub, true);
-    sub->callback([options]() {
-      dealii::ParameterHandler prm;
-      if (!prepare_parameters(*options, prm, solver::SolverParameters::declare_parameters))
-        return;
-      solver::SolverParameters parameters;
-      parameters.parse_parameters(prm);
-      solver::solve_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
-    });
+    sub->callback(
+        [options]()
+        {
+          dealii::ParameterHandler prm;
+          if (!prepare_parameters(*options, prm, solver::SolverParameters::declare_parameters))
+            return;
+          solver::SolverParameters parameters;
+          parameters.parse_parameters(prm);
+          solver::solve_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
+        });
   }
   {
     CLI::App *sub = app.add_subcommand(
-        "refine", "Refinement study: one solve per level (level_K/) and refinement.csv with "
-                  "observed convergence orders.");
+        "refine",
+        "Refinement study: one solve per level (level_K/) and refinement.csv with "
+        "observed convergence orders.");
     auto options = add_parameter_options(*sub, true);
     auto levels  = std::make_shared<unsigned int>(3);
     sub->add_option("--levels", *levels, "Number of refinement levels (default 3)")
         ->check(CLI::Range(1u, 8u));
-    sub->callback([options, levels]() {
-      dealii::ParameterHandler prm;
-      if (!prepare_parameters(*options, prm, solver::SolverParameters::declare_parameters))
-        return;
-      solver::SolverParameters parameters;
-      parameters.parse_parameters(prm);
-      solver::refine_split_bottom(parameters, prm, options->input, *levels, MPI_COMM_WORLD);
-    });
+    sub->callback(
+        [options, levels]()
+        {
+          dealii::ParameterHandler prm;
+          if (!prepare_parameters(*options, prm, solver::SolverParameters::declare_parameters))
+            return;
+          solver::SolverParameters parameters;
+          parameters.parse_parameters(prm);
+          solver::refine_split_bottom(parameters, prm, options->input, *levels, MPI_COMM_WORLD);
+        });
   }
 }
 } // namespace granflow::app

@@ -1,0 +1,115 @@
+#include "solver/shear_band.h"
+
+#include "core/erf_profile_fit.h"
+#include "core/input_error.h"
+
+#include <deal.II/base/mpi_remote_point_evaluation.h>
+#include <deal.II/numerics/vector_tools_evaluate.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace granflow::solver
+{
+using namespace dealii;
+
+std::vector<ShearBandRow> extract_shear_bands(const DoFHandler<2>                 &dof_handler,
+                                              const Mapping<2>                    &mapping,
+                                              const LA::MPI::Vector               &u_theta,
+                                              const CellGeometry                  &geometry,
+                                              const double                         f,
+                                              const unsigned int                   n_heights,
+                                              const unsigned int                   n_radial,
+                                              const std::function<double(double)> &pressure,
+                                              const rheology::ShearViscosity      &viscosity)
+{
+  const double R_i = geometry.inner_radius, R_o = geometry.outer_radius,
+               H = geometry.filling_height;
+  // Stay a hair inside the domain so that every point has an owning cell.
+  const double        eps = 1e-9 * (R_o - R_i);
+  std::vector<double> radii(n_radial), heights(n_heights);
+  for (unsigned int j = 0; j < n_radial; ++j)
+    radii[j] = R_i + eps + (R_o - R_i - 2 * eps) * j / (n_radial - 1.0);
+  for (unsigned int k = 0; k < n_heights; ++k)
+    heights[k] = std::min(H * (k + 1.0) / n_heights, H - eps);
+
+  std::vector<Point<2>> points;
+  points.reserve(n_radial * n_heights);
+  for (const double z : heights)
+    for (const double r : radii)
+      points.emplace_back(r, z);
+
+  Utilities::MPI::RemotePointEvaluation<2> cache;
+  const auto values = VectorTools::point_values<1>(mapping, dof_handler, u_theta, points, cache);
+  const auto grads  = VectorTools::point_gradients<1>(cache, dof_handler, u_theta);
+  if (!cache.all_points_found())
+    throw ComputationError("shear-band extraction: some sample points lie outside the mesh.");
+
+  std::vector<ShearBandRow> rows(n_heights);
+  for (unsigned int k = 0; k < n_heights; ++k)
+  {
+    ShearBandRow &row = rows[k];
+    row.z             = heights[k] < H - 2 * eps ? heights[k] : H;
+    row.p             = pressure(row.z);
+    std::vector<double> omega(n_radial), gdot(n_radial);
+    for (unsigned int j = 0; j < n_radial; ++j)
+    {
+      const unsigned int m = k * n_radial + j;
+      const double       r = radii[j];
+      omega[j]             = values[m] / (2.0 * M_PI * r * f);
+      gdot[j]              = 0.5 * std::hypot(grads[m][0] - values[m] / r, grads[m][1]); // Eq. 2.4
+      row.gdot_max         = std::max(row.gdot_max, gdot[j]);
+    }
+    const ErfProfileFit fit = fit_erf_profile(radii, omega);
+    row.A                   = fit.A;
+    row.B                   = fit.B;
+    row.R_c                 = fit.R_c;
+    row.W                   = std::abs(fit.W);
+    row.fit_rms             = fit.rms;
+    row.fit_ok              = fit.converged && row.R_c > R_i && row.R_c < R_o;
+
+    // Strain rate at the centre, linearly interpolated between samples.
+    const double s =
+        std::clamp((row.R_c - radii[0]) / (radii[1] - radii[0]), 0.0, n_radial - 1.000001);
+    const auto   j0 = static_cast<unsigned int>(s);
+    const double gc = gdot[j0] + (s - j0) * (gdot[j0 + 1] - gdot[j0]);
+    row.I_centre    = viscosity.evaluate(gc, std::max(row.p, 0.0)).numbers.I;
+  }
+  return rows;
+}
+
+
+
+std::string shear_bands_csv(const std::vector<ShearBandRow> &rows)
+{
+  std::ostringstream out;
+  out << "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms\n" << std::setprecision(10);
+  for (const auto &r : rows)
+    out << r.z << ',' << r.R_c << ',' << r.W << ',' << r.A << ',' << r.B << ',' << r.gdot_max << ','
+        << r.p << ',' << r.I_centre << ',' << r.fit_rms << '\n';
+  return out.str();
+}
+
+
+
+ShearBandRow interpolate_band(const std::vector<ShearBandRow> &rows, const double z)
+{
+  if (rows.empty())
+    return {};
+  if (z <= rows.front().z)
+    return rows.front();
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k)
+    if (z <= rows[k + 1].z)
+    {
+      const double t = (z - rows[k].z) / (rows[k + 1].z - rows[k].z);
+      ShearBandRow r = rows[k];
+      r.z            = z;
+      r.R_c          = rows[k].R_c + t * (rows[k + 1].R_c - rows[k].R_c);
+      r.W            = rows[k].W + t * (rows[k + 1].W - rows[k].W);
+      return r;
+    }
+  return rows.back();
+}
+} // namespace granflow::solver

@@ -1,0 +1,65 @@
+#pragma once
+
+#include "solver/linear_algebra.h"
+#include "solver/solver_parameters.h"
+
+#include "rheology/shear_viscosity.h"
+
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/mapping.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace granflow::solver
+{
+/**
+ * @brief One row of shear_band.csv (DESIGN 5): the erf fit of omega(r) at height z (Eq. 2.28)
+ * and the band's strain rate, pressure and inertial number. SI units.
+ */
+struct ShearBandRow
+{
+  double z        = 0.0; ///< height [m]
+  double R_c      = 0.0; ///< band centre [m]
+  double W        = 0.0; ///< band width [m]
+  double A        = 0.0; ///< fit offset [-]
+  double B        = 0.0; ///< fit amplitude [-]
+  double gdot_max = 0.0; ///< largest strain rate at this height [1/s]
+  double p        = 0.0; ///< rheology pressure [Pa]
+  double I_centre = 0.0; ///< inertial number at r = R_c (with the regularization) [-]
+  double fit_rms  = 0.0; ///< rms residual of the fit [-]
+  bool   fit_ok   = false;
+};
+
+
+
+/**
+ * @brief Sample omega = u_theta / (2 pi r f) and gdot on @p n_radial uniform radii at the heights
+ * z = H k / n_heights, k = 1..n_heights, and fit Eq. 2.28 at each (fit_erf_profile).
+ * Collective over the communicator of @p dof_handler's triangulation; every rank gets all rows.
+ *
+ * @param[in] u_theta scalar field (ghosted) of @p dof_handler
+ * @param[in] pressure rheology pressure p(z) [Pa]
+ * @param[in] viscosity rheology used for I at the centre (with its pressure floor)
+ */
+std::vector<ShearBandRow> extract_shear_bands(const dealii::DoFHandler<2> &dof_handler,
+                                              const dealii::Mapping<2>    &mapping,
+                                              const LA::MPI::Vector       &u_theta,
+                                              const CellGeometry          &geometry,
+                                              double                       rotation_frequency,
+                                              unsigned int                 n_heights,
+                                              unsigned int                 n_radial,
+                                              const std::function<double(double)> &pressure,
+                                              const rheology::ShearViscosity      &viscosity);
+
+
+
+/** @brief The rows as CSV with header `z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms`. */
+std::string shear_bands_csv(const std::vector<ShearBandRow> &rows);
+
+
+
+/** @brief R_c and W at height @p z, linearly interpolated between rows. */
+ShearBandRow interpolate_band(const std::vector<ShearBandRow> &rows, double z);
+} // namespace granflow::solver

@@ -1,0 +1,417 @@
+#include "solver/solver_parameters.h"
+
+#include "core/input_error.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <sstream>
+
+namespace granflow::solver
+{
+namespace
+{
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::Integer;
+using dealii::Patterns::Selection;
+
+std::string str(const double x)
+{
+  std::ostringstream s;
+  s.precision(12);
+  s << x;
+  return s.str();
+}
+
+
+
+std::string str(const unsigned int x)
+{
+  return std::to_string(x);
+}
+
+
+
+std::string str(const bool x)
+{
+  return x ? "true" : "false";
+}
+
+
+
+[[noreturn]] void
+out_of_range(const std::string &entry, const double value, const std::string &range)
+{
+  throw InputError("Parameter '" + entry + "' = " + str(value) + " is out of range: " + range +
+                   ".");
+}
+} // namespace
+
+
+
+void CellGeometry::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const CellGeometry d;
+  prm.enter_subsection("Geometry");
+  {
+    prm.declare_entry("Inner radius",
+                      str(d.inner_radius),
+                      Double(),
+                      "Radius R_i of the static inner cylinder [m]. 0 < R_i < R_s.");
+    prm.declare_entry("Outer radius",
+                      str(d.outer_radius),
+                      Double(),
+                      "Radius R_o of the rotating outer cylinder [m]. R_o > R_s.");
+    prm.declare_entry("Split radius",
+                      str(d.split_radius),
+                      Double(),
+                      "Radius R_s of the bottom split [m]: the bottom is static for r < R_s and "
+                      "rotates with the outer cylinder for r > R_s. R_i < R_s < R_o.");
+    prm.declare_entry("Filling height",
+                      str(d.filling_height),
+                      Double(),
+                      "Filling height H [m]; the flat free surface is at z = H. H > 0.");
+  }
+  prm.leave_subsection();
+}
+
+
+
+void CellGeometry::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Geometry");
+  {
+    inner_radius   = prm.get_double("Inner radius");
+    outer_radius   = prm.get_double("Outer radius");
+    split_radius   = prm.get_double("Split radius");
+    filling_height = prm.get_double("Filling height");
+  }
+  prm.leave_subsection();
+  validate();
+}
+
+
+
+void CellGeometry::validate() const
+{
+  if (!(inner_radius > 0.0))
+    out_of_range("Geometry/Inner radius", inner_radius, "it must be > 0");
+  if (!(outer_radius > inner_radius))
+    out_of_range("Geometry/Outer radius",
+                 outer_radius,
+                 "it must exceed 'Inner radius' = " + str(inner_radius));
+  if (!(split_radius > inner_radius && split_radius < outer_radius))
+    out_of_range("Geometry/Split radius",
+                 split_radius,
+                 "it must lie strictly between 'Inner radius' = " + str(inner_radius) +
+                     " and 'Outer radius' = " + str(outer_radius));
+  if (!(filling_height > 0.0))
+    out_of_range("Geometry/Filling height", filling_height, "it must be > 0");
+}
+
+
+
+void MeshParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const MeshParameters d;
+  prm.enter_subsection("Mesh");
+  {
+    prm.declare_entry("Radial cells",
+                      str(d.radial_cells),
+                      Integer(2, 10000),
+                      "Number of coarse cells in r, split between [R_i, R_s] and [R_s, R_o] in "
+                      "proportion to their lengths (at least one each).");
+    prm.declare_entry(
+        "Vertical cells", str(d.vertical_cells), Integer(1, 10000), "Number of coarse cells in z.");
+    prm.declare_entry("Radial grading",
+                      str(d.radial_grading),
+                      Double(1, 2),
+                      "Size ratio of neighbouring coarse cells in r, growing away from the split "
+                      "R_s on both sides [-]; 1 = uniform.");
+    prm.declare_entry("Vertical grading",
+                      str(d.vertical_grading),
+                      Double(1, 2),
+                      "Size ratio of neighbouring coarse cells in z, growing from the bottom "
+                      "upwards [-]; 1 = uniform.");
+    prm.declare_entry("Global refinements",
+                      str(d.global_refinements),
+                      Integer(0, 8),
+                      "Uniform refinements of the graded mesh.");
+    prm.declare_entry("Split refinements",
+                      str(d.split_refinements),
+                      Integer(0, 12),
+                      "Additional local refinements of the cells touching the velocity jump at "
+                      "the split (R_s, 0), after the global ones.");
+    prm.declare_entry("Velocity degree",
+                      str(d.velocity_degree),
+                      Integer(1, 4),
+                      "Polynomial degree k of the velocity (Q_k); full mode uses Q_k-Q_(k-1) "
+                      "Taylor-Hood elements and needs k >= 2.");
+  }
+  prm.leave_subsection();
+}
+
+
+
+void MeshParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Mesh");
+  {
+    radial_cells       = prm.get_integer("Radial cells");
+    vertical_cells     = prm.get_integer("Vertical cells");
+    radial_grading     = prm.get_double("Radial grading");
+    vertical_grading   = prm.get_double("Vertical grading");
+    global_refinements = prm.get_integer("Global refinements");
+    split_refinements  = prm.get_integer("Split refinements");
+    velocity_degree    = prm.get_integer("Velocity degree");
+  }
+  prm.leave_subsection();
+}
+
+
+
+void NonlinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const NonlinearSolverParameters d;
+  prm.enter_subsection("Nonlinear solver");
+  {
+    prm.declare_entry("Tolerance",
+                      str(d.tolerance),
+                      Double(0),
+                      "Convergence criterion of the final stage: Euclidean norm of the momentum "
+                      "residual at the free degrees of freedom divided by that of the boundary "
+                      "reactions (scale free) [-]. Must be > 0.");
+    prm.declare_entry("Stage tolerance",
+                      str(d.stage_tolerance),
+                      Double(0),
+                      "The same criterion for the intermediate continuation stages [-].");
+    prm.declare_entry("Maximum iterations",
+                      str(d.max_iterations),
+                      Integer(1, 10000),
+                      "Newton steps allowed per continuation stage.");
+    prm.declare_entry("Picard iterations",
+                      str(d.picard_iterations),
+                      Integer(0, 1000),
+                      "Fixed-viscosity (Picard) steps before Newton in the first stage.");
+    prm.declare_entry("Continuation start strain rate floor",
+                      str(d.continuation_start_floor),
+                      Double(0),
+                      "Strain-rate floor gdot_0 [1/s] of the first continuation stage; the "
+                      "floor is then divided by 1/'Continuation factor' per stage down to "
+                      "'Rheology/Regularization/Strain rate floor'. A value <= the final floor "
+                      "disables continuation.");
+    prm.declare_entry("Continuation factor",
+                      str(d.continuation_factor),
+                      Double(0, 1),
+                      "Ratio of successive strain-rate floors, 0 < factor < 1 [-].");
+    prm.declare_entry("Line search",
+                      str(d.line_search),
+                      Bool(),
+                      "Backtracking line search on the residual norm (Armijo condition).");
+    prm.declare_entry("Minimum step length",
+                      str(d.min_step_length),
+                      Double(0, 1),
+                      "Smallest step length of the line search before the step is taken "
+                      "anyway [-].");
+    prm.declare_entry("Pressure iterations",
+                      str(d.pressure_iterations),
+                      Integer(1, 1000),
+                      "Outer iterations between the flow and the lithostatic pressure when the "
+                      "volume fraction comes from the closure (Rheology/Volume fraction/Model = "
+                      "closure).");
+    prm.declare_entry("Pressure tolerance",
+                      str(d.pressure_tolerance),
+                      Double(0),
+                      "Relative change of the bottom pressure that ends the volume-fraction "
+                      "iteration [-].");
+  }
+  prm.leave_subsection();
+}
+
+
+
+void NonlinearSolverParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Nonlinear solver");
+  {
+    tolerance                = prm.get_double("Tolerance");
+    stage_tolerance          = prm.get_double("Stage tolerance");
+    max_iterations           = prm.get_integer("Maximum iterations");
+    picard_iterations        = prm.get_integer("Picard iterations");
+    continuation_start_floor = prm.get_double("Continuation start strain rate floor");
+    continuation_factor      = prm.get_double("Continuation factor");
+    line_search              = prm.get_bool("Line search");
+    min_step_length          = prm.get_double("Minimum step length");
+    pressure_iterations      = prm.get_integer("Pressure iterations");
+    pressure_tolerance       = prm.get_double("Pressure tolerance");
+  }
+  prm.leave_subsection();
+  if (!(tolerance > 0.0))
+    out_of_range("Nonlinear solver/Tolerance", tolerance, "it must be > 0");
+  if (!(stage_tolerance > 0.0))
+    out_of_range("Nonlinear solver/Stage tolerance", stage_tolerance, "it must be > 0");
+  if (!(continuation_factor > 0.0 && continuation_factor < 1.0))
+    out_of_range("Nonlinear solver/Continuation factor",
+                 continuation_factor,
+                 "it must lie strictly between 0 and 1");
+  if (!(min_step_length > 0.0))
+    out_of_range("Nonlinear solver/Minimum step length", min_step_length, "it must be > 0");
+}
+
+
+
+void LinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const LinearSolverParameters d;
+  prm.enter_subsection("Linear solver");
+  {
+    prm.declare_entry("Type",
+                      d.type,
+                      Selection("cg-amg|fgmres-block|direct"),
+                      "Linear solver of each Newton step: 'cg-amg' (conjugate gradients with "
+                      "algebraic multigrid; swirl mode), 'fgmres-block' (FGMRES with the block "
+                      "preconditioner: AMG on velocity, 1/eta-weighted pressure mass matrix for "
+                      "the Schur complement; full mode) or 'direct' (sparse LU, small problems). "
+                      "The iterative choice that does not fit the mode is mapped to the one that "
+                      "does.");
+    prm.declare_entry("Relative tolerance",
+                      str(d.relative_tolerance),
+                      Double(0, 1),
+                      "Residual reduction of the linear solver per Newton step [-].");
+    prm.declare_entry("Maximum iterations",
+                      str(d.max_iterations),
+                      Integer(1, 100000),
+                      "Iteration cap of the linear solver.");
+  }
+  prm.leave_subsection();
+}
+
+
+
+void LinearSolverParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Linear solver");
+  {
+    type               = prm.get("Type");
+    relative_tolerance = prm.get_double("Relative tolerance");
+    max_iterations     = prm.get_integer("Maximum iterations");
+  }
+  prm.leave_subsection();
+  if (!(relative_tolerance > 0.0))
+    out_of_range("Linear solver/Relative tolerance", relative_tolerance, "it must be > 0");
+}
+
+
+
+void OutputParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const OutputParameters d;
+  prm.enter_subsection("Output");
+  {
+    prm.declare_entry("Directory",
+                      d.directory,
+                      dealii::Patterns::Anything(),
+                      "Output directory of the run (created if needed).");
+    prm.declare_entry("Shear band heights",
+                      str(d.band_heights),
+                      Integer(30, 100000),
+                      "Number N of heights z = H k / N, k = 1..N, of shear_band.csv (>= 30).");
+    prm.declare_entry("Radial samples",
+                      str(d.radial_samples),
+                      Integer(10, 1000000),
+                      "Samples of omega(r) per height, uniform in [R_i, R_o], for the erf fit.");
+    prm.declare_entry("Write fields",
+                      str(d.write_fields),
+                      Bool(),
+                      "Write solution.pvtu/.vtu with all fields for ParaView.");
+    prm.declare_entry(
+        "Write HDF5", str(d.write_hdf5), Bool(), "Also write solution.h5 + solution.xdmf.");
+    prm.declare_entry("Quiet",
+                      str(d.quiet),
+                      Bool(),
+                      "No per-iteration output on the terminal (convergence.csv is written "
+                      "anyway).");
+  }
+  prm.leave_subsection();
+}
+
+
+
+void OutputParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Output");
+  {
+    directory      = prm.get("Directory");
+    band_heights   = prm.get_integer("Shear band heights");
+    radial_samples = prm.get_integer("Radial samples");
+    write_fields   = prm.get_bool("Write fields");
+    write_hdf5     = prm.get_bool("Write HDF5");
+    quiet          = prm.get_bool("Quiet");
+  }
+  prm.leave_subsection();
+  if (directory.empty())
+    throw InputError("Parameter 'Output/Directory' is empty: give a directory name.");
+}
+
+
+
+void SolverParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const SolverParameters d;
+  prm.declare_entry("Mode",
+                    "swirl",
+                    Selection("swirl|full"),
+                    "Unknowns: 'swirl' (u_theta only, u_r = u_z = 0; fast, exact when the "
+                    "secondary flow is negligible) or 'full' (u_r, u_theta, u_z, p_dyn: steady "
+                    "axisymmetric Navier-Stokes with inertia and centrifugal term, Eqs. "
+                    "A.1-A.4).");
+  prm.declare_entry("Rheology pressure",
+                    "lithostatic",
+                    Selection("lithostatic|mechanical"),
+                    "Pressure p in the rheology: 'lithostatic' p(z) = g int_z^H rho_p phi dz' "
+                    "(App. A) or 'mechanical' (lithostatic + dynamic pressure; full mode only).");
+  prm.enter_subsection("Operating conditions");
+  {
+    prm.declare_entry("Rotation frequency",
+                      str(d.rotation_frequency),
+                      Double(),
+                      "Rotation frequency f of the outer cylinder and outer bottom [rev/s]; "
+                      "angular velocity 2 pi f. Must be > 0.");
+  }
+  prm.leave_subsection();
+  CellGeometry::declare_parameters(prm);
+  MeshParameters::declare_parameters(prm);
+  NonlinearSolverParameters::declare_parameters(prm);
+  LinearSolverParameters::declare_parameters(prm);
+  OutputParameters::declare_parameters(prm);
+  rheology::RheologyParameters::declare_parameters(prm);
+}
+
+
+
+void SolverParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  mode           = prm.get("Mode") == "full" ? Mode::full : Mode::swirl;
+  pressure_model = prm.get("Rheology pressure") == "mechanical" ? PressureModel::mechanical
+                                                                : PressureModel::lithostatic;
+  prm.enter_subsection("Operating conditions");
+  rotation_frequency = prm.get_double("Rotation frequency");
+  prm.leave_subsection();
+  if (!(rotation_frequency > 0.0))
+    out_of_range("Operating conditions/Rotation frequency", rotation_frequency, "it must be > 0");
+  geometry.parse_parameters(prm);
+  mesh.parse_parameters(prm);
+  nonlinear.parse_parameters(prm);
+  linear.parse_parameters(prm);
+  output.parse_parameters(prm);
+  rheology.parse_parameters(prm);
+
+  if (mode == Mode::swirl && pressure_model == PressureModel::mechanical)
+    throw InputError("Parameter 'Rheology pressure' = mechanical needs 'Mode' = full (swirl "
+                     "mode has no dynamic pressure).");
+  if (mode == Mode::full && mesh.velocity_degree < 2)
+    out_of_range("Mesh/Velocity degree",
+                 mesh.velocity_degree,
+                 "full mode needs >= 2 (Taylor-Hood Q_k-Q_(k-1))");
+}
+} // namespace granflow::solver

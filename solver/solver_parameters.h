@@ -1,0 +1,144 @@
+#pragma once
+
+#include "rheology/rheology_parameters.h"
+
+#include <string>
+
+namespace dealii
+{
+class ParameterHandler;
+}
+
+namespace granflow::solver
+{
+/**
+ * @brief The split-bottom ring shear cell (DESIGN 3.2): annulus R_i < r < R_o filled to height H,
+ * bottom split at R_s. SI units.
+ */
+struct CellGeometry
+{
+  double inner_radius   = 0.0147; ///< R_i [m], static inner cylinder
+  double outer_radius   = 0.110;  ///< R_o [m], rotating outer cylinder
+  double split_radius   = 0.085;  ///< R_s [m], static bottom r < R_s, rotating r > R_s
+  double filling_height = 0.040;  ///< H [m], free surface at z = H
+
+  /** @brief Declare `subsection Geometry`. */
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  /** @brief Read `subsection Geometry`; throws InputError unless 0 < R_i < R_s < R_o, H > 0. */
+  void parse_parameters(dealii::ParameterHandler &prm);
+  /** @brief The range checks of parse_parameters() (also for programmatic use). */
+  void validate() const;
+};
+
+
+
+/**
+ * @brief The generated mesh: a tensor-product mesh graded geometrically towards the split
+ * (R_s, 0) and the bottom, plus local refinement of the cells at the split.
+ */
+struct MeshParameters
+{
+  unsigned int radial_cells       = 48;   ///< coarse cells in r
+  unsigned int vertical_cells     = 20;   ///< coarse cells in z
+  double       radial_grading     = 1.08; ///< size ratio of neighbouring cells away from R_s
+  double       vertical_grading   = 1.05; ///< size ratio of neighbouring cells upwards
+  unsigned int global_refinements = 0;    ///< uniform refinements after generation
+  unsigned int split_refinements  = 3;    ///< extra refinements of the cells touching (R_s, 0)
+  unsigned int velocity_degree    = 2;    ///< Q_k velocity (Q_{k-1} pressure in full mode)
+
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  void        parse_parameters(dealii::ParameterHandler &prm);
+};
+
+
+
+/**
+ * @brief Newton iteration with line search and continuation in the strain-rate floor.
+ */
+struct NonlinearSolverParameters
+{
+  double       tolerance                = 1e-9; ///< ||R_interior|| / ||R_reaction|| at the end
+  double       stage_tolerance          = 1e-5; ///< same, for the intermediate stages
+  unsigned int max_iterations           = 60;   ///< Newton steps per continuation stage
+  unsigned int picard_iterations        = 3;    ///< fixed-viscosity steps before Newton
+  double       continuation_start_floor = 1e-1; ///< first strain-rate floor [1/s]
+  double       continuation_factor      = 0.1;  ///< floor ratio of successive stages
+  bool         line_search              = true;
+  double       min_step_length          = 1e-3;
+  unsigned int pressure_iterations      = 20; ///< volume-fraction closure iterations
+  double       pressure_tolerance       = 1e-6;
+
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  void        parse_parameters(dealii::ParameterHandler &prm);
+};
+
+
+
+/**
+ * @brief Linear solver for each Newton step.
+ */
+struct LinearSolverParameters
+{
+  std::string  type = "cg-amg"; ///< "cg-amg" (swirl) / "fgmres-block" (full) / "direct"
+  double       relative_tolerance = 1e-8;
+  unsigned int max_iterations     = 2000;
+
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  void        parse_parameters(dealii::ParameterHandler &prm);
+};
+
+
+
+/**
+ * @brief What `granflow solve` writes and where.
+ */
+struct OutputParameters
+{
+  std::string  directory      = "output/split_bottom";
+  unsigned int band_heights   = 40;  ///< heights of shear_band.csv (z = H k / N, k = 1..N)
+  unsigned int radial_samples = 400; ///< omega(r) samples per height for the erf fit
+  bool         write_fields   = true;
+  bool         write_hdf5     = true;
+  bool         quiet          = false; ///< no per-iteration terminal output
+
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  void        parse_parameters(dealii::ParameterHandler &prm);
+};
+
+
+
+/**
+ * @brief Everything `granflow solve` reads: mode, cell, operating point, mesh, solvers, output
+ * and the rheology block.
+ */
+struct SolverParameters
+{
+  /** @brief Which unknowns are solved for. */
+  enum class Mode
+  {
+    swirl, ///< u_theta only (u_r = u_z = 0)
+    full   ///< (u_r, u_theta, u_z, p_dyn), Eqs. A.1-A.4
+  };
+  /** @brief Which pressure the rheology sees. */
+  enum class PressureModel
+  {
+    lithostatic, ///< p(z) = g int_z^H rho_p phi dz'
+    mechanical   ///< lithostatic + p_dyn (full mode only)
+  };
+
+  Mode                         mode               = Mode::swirl;
+  PressureModel                pressure_model     = PressureModel::lithostatic;
+  double                       rotation_frequency = 0.01; ///< f [rev/s]
+  CellGeometry                 geometry;
+  MeshParameters               mesh;
+  NonlinearSolverParameters    nonlinear;
+  LinearSolverParameters       linear;
+  OutputParameters             output;
+  rheology::RheologyParameters rheology;
+
+  /** @brief Declare every entry `granflow solve` knows. */
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  /** @brief Read all entries; cross-checks throw granflow::InputError. */
+  void parse_parameters(dealii::ParameterHandler &prm);
+};
+} // namespace granflow::solver

@@ -1,0 +1,582 @@
+#include "solver/split_bottom_run.h"
+
+#include "core/input_error.h"
+#include "core/run_directory.h"
+#include "solver/split_bottom_mesh.h"
+#include "solver/swirl_solver.h"
+
+#include <deal.II/base/timer.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <sstream>
+
+namespace granflow::solver
+{
+using namespace dealii;
+
+namespace
+{
+/**
+ * @brief The rheology's shear viscosity with the strain-rate floor of each continuation stage
+ * (one ShearViscosity per floor, built on first use).
+ */
+class StagedViscosity
+{
+public:
+  explicit StagedViscosity(const rheology::RheologyParameters &rheology)
+      : parameters(rheology)
+  {
+  }
+
+  const rheology::ShearViscosity &at(const double floor)
+  {
+    if (last != nullptr && floor == last_floor)
+      return *last;
+    auto it = cache.find(floor);
+    if (it == cache.end())
+    {
+      rheology::Regularization reg = parameters.regularization;
+      reg.strain_rate_floor        = floor;
+      it                           = cache
+               .emplace(floor,
+                        rheology::ShearViscosity(
+                            parameters.material, parameters.create_friction_law(), reg))
+               .first;
+    }
+    last       = &it->second;
+    last_floor = floor;
+    return *last;
+  }
+
+private:
+  rheology::RheologyParameters               parameters;
+  std::map<double, rheology::ShearViscosity> cache;
+  const rheology::ShearViscosity            *last       = nullptr;
+  double                                     last_floor = -1.0;
+};
+
+
+
+/**
+ * @brief Lithostatic pressure p(z) = g rho_p int_z^H phi dz' on a fine table in z (exact for a
+ * constant phi, a laterally averaged phi(z) for the closure).
+ */
+class LithostaticPressure
+{
+public:
+  LithostaticPressure(const rheology::Material &material,
+                      const double              H,
+                      const double              phi,
+                      const unsigned int        n = 400)
+      : H(H)
+      , rho_g(material.particle_density * material.gravity)
+      , phi(n + 1, phi)
+  {
+    integrate();
+  }
+
+  double operator()(const double z) const
+  {
+    const unsigned int n = phi.size() - 1;
+    const double       s = std::clamp(z / H * n, 0.0, static_cast<double>(n));
+    const auto         k = std::min(static_cast<unsigned int>(s), n - 1);
+    return p[k] + (s - k) * (p[k + 1] - p[k]);
+  }
+
+  void set_volume_fraction(const std::vector<double> &new_phi)
+  {
+    phi = new_phi;
+    integrate();
+  }
+
+  unsigned int n_intervals() const { return phi.size() - 1; }
+  double       bottom() const { return p.front(); }
+  double       volume_fraction(const double z) const
+  {
+    const unsigned int n = phi.size() - 1;
+    const double       s = std::clamp(z / H * n, 0.0, static_cast<double>(n));
+    const auto         k = std::min(static_cast<unsigned int>(s), n - 1);
+    return phi[k] + (s - k) * (phi[k + 1] - phi[k]);
+  }
+
+private:
+  void integrate()
+  {
+    const unsigned int n = phi.size() - 1;
+    p.assign(n + 1, 0.0);
+    for (unsigned int k = n; k-- > 0;)
+      p[k] = p[k + 1] + rho_g * 0.5 * (phi[k] + phi[k + 1]) * H / n;
+  }
+
+  double              H, rho_g;
+  std::vector<double> phi, p;
+};
+
+
+
+/**
+ * @brief Derived fields for ParaView: omega, gdot, p, mu and its five factors, eta_s, I, p*,
+ * p_g*, Bo, phi (DESIGN 3.3).
+ */
+class RheologyFields : public DataPostprocessor<2>
+{
+public:
+  RheologyFields(const rheology::ShearViscosity     &viscosity,
+                 const rheology::RheologyParameters &rheology,
+                 const LithostaticPressure          &pressure,
+                 const double                        f)
+      : viscosity(viscosity)
+      , rheology(rheology)
+      , pressure(pressure)
+      , f(f)
+  {
+  }
+
+  std::vector<std::string> get_names() const override
+  {
+    return {"omega",
+            "gdot",
+            "p",
+            "mu",
+            "mu_I",
+            "f_q",
+            "f_p",
+            "f_g",
+            "f_c",
+            "eta_s",
+            "I",
+            "p_star",
+            "pg_star",
+            "Bo",
+            "phi"};
+  }
+
+  std::vector<DataComponentInterpretation::DataComponentInterpretation>
+  get_data_component_interpretation() const override
+  {
+    return std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+        get_names().size(), DataComponentInterpretation::component_is_scalar);
+  }
+
+  UpdateFlags get_needed_update_flags() const override
+  {
+    return update_values | update_gradients | update_quadrature_points;
+  }
+
+  void evaluate_scalar_field(const DataPostprocessorInputs::Scalar<2> &in,
+                             std::vector<Vector<double>>              &out) const override
+  {
+    for (unsigned int q = 0; q < in.solution_values.size(); ++q)
+    {
+      const Point<2> &x = in.evaluation_points[q];
+      const double    u = in.solution_values[q];
+      const double    gdot =
+          0.5 * std::hypot(in.solution_gradients[q][0] - u / x[0], in.solution_gradients[q][1]);
+      const double p      = std::max(pressure(x[1]), 0.0);
+      const auto   v      = viscosity.evaluate(gdot, p);
+      const auto  &fr     = v.friction;
+      const double vals[] = {u / (2.0 * M_PI * x[0] * f),
+                             gdot,
+                             p,
+                             fr.mu,
+                             fr.mu_I,
+                             fr.f_q,
+                             fr.f_p,
+                             fr.f_g,
+                             fr.f_c,
+                             v.eta,
+                             v.numbers.I,
+                             v.numbers.p_star,
+                             v.numbers.pg_star,
+                             v.numbers.Bo,
+                             rheology.volume_fraction(v.numbers)};
+      for (unsigned int c = 0; c < 15; ++c)
+        out[q](c) = vals[c];
+    }
+  }
+
+private:
+  const rheology::ShearViscosity     &viscosity;
+  const rheology::RheologyParameters &rheology;
+  const LithostaticPressure          &pressure;
+  double                              f;
+};
+
+
+
+std::string convergence_csv(const SolveStatistics &stats)
+{
+  std::ostringstream out;
+  out << "stage,strain_rate_floor,iteration,kind,residual,step_length,linear_iterations,time_s\n"
+      << std::setprecision(8);
+  for (const auto &r : stats.history)
+    out << r.stage << ',' << r.strain_rate_floor << ',' << r.iteration << ',' << r.kind << ','
+        << r.residual << ',' << r.step_length << ',' << r.linear_iterations << ',' << r.time
+        << '\n';
+  return out.str();
+}
+
+
+
+void remove_old_results(const RunDirectory &dir, const MPI_Comm comm)
+{
+  if (Utilities::MPI::this_mpi_process(comm) == 0)
+    for (const auto &entry : std::filesystem::directory_iterator(dir.path()))
+    {
+      const std::string name = entry.path().filename().string();
+      if (name == "summary.json" || name == "shear_band.csv" || name == "convergence.csv" ||
+          name == "failed_convergence.csv" || name.rfind("solution", 0) == 0)
+        std::filesystem::remove(entry.path());
+    }
+  MPI_Barrier(comm);
+}
+
+
+
+void write_fields(const SwirlSolver    &solver,
+                  const RheologyFields &fields,
+                  const RunDirectory   &dir,
+                  const bool            hdf5,
+                  const MPI_Comm        comm)
+{
+  DataOut<2> data_out;
+  data_out.attach_dof_handler(solver.dof_handler());
+  data_out.add_data_vector(solver.solution(), "u_theta");
+  data_out.add_data_vector(solver.solution(), fields);
+  Vector<float> subdomain(solver.triangulation().n_active_cells());
+  for (auto &s : subdomain)
+    s = solver.triangulation().locally_owned_subdomain();
+  data_out.add_data_vector(subdomain, "subdomain");
+  const unsigned int degree = solver.dof_handler().get_fe().degree;
+  data_out.build_patches(solver.mapping(), degree, DataOut<2>::curved_inner_cells);
+
+  const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+  std::ostringstream piece;
+  data_out.write_vtu(piece);
+  dir.write("solution." + std::to_string(rank) + ".vtu", piece.str());
+  if (rank == 0)
+  {
+    std::vector<std::string> names;
+    for (unsigned int i = 0; i < n_ranks; ++i)
+      names.push_back("solution." + std::to_string(i) + ".vtu");
+    std::ostringstream record;
+    data_out.write_pvtu_record(record, names);
+    dir.write("solution.pvtu", record.str());
+  }
+  if (hdf5)
+  {
+    DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
+    data_out.write_filtered_data(filter);
+    data_out.write_hdf5_parallel(filter, dir.file("solution.h5"), comm);
+    const std::vector<XDMFEntry> entries{
+        data_out.create_xdmf_entry(filter, "solution.h5", 0.0, comm)};
+    data_out.write_xdmf_file(entries, dir.file("solution.xdmf"), comm);
+  }
+}
+
+
+
+/** @brief Volume fraction per height, r-weighted average of the closure over the cell. */
+std::vector<double> averaged_volume_fraction(const SwirlSolver                  &solver,
+                                             const rheology::RheologyParameters &rheology,
+                                             const rheology::ShearViscosity     &viscosity,
+                                             const LithostaticPressure          &pressure,
+                                             const double                        H)
+{
+  const unsigned int  n = pressure.n_intervals();
+  std::vector<double> sum(n + 1, 0.0), weight(n + 1, 0.0);
+  solver.for_each_quadrature_point(
+      [&](const Point<2> &x, double, const double gdot, const double JxW)
+      {
+        const auto         v   = viscosity.evaluate(gdot, std::max(pressure(x[1]), 0.0));
+        const double       phi = rheology.volume_fraction(v.numbers);
+        const unsigned int k   = std::min(n, static_cast<unsigned int>(std::lround(x[1] / H * n)));
+        sum[k] += phi * x[0] * JxW;
+        weight[k] += x[0] * JxW;
+      });
+  Utilities::MPI::sum(sum, solver.communicator(), sum);
+  Utilities::MPI::sum(weight, solver.communicator(), weight);
+  // Bins without quadrature points (fine table, coarse mesh) take the neighbours' values.
+  std::vector<double> phi(n + 1, -1.0);
+  for (unsigned int k = 0; k <= n; ++k)
+    if (weight[k] > 0.0)
+      phi[k] = sum[k] / weight[k];
+  double last = -1.0;
+  for (unsigned int k = 0; k <= n; ++k)
+    if (phi[k] >= 0.0)
+      last = phi[k];
+    else
+      phi[k] = last;
+  for (unsigned int k = n + 1; k-- > 0;)
+    if (phi[k] >= 0.0)
+      last = phi[k];
+    else
+      phi[k] = last;
+  return phi;
+}
+} // namespace
+
+
+
+SolveReport solve_split_bottom(const SolverParameters &parameters,
+                               const ParameterHandler &prm,
+                               const ParameterInput   &input,
+                               const MPI_Comm          comm)
+{
+  Timer              timer;
+  const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
+  ConditionalOStream pcout(std::cout, rank == 0 && !parameters.output.quiet);
+  if (parameters.mode == SolverParameters::Mode::full)
+    throw InputError("Parameter 'Mode' = full is not available in this version; use 'Mode = "
+                     "swirl'.");
+
+  const RunDirectory dir(parameters.output.directory);
+  remove_old_results(dir, comm);
+  if (rank == 0)
+    dir.record_parameters(input, prm);
+
+  const CellGeometry &geo = parameters.geometry;
+  const double        f   = parameters.rotation_frequency;
+  const double        H   = geo.filling_height;
+  const auto         &rh  = parameters.rheology;
+
+  auto staged = std::make_shared<StagedViscosity>(rh);
+  auto pressure =
+      std::make_shared<LithostaticPressure>(rh.material, H, rh.constant_volume_fraction);
+
+  SwirlSolver solver(
+      comm, geo, parameters.mesh, parameters.nonlinear, parameters.linear, parameters.output.quiet);
+  const double R_s = geo.split_radius;
+  // DESIGN 3.2: static inner wall and inner bottom, rotating outer wall and outer bottom; the
+  // split vertex itself gets the mean of the two sides.
+  solver.set_boundary_velocity(
+      [=](const Point<2> &x)
+      {
+        const double tol = 1e-9 * geo.outer_radius;
+        const double u   = 2.0 * M_PI * f * x[0];
+        if (std::abs(x[0] - geo.outer_radius) < tol)
+          return u;
+        if (std::abs(x[1]) < tol)
+          return std::abs(x[0] - R_s) < tol ? 0.5 * u : (x[0] > R_s ? u : 0.0);
+        return 0.0;
+      },
+      {boundary_id::inner_wall,
+       boundary_id::outer_wall,
+       boundary_id::inner_bottom,
+       boundary_id::outer_bottom});
+  solver.set_torque_boundaries({boundary_id::outer_wall, boundary_id::outer_bottom},
+                               {boundary_id::inner_wall, boundary_id::inner_bottom});
+  solver.set_viscosity(
+      [staged](const double gdot, const double p, const Point<2> &, const double floor)
+      {
+        const auto v = staged->at(floor).evaluate(gdot, std::max(p, 0.0));
+        return ViscosityValue{v.eta, v.deta_dgdot};
+      },
+      rh.regularization.strain_rate_floor);
+  solver.set_pressure([pressure](const double z) { return (*pressure)(z); });
+  solver.make_mesh();
+
+  SolveReport report;
+  report.n_cells   = solver.triangulation().n_global_active_cells();
+  report.n_dofs    = solver.dof_handler().n_dofs();
+  report.mpi_ranks = Utilities::MPI::n_mpi_processes(comm);
+  report.h_min     = solver.minimal_cell_diameter();
+  pcout << "granflow solve: swirl mode, " << report.n_cells << " cells, " << report.n_dofs
+        << " DoFs, " << report.mpi_ranks << " MPI rank(s)" << std::endl;
+
+  const rheology::ShearViscosity &final_viscosity = staged->at(rh.regularization.strain_rate_floor);
+  try
+  {
+    report.statistics = solver.solve(false);
+    if (rh.volume_fraction_model == rheology::RheologyParameters::VolumeFractionModel::closure)
+    {
+      bool converged = false;
+      for (unsigned int k = 0; k < parameters.nonlinear.pressure_iterations; ++k)
+      {
+        const double old_bottom = pressure->bottom();
+        pressure->set_volume_fraction(
+            averaged_volume_fraction(solver, rh, final_viscosity, *pressure, H));
+        ++report.pressure_iterations;
+        const double change = std::abs(pressure->bottom() - old_bottom) / old_bottom;
+        pcout << "  volume-fraction iteration " << k + 1 << ": bottom pressure "
+              << pressure->bottom() << " Pa, relative change " << change << std::endl;
+        if (change < parameters.nonlinear.pressure_tolerance)
+        {
+          converged = true;
+          break;
+        }
+        const SolveStatistics s = solver.solve(true);
+        report.statistics.newton_iterations += s.newton_iterations;
+        report.statistics.total_linear_iterations += s.total_linear_iterations;
+        report.statistics.final_residual = s.final_residual;
+        report.statistics.history.insert(
+            report.statistics.history.end(), s.history.begin(), s.history.end());
+      }
+      if (!converged)
+        throw ComputationError(
+            "the lithostatic pressure did not become consistent with the volume-fraction "
+            "closure within 'Nonlinear solver/Pressure iterations' = " +
+            std::to_string(parameters.nonlinear.pressure_iterations) +
+            " (criterion 'Nonlinear solver/Pressure tolerance'). Try more iterations, a "
+            "looser tolerance, or 'Rheology/Volume fraction/Model = constant'.");
+    }
+  }
+  catch (const ComputationError &)
+  {
+    if (rank == 0)
+      dir.write("failed_convergence.csv", convergence_csv(solver.solve_history()));
+    throw;
+  }
+
+  report.torques         = solver.torques();
+  report.bottom_pressure = pressure->bottom();
+  report.bands           = extract_shear_bands(
+      solver.dof_handler(),
+      solver.mapping(),
+      solver.solution(),
+      geo,
+      f,
+      parameters.output.band_heights,
+      parameters.output.radial_samples,
+      [pressure](double z) { return (*pressure)(z); },
+      final_viscosity);
+  if (parameters.output.write_fields)
+  {
+    const RheologyFields fields(final_viscosity, rh, *pressure, f);
+    write_fields(solver, fields, dir, parameters.output.write_hdf5, comm);
+  }
+  report.wall_time = timer.wall_time();
+
+  if (rank == 0)
+  {
+    dir.write("convergence.csv", convergence_csv(report.statistics));
+    dir.write("shear_band.csv", shear_bands_csv(report.bands));
+    const auto     mid     = interpolate_band(report.bands, 0.5 * H);
+    const auto    &surface = report.bands.back();
+    const auto    &st      = report.statistics;
+    nlohmann::json j;
+    j["converged"]                         = st.converged;
+    j["mode"]                              = "swirl";
+    j["newton_iterations"]                 = st.newton_iterations;
+    j["picard_iterations"]                 = st.picard_iterations;
+    j["continuation_stages"]               = st.stages;
+    j["linear_iterations_total"]           = st.total_linear_iterations;
+    j["linear_iterations_per_newton_step"] = st.newton_iterations + st.picard_iterations > 0
+                                                 ? static_cast<double>(st.total_linear_iterations) /
+                                                       (st.newton_iterations + st.picard_iterations)
+                                                 : 0.0;
+    j["final_residual"]                    = st.final_residual;
+    j["n_cells"]                           = report.n_cells;
+    j["n_dofs"]                            = report.n_dofs;
+    j["h_min_m"]                           = report.h_min;
+    j["mpi_ranks"]                         = report.mpi_ranks;
+    j["wall_time_s"]                       = report.wall_time;
+    j["torque_rotating_Nm"]                = report.torques.rotating;
+    j["torque_static_Nm"]                  = report.torques.stationary;
+    j["torque_relative_imbalance"]         = report.torques.relative_imbalance();
+    j["torque_rotating_face_integral_Nm"]  = report.torques.rotating_flux;
+    j["torque_static_face_integral_Nm"]    = report.torques.static_flux;
+    j["bottom_pressure_Pa"]                = report.bottom_pressure;
+    j["volume_fraction_iterations"]        = report.pressure_iterations;
+    j["strain_rate_floor_per_s"]           = rh.regularization.strain_rate_floor;
+    j["rotation_frequency_rps"]            = f;
+    j["R_c_mid_height_m"]                  = mid.R_c;
+    j["W_mid_height_m"]                    = mid.W;
+    j["R_c_surface_m"]                     = surface.R_c;
+    j["W_surface_m"]                       = surface.W;
+#ifdef GRANFLOW_LA_PETSC
+    j["linear_algebra"] = "PETSc";
+#else
+    j["linear_algebra"] = "Trilinos";
+#endif
+    j["linear_solver"] = parameters.linear.type;
+    // Written last: its presence marks a complete run.
+    dir.write("summary.json", j.dump(2) + "\n");
+  }
+  pcout << "granflow solve: converged in " << report.statistics.newton_iterations
+        << " Newton steps, torque " << report.torques.rotating << " N m (imbalance "
+        << report.torques.relative_imbalance()
+        << "), R_c(H/2) = " << interpolate_band(report.bands, 0.5 * H).R_c
+        << " m, R_c(H) = " << report.bands.back().R_c << " m, " << report.wall_time << " s"
+        << std::endl;
+  return report;
+}
+
+
+
+std::vector<SolveReport> refine_split_bottom(const SolverParameters &parameters,
+                                             const ParameterHandler &prm,
+                                             const ParameterInput   &input,
+                                             const unsigned int      levels,
+                                             const MPI_Comm          comm)
+{
+  if (levels < 1)
+    throw InputError("refine: --levels must be >= 1.");
+  const RunDirectory dir(parameters.output.directory);
+  if (Utilities::MPI::this_mpi_process(comm) == 0)
+  {
+    std::filesystem::remove(dir.file("refinement.csv"));
+    dir.record_parameters(input, prm);
+  }
+  std::vector<SolveReport> reports;
+  for (unsigned int level = 0; level < levels; ++level)
+  {
+    SolverParameters p = parameters;
+    p.mesh.global_refinements += level;
+    p.output.directory = dir.file("level_" + std::to_string(level));
+    reports.push_back(solve_split_bottom(p, prm, input, comm));
+  }
+
+  const double H     = parameters.geometry.filling_height;
+  auto         order = [&](const unsigned int k, auto quantity) -> std::string
+  {
+    if (k < 2)
+      return "";
+    const double d1 = quantity(reports[k - 1]) - quantity(reports[k - 2]);
+    const double d2 = quantity(reports[k]) - quantity(reports[k - 1]);
+    if (d1 == 0.0 || d2 == 0.0)
+      return "";
+    std::ostringstream s;
+    s << std::log(std::abs(d1 / d2)) / std::log(2.0);
+    return s.str();
+  };
+  auto torque = [](const SolveReport &r) { return r.torques.rotating; };
+  auto rc_mid = [H](const SolveReport &r) { return interpolate_band(r.bands, 0.5 * H).R_c; };
+  auto w_mid  = [H](const SolveReport &r) { return interpolate_band(r.bands, 0.5 * H).W; };
+
+  std::ostringstream out;
+  out << "level,n_cells,n_dofs,h_min,newton_iterations,linear_iterations_per_step,wall_time_s,"
+         "torque,R_c_quarter,W_quarter,R_c_half,W_half,R_c_three_quarter,W_three_quarter,"
+         "R_c_surface,W_surface,torque_order,R_c_half_order,W_half_order\n"
+      << std::setprecision(10);
+  for (unsigned int k = 0; k < reports.size(); ++k)
+  {
+    const auto  &r     = reports[k];
+    const auto  &s     = r.statistics;
+    const double steps = s.newton_iterations + s.picard_iterations;
+    out << k << ',' << r.n_cells << ',' << r.n_dofs << ',' << r.h_min << ',' << s.newton_iterations
+        << ',' << (steps > 0 ? s.total_linear_iterations / steps : 0.0) << ',' << r.wall_time << ','
+        << r.torques.rotating;
+    for (const double z : {0.25 * H, 0.5 * H, 0.75 * H})
+    {
+      const auto b = interpolate_band(r.bands, z);
+      out << ',' << b.R_c << ',' << b.W;
+    }
+    out << ',' << r.bands.back().R_c << ',' << r.bands.back().W << ',' << order(k, torque) << ','
+        << order(k, rc_mid) << ',' << order(k, w_mid) << '\n';
+  }
+  if (Utilities::MPI::this_mpi_process(comm) == 0)
+    dir.write("refinement.csv", out.str());
+  return reports;
+}
+} // namespace granflow::solver

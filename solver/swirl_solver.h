@@ -1,0 +1,177 @@
+#pragma once
+
+#include "solver/flow_solver.h"
+#include "solver/linear_algebra.h"
+#include "solver/solver_parameters.h"
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/lac/affine_constraints.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+
+namespace granflow::solver
+{
+/**
+ * @brief Swirl-only axisymmetric flow: the azimuthal velocity u_theta(r, z) on the r-z half plane
+ * with u_r = u_z = 0, Eq. A.3 without inertia (which vanishes for pure swirl).
+ *
+ * Strong form: (1/r^2) d/dr (r^2 s_rt) + d/dz s_zt + f = 0 with s_rt = eta_s (du/dr - u/r),
+ * s_zt = eta_s du/dz (s = 2 eta_s D). Weak form with the r weight of the axisymmetric volume:
+ *   R(v) = int eta_s g(u) . g(v) r dr dz - int f v r dr dz,  g(u) = (du/dr - u/r, du/dz),
+ * gdot = |g(u)| / 2 (Eq. 2.4, DESIGN 2). The Newton Jacobian adds
+ *   int (d eta_s/d gdot) / (4 gdot) (g(u).g(du)) (g(u).g(v)) r,
+ * symmetric; where shear thinning would make it indefinite the derivative term is damped
+ * (Fraters et al. 2019), so CG + AMG applies. Boundaries without a prescribed u_theta are
+ * traction free.
+ */
+class SwirlSolver
+{
+public:
+  /** @brief A solver on @p communicator; call make_mesh() (or use triangulation()) and solve(). */
+  SwirlSolver(MPI_Comm                         communicator,
+              const CellGeometry              &geometry,
+              const MeshParameters            &mesh,
+              const NonlinearSolverParameters &nonlinear,
+              const LinearSolverParameters    &linear,
+              bool                             quiet);
+
+  /** @brief Prescribe u_theta = @p velocity(r, z) on the boundaries @p ids (others traction free).
+   */
+  void set_boundary_velocity(std::function<double(const dealii::Point<2> &)> velocity,
+                             const std::set<dealii::types::boundary_id>     &ids);
+
+  /** @brief Which prescribed boundaries count as rotating / static for the torques. */
+  void set_torque_boundaries(const std::set<dealii::types::boundary_id> &rotating,
+                             const std::set<dealii::types::boundary_id> &stationary);
+
+  /** @brief The viscosity law and the strain-rate floor of the last continuation stage. */
+  void set_viscosity(ViscosityFunction viscosity, double final_strain_rate_floor);
+
+  /** @brief The rheology pressure p(z) [Pa] (lithostatic). */
+  void set_pressure(std::function<double(double z)> pressure);
+
+  /** @brief A body force f_theta(r, z) per volume [N/m^3] (manufactured solutions). */
+  void set_body_force(std::function<double(const dealii::Point<2> &)> force);
+
+  /** @brief Generate the graded split-bottom mesh and set up the degrees of freedom. */
+  void make_mesh();
+
+  /** @brief Refine all cells once (keeps nothing of the solution). */
+  void refine_global();
+
+  /** @brief Distribute DoFs, build constraints, sparsity, vectors (after any mesh change). */
+  void setup();
+
+  /**
+   * @brief Solve: Newtonian start, Picard steps, then Newton with line search for each stage of
+   * the strain-rate-floor continuation. With @p warm_start the present solution is the initial
+   * guess and only the final stage is run.
+   * @throws ComputationError naming the criterion that failed and what to try.
+   */
+  SolveStatistics solve(bool warm_start = false);
+
+  /** @brief The statistics of the last solve() (also of one that failed). */
+  const SolveStatistics &solve_history() const { return last_stats; }
+
+  /** @brief Torques on the rotating and static boundaries of the present solution. */
+  Torques torques() const;
+
+  /** @brief L2 norm of u_theta - @p exact (r-weighted: the axisymmetric volume / 2 pi). */
+  double l2_error(const dealii::Function<2> &exact) const;
+
+  /**
+   * @brief Relative difference between the assembled Jacobian applied to a fixed pseudo-random
+   * direction and the central finite difference of the residual, at the present solution with
+   * the strain-rate floor @p floor.
+   */
+  double jacobian_check(double floor, double epsilon) const;
+
+  /** @brief Called with (x, u_theta, gdot, JxW) at every locally owned quadrature point. */
+  using QuadraturePointVisitor =
+      std::function<void(const dealii::Point<2> &, double, double, double)>;
+  /** @brief Visit all locally owned quadrature points of the present solution. */
+  void for_each_quadrature_point(const QuadraturePointVisitor &visit) const;
+
+  /** @brief Smallest cell diameter [m]. */
+  double minimal_cell_diameter() const;
+
+  const dealii::parallel::distributed::Triangulation<2> &triangulation() const { return tria; }
+  dealii::parallel::distributed::Triangulation<2>       &triangulation() { return tria; }
+  const dealii::DoFHandler<2>                           &dof_handler() const { return dofs; }
+  const dealii::Mapping<2>                              &mapping() const { return map; }
+  /** @brief The present u_theta with ghost values. */
+  const LA::MPI::Vector &solution() const { return present_solution; }
+  /** @brief The rheology pressure at height @p z. */
+  double pressure(double z) const { return pressure_function(z); }
+  /** @brief The MPI communicator. */
+  MPI_Comm communicator() const { return mpi_communicator; }
+
+private:
+  enum class Linearization
+  {
+    newtonian, ///< eta = 1: linear start
+    picard,    ///< eta frozen at the present solution
+    newton     ///< full Jacobian
+  };
+
+  /** @brief Residual (interior into @p rhs as -R, all into @p full) and optionally the matrix. */
+  void assemble(const LA::MPI::Vector &evaluation_point,
+                double                 floor,
+                Linearization          linearization,
+                bool                   assemble_matrix,
+                LA::MPI::Vector       &rhs,
+                LA::MPI::Vector       &full) const;
+
+  /** @brief ||interior residual|| / ||reaction||, from the two assembled vectors. */
+  double residual_ratio(const LA::MPI::Vector &rhs, const LA::MPI::Vector &full) const;
+
+  /** @brief The continuation stages of solve(), recording into @p stats. */
+  void solve_stages(bool warm_start, SolveStatistics &stats);
+
+  /** @brief Set the entries of constrained DoFs to zero. */
+  void zero_constrained_entries(LA::MPI::Vector &v) const;
+
+  /** @brief Solve system_matrix x = b; returns iterations. */
+  unsigned int solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b);
+
+  MPI_Comm                                        mpi_communicator;
+  CellGeometry                                    geometry;
+  MeshParameters                                  mesh_parameters;
+  NonlinearSolverParameters                       nonlinear;
+  LinearSolverParameters                          linear;
+  dealii::ConditionalOStream                      pcout;
+  dealii::parallel::distributed::Triangulation<2> tria;
+  dealii::FE_Q<2>                                 fe;
+  dealii::MappingQ<2>                             map;
+  dealii::DoFHandler<2>                           dofs;
+
+  std::function<double(const dealii::Point<2> &)> boundary_velocity;
+  std::set<dealii::types::boundary_id>            dirichlet_ids;
+  std::set<dealii::types::boundary_id>            rotating_ids, stationary_ids;
+  ViscosityFunction                               viscosity;
+  double                                          final_floor = 1e-4;
+  std::function<double(double)>                   pressure_function;
+  std::function<double(const dealii::Point<2> &)> body_force;
+
+  dealii::IndexSet                  locally_owned, locally_relevant;
+  dealii::AffineConstraints<double> hanging_constraints, zero_constraints, nonzero_constraints;
+  std::map<dealii::types::global_dof_index, double> rotating_weights, stationary_weights;
+  dealii::IndexSet                                  dirichlet_dofs;
+
+  LA::MPI::SparseMatrix system_matrix;
+  LA::MPI::Vector       present_solution; // ghosted
+  LA::MPI::Vector       system_rhs, full_residual, newton_update;
+  bool                  have_solution = false;
+  SolveStatistics       last_stats;
+};
+} // namespace granflow::solver

@@ -57,6 +57,7 @@ option(GRANFLOW_BUILD_TESTS "Build the test suite" ON)
 
 add_subdirectory(core)
 add_subdirectory(rheology)
+add_subdirectory(dem_calibration/compare)
 if(GRANFLOW_WITH_SOLVER)
   add_subdirectory(solver)
 endif()

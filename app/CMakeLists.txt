@@ -1,7 +1,7 @@
 # The granflow executable: subcommands in thin files over the libraries. Each component lists
 # its command sources in GRANFLOW_<COMPONENT>_COMMAND_SOURCES (set in its own CMakeLists.txt).
-set(_sources granflow.cc parameter_options.cc rheology_command.cc)
-set(_libraries granflow_rheology granflow_core)
+set(_sources granflow.cc parameter_options.cc rheology_command.cc compare_command.cc)
+set(_libraries granflow_compare granflow_rheology granflow_core)
 set(_definitions "")
 foreach(_component SOLVER DEM CALIBRATION PTV)
   if(GRANFLOW_WITH_${_component})
@@ -13,6 +13,7 @@ endforeach()
 add_executable(granflow ${_sources})
 target_include_directories(granflow PRIVATE ${CLI11_INCLUDE_DIR} ${CMAKE_SOURCE_DIR})
 target_link_libraries(granflow ${_libraries})
-target_compile_definitions(granflow PRIVATE ${_definitions})
+target_compile_definitions(granflow PRIVATE ${_definitions}
+  GRANFLOW_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
 set_target_properties(granflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 deal_ii_setup_target(granflow)

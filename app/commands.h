@@ -50,6 +50,9 @@ bool prepare_parameters(const ParameterOptions                                &o
 /** @brief `granflow rheology` (rheology_command.cc). */
 void add_rheology_command(CLI::App &app);
 
+/** @brief `granflow compare` (compare_command.cc). */
+void add_compare_command(CLI::App &app);
+
 /** @brief Continuum commands: solve, refine, ... (solver_commands.cc). */
 void add_solver_commands(CLI::App &app);
 

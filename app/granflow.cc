@@ -37,6 +37,7 @@ int main(int argc, char **argv)
              "1 internal error.");
 
   granflow::app::add_rheology_command(app);
+  granflow::app::add_compare_command(app);
 #ifdef GRANFLOW_WITH_SOLVER
   granflow::app::add_solver_commands(app);
 #endif

@@ -1,0 +1,119 @@
+// `granflow compare`: continuum shear band vs DEM (and experiment), CSV + JSON + plot.
+#include "app/commands.h"
+
+#include "core/input_error.h"
+#include "core/run_directory.h"
+#include "dem_calibration/compare/band_comparison.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+namespace granflow::app
+{
+namespace
+{
+struct CompareOptions
+{
+  std::string continuum_dir, dem_dir, experiment_file, output_dir;
+  bool        plot = true;
+};
+
+
+
+std::string find_band_table(const std::string              &directory,
+                            const std::vector<std::string> &names,
+                            const std::string              &option)
+{
+  for (const auto &name : names)
+  {
+    const auto path = std::filesystem::path(directory) / name;
+    if (std::filesystem::exists(path))
+      return path.string();
+  }
+  throw InputError(option + " '" + directory + "': no " + names.front() +
+                   " in it (is it the output directory of the right command?).");
+}
+
+
+
+// The plot is a convenience: CSV and JSON are the results; a missing Python only warns.
+void make_plot(const CompareOptions &o, const RunDirectory &out)
+{
+  const char                 *env_dir = std::getenv("GRANFLOW_SCRIPTS_DIR");
+  const std::filesystem::path script =
+      std::filesystem::path(env_dir ? env_dir : GRANFLOW_SCRIPTS_DIR) / "plot_comparison.py";
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::string command = python + " '" + script.string() + "' --out '" + out.path() +
+                        "' --continuum '" + o.continuum_dir + "'";
+  if (!o.dem_dir.empty())
+    command += " --dem '" + o.dem_dir + "'";
+  if (std::system(command.c_str()) != 0)
+    std::cerr << "granflow compare: warning: the plot could not be made (" << command
+              << "); comparison.csv and comparison.json are complete.\n";
+}
+
+
+
+void run_compare(const CompareOptions &o)
+{
+  if (o.dem_dir.empty() && o.experiment_file.empty())
+    throw InputError("give --dem DIR and/or --experiment FILE to compare the continuum run with.");
+  const auto continuum =
+      compare::BandTable::read(find_band_table(o.continuum_dir, {"shear_band.csv"}, "--continuum"));
+  std::optional<compare::BandTable> dem;
+  if (!o.dem_dir.empty())
+    dem = compare::BandTable::read(
+        find_band_table(o.dem_dir, {"dem_shear_band.csv", "shear_band.csv"}, "--dem"));
+  std::vector<compare::SurfaceBand> experiment;
+  if (!o.experiment_file.empty())
+    experiment = compare::read_surface_bands(o.experiment_file, continuum.z_max());
+
+  const auto torque_continuum = compare::read_torque(o.continuum_dir);
+  const auto torque_dem       = o.dem_dir.empty() ? std::nullopt : compare::read_torque(o.dem_dir);
+  auto result = compare::compare_bands(continuum, dem, experiment, torque_continuum, torque_dem);
+  result.summary["continuum_directory"] = o.continuum_dir;
+  result.summary["dem_directory"]       = o.dem_dir;
+  result.summary["experiment_file"]     = o.experiment_file;
+
+  const RunDirectory out(o.output_dir);
+  out.write("comparison.csv",
+            result.table.to_string({"granflow compare: continuum vs DEM shear band (SI units: m)",
+                                    "dR_c = R_c_continuum - R_c_dem, dW = W_continuum - W_dem"}));
+  out.write("comparison.json", result.summary.dump(2) + "\n");
+  std::cout << "compare: " << result.table.n_rows() << " heights";
+  if (dem)
+    std::cout << ", max |dR_c| = " << result.summary["max_abs_dR_c_m"].get<double>() * 1e3
+              << " mm, rms |dR_c| = " << result.summary["rms_dR_c_m"].get<double>() * 1e3
+              << " mm, mean relative width error = "
+              << result.summary["mean_relative_width_error"].get<double>();
+  std::cout << "\n";
+  if (o.plot)
+    make_plot(o, out);
+}
+} // namespace
+
+
+
+void add_compare_command(CLI::App &app)
+{
+  auto *command = app.add_subcommand(
+      "compare",
+      "Compare a continuum shear band (granflow solve output) with DEM (granflow "
+      "calibrate output) and/or an experiment; writes comparison.csv, comparison.json "
+      "and comparison.png.");
+  auto o = std::make_shared<CompareOptions>();
+  command->add_option("--continuum", o->continuum_dir, "Output directory of granflow solve")
+      ->required();
+  command->add_option(
+      "--dem", o->dem_dir, "Output directory of granflow calibrate (dem_shear_band.csv)");
+  command->add_option("--experiment",
+                      o->experiment_file,
+                      "Surface band CSV: granflow ptv surface_band.csv (R_c,W in m) or a table "
+                      "with H_mm,R_c_mm,W_mm columns");
+  command->add_option("--out", o->output_dir, "Output directory")->required();
+  command->add_flag("!--no-plot", o->plot, "Do not call the plotting script");
+  command->callback([o]() { run_compare(*o); });
+}
+} // namespace granflow::app

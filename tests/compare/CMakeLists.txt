@@ -1,0 +1,23 @@
+add_executable(compare_test compare_test.cc)
+target_link_libraries(compare_test granflow_compare GTest::gtest_main)
+target_compile_definitions(compare_test PRIVATE
+  GRANFLOW_COMPARE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+deal_ii_setup_target(compare_test)
+gtest_discover_tests(compare_test PROPERTIES LABELS compare)
+
+# The command: CSV/JSON written, statistics printed, plot made (matplotlib is a dependency).
+set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)
+granflow_add_cli_test(NAME compare_cli_dem EXIT_CODE 0 LABEL compare
+  MATCH "compare: 7 heights, max \\|dR_c\\| = 1 mm, rms \\|dR_c\\| = 1 mm, mean relative width error = 0\\.0909"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow compare --continuum ${D}/continuum --dem ${D}/dem
+          --experiment ${D}/surface_band.csv --out ${CMAKE_CURRENT_BINARY_DIR}/out_dem)
+granflow_add_cli_test(NAME compare_cli_outputs EXIT_CODE 0 LABEL compare
+  MATCH "comparison.csv.*comparison.json.*comparison.png"
+  COMMAND ls ${CMAKE_CURRENT_BINARY_DIR}/out_dem)
+set_tests_properties(compare_cli_outputs PROPERTIES DEPENDS compare_cli_dem)
+granflow_add_cli_test(NAME compare_cli_needs_reference EXIT_CODE 2 LABEL compare
+  MATCH "give --dem DIR and/or --experiment FILE"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow compare --continuum ${D}/continuum --out ${CMAKE_CURRENT_BINARY_DIR}/out_x)
+granflow_add_cli_test(NAME compare_cli_missing_band EXIT_CODE 2 LABEL compare
+  MATCH "--dem '.*': no dem_shear_band.csv"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow compare --continuum ${D}/continuum --dem ${D} --out ${CMAKE_CURRENT_BINARY_DIR}/out_y)

@@ -1,0 +1,490 @@
+// Verification and regression tests of the continuum solver (solver/).
+#include "core/erf_profile_fit.h"
+#include "core/input_error.h"
+#include "core/parameter_input.h"
+#include "solver/solver_parameters.h"
+#include "solver/split_bottom_mesh.h"
+#include "solver/split_bottom_run.h"
+#include "solver/swirl_solver.h"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace granflow;
+using namespace granflow::solver;
+
+namespace
+{
+const std::string source_dir = GRANFLOW_SOURCE_DIR;
+const std::string output_dir = GRANFLOW_TEST_OUTPUT_DIR;
+
+/** The split-bottom parameters of @p file with @p overrides; output in the build tree. */
+struct Case
+{
+  dealii::ParameterHandler prm;
+  ParameterInput           input;
+  SolverParameters         parameters;
+
+  Case(const std::string &file, std::vector<std::string> overrides, const std::string &name)
+  {
+    SolverParameters::declare_parameters(prm);
+    input.parameter_file = source_dir + "/parameter_files/" + file;
+    overrides.push_back("Output/Directory=" + output_dir + "/" + name);
+    overrides.push_back("Output/Quiet=true");
+    overrides.push_back("Output/Write fields=false");
+    input.overrides = overrides;
+    read_parameters(prm, input);
+    parameters.parse_parameters(prm);
+  }
+
+  SolveReport solve(MPI_Comm comm = MPI_COMM_WORLD)
+  {
+    return solve_split_bottom(parameters, prm, input, comm);
+  }
+};
+
+
+
+double order(const double e_coarse, const double e_fine)
+{
+  return std::log(e_coarse / e_fine) / std::log(2.0);
+}
+
+
+
+/** A swirl solver on the cell [1, 2] x [0, 1] (dimensionless) with uniform cells. */
+std::unique_ptr<SwirlSolver> unit_cell_solver(const unsigned int radial_cells,
+                                              const unsigned int vertical_cells)
+{
+  CellGeometry g;
+  g.inner_radius   = 1.0;
+  g.outer_radius   = 2.0;
+  g.split_radius   = 1.5;
+  g.filling_height = 1.0;
+  MeshParameters m;
+  m.radial_cells      = radial_cells;
+  m.vertical_cells    = vertical_cells;
+  m.radial_grading    = 1.0;
+  m.vertical_grading  = 1.0;
+  m.split_refinements = 0;
+  NonlinearSolverParameters n;
+  n.picard_iterations        = 0;
+  n.continuation_start_floor = 0.0; // no continuation
+  n.tolerance                = 1e-11;
+  LinearSolverParameters l;
+  l.relative_tolerance = 1e-12;
+  return std::make_unique<SwirlSolver>(MPI_COMM_WORLD, g, m, n, l, true);
+}
+} // namespace
+
+
+
+TEST(ErfProfileFit, RecoversKnownBand)
+{
+  std::vector<double> r, omega;
+  for (int i = 0; i < 200; ++i)
+  {
+    r.push_back(0.0147 + (0.110 - 0.0147) * i / 199.0);
+    // A small deterministic perturbation: the fit must still land on the true values.
+    omega.push_back(0.49 + 0.51 * std::erf((r.back() - 0.0731) / 0.0087) +
+                    1e-4 * std::sin(37.0 * i));
+  }
+  const ErfProfileFit fit = fit_erf_profile(r, omega);
+  EXPECT_TRUE(fit.converged);
+  EXPECT_NEAR(fit.A, 0.49, 1e-4);
+  EXPECT_NEAR(fit.B, 0.51, 1e-4);
+  EXPECT_NEAR(fit.R_c, 0.0731, 1e-6);
+  EXPECT_NEAR(fit.W, 0.0087, 1e-6);
+  EXPECT_LT(fit.rms, 1e-4);
+}
+
+
+
+// Cylindrical Couette flow, constant viscosity, no split: u = A r + B / r with u(R_i) = 0 and
+// u(R_o) = R_o (unit angular velocity); top and bottom traction free (du/dz = 0 holds exactly).
+TEST(SwirlSolver, CouetteConvergesWithThirdOrder)
+{
+  const double R_i = 1.0, R_o = 2.0;
+  const double A = R_o * R_o / (R_o * R_o - R_i * R_i), B = -A * R_i * R_i;
+  dealii::FunctionFromFunctionObjects<2> exact(
+      {[=](const dealii::Point<2> &x) { return A * x[0] + B / x[0]; }});
+  std::vector<double> errors, torque_errors;
+  for (unsigned int level = 0; level < 5; ++level)
+  {
+    auto solver = unit_cell_solver(2u << level, 1u << level);
+    solver->set_boundary_velocity([=](const dealii::Point<2> &x) { return A * x[0] + B / x[0]; },
+                                  {boundary_id::inner_wall, boundary_id::outer_wall});
+    solver->set_torque_boundaries({boundary_id::outer_wall}, {boundary_id::inner_wall});
+    solver->set_viscosity(
+        [](double, double, const dealii::Point<2> &, double) {
+          return ViscosityValue{1.0, 0.0};
+        },
+        1e-4);
+    solver->make_mesh();
+    solver->solve();
+    errors.push_back(solver->l2_error(exact));
+    // Exact torque: 2 pi R^2 H s_rt with s_rt = eta (u_r - u/r) = -2 eta B / r^2, so
+    // T = -4 pi eta B H (eta = H = 1).
+    const Torques t = solver->torques();
+    torque_errors.push_back(std::abs(t.rotating + 4.0 * M_PI * B) / (4.0 * M_PI * std::abs(B)));
+    EXPECT_LT(torque_errors.back(), 1e-3);
+    EXPECT_LT(t.relative_imbalance(), 1e-9);
+  }
+  EXPECT_LT(torque_errors.back(), 2e-6);
+  for (unsigned int k = 1; k < torque_errors.size(); ++k)
+    EXPECT_GE(order(torque_errors[k - 1], torque_errors[k]), 3.0);
+  for (unsigned int k = 1; k < errors.size(); ++k)
+  {
+    std::cout << "Couette Q2: level " << k << " L2 error " << errors[k] << " order "
+              << order(errors[k - 1], errors[k]) << std::endl;
+    EXPECT_GE(order(errors[k - 1], errors[k]), 2.8);
+  }
+}
+
+
+
+// Manufactured swirl with spatially varying viscosity eta = 1 + r + z and u = r^2 sin z:
+// f = -[(1/r^2) d/dr(r^2 eta (u_r - u/r)) + d/dz(eta u_z)]
+//   = -(r sin z + 3 eta sin z + r^2 cos z - eta r^2 sin z).
+TEST(SwirlSolver, ManufacturedVariableViscosityConverges)
+{
+  auto u_exact = [](const dealii::Point<2> &x) { return x[0] * x[0] * std::sin(x[1]); };
+  dealii::FunctionFromFunctionObjects<2> exact({u_exact});
+  std::vector<double>                    errors;
+  for (unsigned int level = 0; level < 4; ++level)
+  {
+    auto solver = unit_cell_solver(2u << level, 2u << level);
+    solver->set_boundary_velocity(u_exact, {0, 1, 2, 3, 4});
+    solver->set_viscosity(
+        [](double, double, const dealii::Point<2> &x, double) {
+          return ViscosityValue{1.0 + x[0] + x[1], 0.0};
+        },
+        1e-4);
+    solver->set_body_force(
+        [](const dealii::Point<2> &x)
+        {
+          const double r = x[0], z = x[1], eta = 1.0 + r + z;
+          return -(r * std::sin(z) + 3.0 * eta * std::sin(z) + r * r * std::cos(z) -
+                   eta * r * r * std::sin(z));
+        });
+    solver->make_mesh();
+    solver->solve();
+    errors.push_back(solver->l2_error(exact));
+  }
+  for (unsigned int k = 1; k < errors.size(); ++k)
+  {
+    std::cout << "MMS Q2: level " << k << " L2 error " << errors[k] << " order "
+              << order(errors[k - 1], errors[k]) << std::endl;
+    EXPECT_GE(order(errors[k - 1], errors[k]), 2.8);
+  }
+}
+
+
+
+// Smooth shear thinning (Carreau, n = 0.3) in the split-bottom geometry: the assembled Jacobian
+// equals the finite-difference derivative of the residual, and Newton converges quadratically.
+TEST(SwirlSolver, JacobianAndQuadraticConvergence)
+{
+  CellGeometry   g;
+  MeshParameters m;
+  m.radial_cells      = 24;
+  m.vertical_cells    = 8;
+  m.split_refinements = 2;
+  NonlinearSolverParameters n;
+  n.picard_iterations        = 2;
+  n.continuation_start_floor = 0.0;
+  n.tolerance                = 1e-13;
+  LinearSolverParameters l;
+  l.relative_tolerance = 1e-12;
+  SwirlSolver  solver(MPI_COMM_WORLD, g, m, n, l, true);
+  const double f = 0.01, R_s = g.split_radius;
+  solver.set_boundary_velocity(
+      [=](const dealii::Point<2> &x)
+      {
+        if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
+          return 2.0 * M_PI * f * x[0];
+        return 0.0;
+      },
+      {0, 1, 2, 3});
+  const double gc = 0.01, power = 0.3;
+  solver.set_viscosity(
+      [=](const double gdot, double, const dealii::Point<2> &, double)
+      {
+        const double s = 1.0 + (gdot / gc) * (gdot / gc);
+        const double e = std::pow(s, 0.5 * (power - 1.0));
+        return ViscosityValue{e, e * (power - 1.0) / s * gdot / (gc * gc)};
+      },
+      1e-4);
+  solver.make_mesh();
+  const SolveStatistics stats = solver.solve();
+
+  std::vector<double> residuals;
+  for (const auto &rec : stats.history)
+    if (rec.kind == "newton" || rec.kind == "converged")
+      residuals.push_back(rec.residual);
+  ASSERT_GE(residuals.size(), 3u);
+  // Quadratic: in the asymptotic range log r_{k+1} / log r_k approaches 2.
+  int quadratic_steps = 0;
+  for (std::size_t k = 0; k + 1 < residuals.size(); ++k)
+  {
+    std::cout << "Newton residual " << residuals[k] << " -> " << residuals[k + 1] << std::endl;
+    if (residuals[k] < 1e-2 && residuals[k + 1] > 1e-12)
+    {
+      EXPECT_GT(std::log(residuals[k + 1]) / std::log(residuals[k]), 1.8);
+      ++quadratic_steps;
+    }
+  }
+  EXPECT_GE(quadratic_steps, 1);
+  EXPECT_LE(stats.newton_iterations, 8u);
+
+  const double fd = solver.jacobian_check(1e-4, 1e-6);
+  std::cout << "Jacobian vs finite difference: relative difference " << fd << std::endl;
+  EXPECT_LT(fd, 1e-6);
+}
+
+
+
+// The generalized rheology: Jacobian at the converged dry state (the regularization and the
+// viscosity bounds are part of the law; away from the clipping the derivative is exact).
+TEST(SplitBottom, RheologyJacobianMatchesFiniteDifference)
+{
+  CellGeometry   g;
+  MeshParameters m;
+  m.radial_cells      = 24;
+  m.vertical_cells    = 8;
+  m.split_refinements = 1;
+  NonlinearSolverParameters    n;
+  LinearSolverParameters       l;
+  SwirlSolver                  solver(MPI_COMM_WORLD, g, m, n, l, true);
+  rheology::RheologyParameters rh;
+  rheology::Regularization     reg = rh.regularization;
+  reg.strain_rate_floor            = 1e-2;
+  const rheology::ShearViscosity visc(rh.material, rh.create_friction_law(), reg);
+  const double                   f = 0.01, R_s = g.split_radius;
+  solver.set_boundary_velocity(
+      [=](const dealii::Point<2> &x)
+      {
+        if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
+          return 2.0 * M_PI * f * x[0];
+        return 0.0;
+      },
+      {0, 1, 2, 3});
+  solver.set_viscosity(
+      [&](const double gdot, const double p, const dealii::Point<2> &, double)
+      {
+        const auto v = visc.evaluate(gdot, p);
+        return ViscosityValue{v.eta, v.deta_dgdot};
+      },
+      1e-2);
+  solver.set_pressure([&](const double z) { return 9.81 * 2000 * 0.6 * (0.04 - z); });
+  solver.make_mesh();
+  solver.solve();
+  const double fd = solver.jacobian_check(1e-2, 1e-6);
+  std::cout << "generalized rheology Jacobian vs finite difference: " << fd << std::endl;
+  EXPECT_LT(fd, 1e-5);
+}
+
+
+
+namespace
+{
+struct ReferenceBand
+{
+  double z, R_c, W;
+};
+
+std::vector<ReferenceBand> read_reference(const std::string &path)
+{
+  std::ifstream              in(path);
+  std::vector<ReferenceBand> rows;
+  std::string                line;
+  while (std::getline(in, line))
+  {
+    if (line.empty() || line[0] == '#' || line[0] == 'z')
+      continue;
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream s(line);
+    ReferenceBand      r;
+    s >> r.z >> r.R_c >> r.W;
+    rows.push_back(r);
+  }
+  return rows;
+}
+} // namespace
+
+
+
+// Coarse split-bottom regression. The reference (tests/solver/data/split_bottom_dry_reference.csv)
+// is the shear_band.csv of refinement level 3 of parameter_files/refinement_study.prm (61458
+// cells, 246951 DoFs, 16x finer cells than here): the coarse mesh must reproduce the converged
+// band within 0.5 mm at every height.
+TEST(SplitBottom, CoarseRegressionAgainstFineReference)
+{
+  Case        c("refinement_study.prm", {}, "regression");
+  SolveReport report = c.solve();
+  const auto ref = read_reference(source_dir + "/tests/solver/data/split_bottom_dry_reference.csv");
+  ASSERT_EQ(ref.size(), report.bands.size());
+  for (std::size_t k = 0; k < ref.size(); ++k)
+  {
+    EXPECT_NEAR(report.bands[k].z, ref[k].z, 1e-12);
+    EXPECT_NEAR(report.bands[k].R_c, ref[k].R_c, 0.5e-3) << "z = " << ref[k].z;
+    EXPECT_NEAR(report.bands[k].W, ref[k].W, 0.5e-3) << "z = " << ref[k].z;
+  }
+}
+
+
+
+// Physics of the default dry case (parameter_files/split_bottom_dry.prm, its own mesh).
+TEST(SplitBottom, DryPhysicsSanity)
+{
+  Case        c("split_bottom_dry.prm", {}, "dry");
+  SolveReport r = c.solve();
+  const auto &b = r.bands;
+  ASSERT_GE(b.size(), 30u);
+  for (std::size_t k = 0; k + 1 < b.size(); ++k)
+  {
+    EXPECT_LT(b[k + 1].R_c, b[k].R_c) << "R_c must decrease with height, z = " << b[k].z;
+    EXPECT_GT(b[k + 1].W, b[k].W) << "W must increase with height, z = " << b[k].z;
+    EXPECT_TRUE(b[k].fit_ok);
+  }
+  EXPECT_GT(b.back().R_c, 0.065);
+  EXPECT_LT(b.back().R_c, 0.080);
+  EXPECT_LT(r.torques.relative_imbalance(), 1e-3);
+  EXPECT_GT(r.torques.rotating, 0.0);
+  // The face integral (less accurate at the split singularity) agrees with the reactions.
+  EXPECT_NEAR(r.torques.rotating_flux, r.torques.rotating, 0.01 * r.torques.rotating);
+  EXPECT_TRUE(std::filesystem::exists(output_dir + "/dry/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(output_dir + "/dry/shear_band.csv"));
+  EXPECT_TRUE(std::filesystem::exists(output_dir + "/dry/convergence.csv"));
+}
+
+
+
+// Cohesion widens the band (thesis Ch. 2/4): the wet band is not narrower than the dry one.
+TEST(SplitBottom, WetBandNotNarrowerThanDry)
+{
+  Case         dry("refinement_study.prm", {}, "dry_coarse");
+  Case         wet("refinement_study.prm",
+           {"Rheology/Material/Surface tension=0.02", "Rheology/Friction/mu_o=0.15"},
+           "wet_coarse");
+  SolveReport  d = dry.solve(), w = wet.solve();
+  const double H = dry.parameters.geometry.filling_height;
+  for (const double z : {0.25 * H, 0.5 * H, 0.75 * H, H})
+    EXPECT_GE(interpolate_band(w.bands, z).W, interpolate_band(d.bands, z).W) << "z = " << z;
+}
+
+
+
+// Shrinking the strain-rate floor 10x changes the band by much less than the mesh resolution.
+TEST(SplitBottom, RegularizationConverges)
+{
+  Case a("refinement_study.prm", {}, "floor_1e-4");
+  Case b("refinement_study.prm", {"Rheology/Regularization/Strain rate floor=1e-5"}, "floor_1e-5");
+  SolveReport  ra = a.solve(), rb = b.solve();
+  const double H = a.parameters.geometry.filling_height;
+  for (const double z : {0.25 * H, 0.5 * H, H})
+  {
+    EXPECT_NEAR(interpolate_band(ra.bands, z).R_c, interpolate_band(rb.bands, z).R_c, 0.1e-3);
+    EXPECT_NEAR(interpolate_band(ra.bands, z).W, interpolate_band(rb.bands, z).W, 0.1e-3);
+  }
+  EXPECT_NEAR(ra.torques.rotating, rb.torques.rotating, 1e-3 * ra.torques.rotating);
+}
+
+
+
+// The volume-fraction closure (Eq. 3.4) iterated with the lithostatic pressure.
+TEST(SplitBottom, VolumeFractionClosureIterates)
+{
+  Case        c("refinement_study.prm", {"Rheology/Volume fraction/Model=closure"}, "closure");
+  SolveReport r = c.solve();
+  EXPECT_GE(r.pressure_iterations, 2u);
+  // phi ~ phi_o (1 + p*/p_c*) ~ 0.65 > 0.6: a heavier bed than with the constant 0.6.
+  EXPECT_GT(r.bottom_pressure, 9.81 * 2000 * 0.64 * 0.04);
+  EXPECT_LT(r.bottom_pressure, 9.81 * 2000 * 0.66 * 0.04);
+}
+
+
+
+// A solve that cannot converge throws and leaves no result files that look valid.
+TEST(SplitBottom, NonConvergenceLeavesNoResults)
+{
+  Case ok("refinement_study.prm", {}, "not_converged");
+  ok.solve(); // an earlier valid run in the same directory
+  Case c("refinement_study.prm", {"Nonlinear solver/Maximum iterations=1"}, "not_converged");
+  try
+  {
+    c.solve();
+    FAIL() << "expected a ComputationError";
+  }
+  catch (const ComputationError &e)
+  {
+    EXPECT_NE(std::string(e.what()).find("did not converge"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("Maximum iterations"), std::string::npos);
+  }
+  EXPECT_FALSE(std::filesystem::exists(output_dir + "/not_converged/summary.json"));
+  EXPECT_FALSE(std::filesystem::exists(output_dir + "/not_converged/shear_band.csv"));
+  EXPECT_TRUE(std::filesystem::exists(output_dir + "/not_converged/failed_convergence.csv"));
+}
+
+
+
+// Geometry checks name the parameter.
+TEST(SolverParameters, GeometryValidation)
+{
+  for (const std::string bad : {"Geometry/Split radius=0.2",
+                                "Geometry/Split radius=0.01",
+                                "Geometry/Filling height=0",
+                                "Geometry/Filling height=-0.01"})
+  {
+    const std::string name = bad.substr(0, bad.find('='));
+    try
+    {
+      Case c("split_bottom_dry.prm", {bad}, "bad");
+      FAIL() << bad << " was accepted";
+    }
+    catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+    }
+  }
+}
+
+
+
+// 2 ranks give the same torque and band as 1 rank (run under mpirun -np 2; trivially true on 1).
+TEST(Mpi, TwoRanksEqualOneRank)
+{
+  const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  Case               all("refinement_study.prm", {}, "mpi_world");
+  SolveReport        r_all = all.solve(MPI_COMM_WORLD);
+  Case               self("refinement_study.prm", {}, "mpi_self_" + std::to_string(rank));
+  SolveReport        r_self = self.solve(MPI_COMM_SELF);
+  EXPECT_NEAR(
+      r_all.torques.rotating, r_self.torques.rotating, 1e-8 * std::abs(r_self.torques.rotating));
+  for (std::size_t k = 0; k < r_all.bands.size(); ++k)
+  {
+    EXPECT_NEAR(r_all.bands[k].R_c, r_self.bands[k].R_c, 1e-8 * r_self.bands[k].R_c);
+    EXPECT_NEAR(r_all.bands[k].W, r_self.bands[k].W, 1e-8 * r_self.bands[k].W);
+  }
+  std::cout << "ranks " << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) << ": torque "
+            << r_all.torques.rotating << " vs " << r_self.torques.rotating << std::endl;
+}
+
+
+
+int main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

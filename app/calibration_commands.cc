@@ -1,0 +1,48 @@
+// `granflow cg FILE.prm` and `granflow calibrate FILE.prm`: DEM snapshots -> continuum fields ->
+// rheology coefficients (the work is in granflow_calibration).
+#include "app/commands.h"
+
+#include "dem_calibration/calibration/calibration_run.h"
+#include "dem_calibration/calibration/cg_run.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace granflow::app
+{
+void add_calibration_commands(CLI::App &app)
+{
+  auto *cg = app.add_subcommand(
+      "cg",
+      "Coarse-grain DEM snapshots (granflow HDF5, LAMMPS/LIGGGHTS dumps or MercuryDPM output) "
+      "onto an r-z grid, time-averaged; writes cg_fields.csv, cg_fields.vtk, cg_summary.json.");
+  auto cg_options = add_parameter_options(*cg, /*file_required=*/true);
+  cg->callback(
+      [cg_options]()
+      {
+        dealii::ParameterHandler prm;
+        if (!prepare_parameters(*cg_options, prm, calibration::CGRunParameters::declare_parameters))
+          return;
+        calibration::CGRunParameters parameters;
+        parameters.parse_parameters(prm);
+        calibration::run_coarse_graining(parameters, cg_options->input, prm);
+      });
+
+  auto *calibrate = app.add_subcommand(
+      "calibrate",
+      "Fit the generalized rheology (Eq. 2.22) and Mohr-Coulomb (Eq. 4.17) to coarse-grained "
+      "DEM fields and extract the DEM shear bands; writes calibration.json, "
+      "calibrated_rheology.prm, dem_shear_band.csv, calibration_data.csv (and PNG plots).");
+  auto calibrate_options = add_parameter_options(*calibrate, /*file_required=*/true);
+  calibrate->callback(
+      [calibrate_options]()
+      {
+        dealii::ParameterHandler prm;
+        if (!prepare_parameters(
+                *calibrate_options, prm, calibration::CalibrationParameters::declare_parameters))
+          return;
+        calibration::CalibrationParameters parameters;
+        parameters.parse_parameters(prm);
+        calibration::run_calibration(parameters, calibrate_options->input, prm);
+      });
+}
+} // namespace granflow::app

@@ -1,0 +1,484 @@
+#include "dem_calibration/calibration/calibration_run.h"
+
+#include "core/input_error.h"
+#include "core/run_directory.h"
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <sys/stat.h>
+
+#ifndef GRANFLOW_PLOT_SCRIPT
+#define GRANFLOW_PLOT_SCRIPT "scripts/plot_calibration.py"
+#endif
+
+namespace granflow::calibration
+{
+namespace
+{
+using dealii::Patterns::Anything;
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::FileName;
+using dealii::Patterns::List;
+
+std::vector<std::string> split_list(const std::string &s)
+{
+  std::vector<std::string> out;
+  for (const auto &x : dealii::Utilities::split_string_list(s, ','))
+    if (!x.empty())
+      out.push_back(x);
+  return out;
+}
+
+
+
+std::string number(const double x)
+{
+  std::ostringstream s;
+  s.precision(10);
+  s << x;
+  return s.str();
+}
+
+
+
+nlohmann::json finite_or_null(const double x)
+{
+  return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
+}
+
+
+
+nlohmann::json fit_json(const FitReport &f)
+{
+  nlohmann::json j;
+  j["name"]      = f.name;
+  j["model"]     = f.model;
+  j["status"]    = f.status;
+  j["n_points"]  = f.n_points;
+  j["r_squared"] = finite_or_null(f.r_squared);
+  j["rms"]       = finite_or_null(f.rms);
+  for (const auto &p : f.parameters)
+    j["coefficients"][p.name] = {{"value", p.value},
+                                 {"standard_error", finite_or_null(p.error)},
+                                 {"determined", p.determined},
+                                 {"note", p.note}};
+  return j;
+}
+
+
+
+struct RunData
+{
+  CGTable        table;
+  nlohmann::json summary;
+};
+
+
+
+RunData read_run(const std::string &dir)
+{
+  RunData    r;
+  const auto csv  = dir + "/cg_fields.csv";
+  const auto json = dir + "/cg_summary.json";
+  r.table         = read_cg_table(csv);
+  std::ifstream in(json);
+  if (!in)
+    throw InputError("cannot open '" + json + "' (written by granflow cg next to cg_fields.csv).");
+  try
+  {
+    in >> r.summary;
+  }
+  catch (const std::exception &e)
+  {
+    throw InputError("'" + json + "' is not valid JSON: " + e.what());
+  }
+  return r;
+}
+} // namespace
+
+
+
+void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const SelectionSettings s;
+  const FitSettings       f;
+  prm.enter_subsection("Input");
+  {
+    prm.declare_entry("Dry runs",
+                      "",
+                      List(Anything()),
+                      "Output directories of 'granflow cg' for dry runs (each with "
+                      "cg_fields.csv and cg_summary.json), comma-separated.");
+    prm.declare_entry("Wet runs",
+                      "",
+                      List(Anything()),
+                      "Output directories of 'granflow cg' for wet (cohesive) runs; used for "
+                      "f_c (Eq. 2.21) and Mohr-Coulomb (Eq. 4.17).");
+    prm.declare_entry("Band run",
+                      "",
+                      Anything(),
+                      "Run whose bands go to dem_shear_band.csv; empty: the first dry run (else "
+                      "the first wet run).");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Selection");
+  {
+    prm.declare_entry("r min",
+                      number(s.r_min),
+                      Double(0),
+                      "Inner wall cut-off r_min [m] "
+                      "(Sec. 2.2.4: 0.045).");
+    prm.declare_entry("r max", number(s.r_max), Double(0), "Outer wall cut-off r_max [m] (0.105).");
+    prm.declare_entry("z min", number(s.z_min), Double(), "Bottom cut-off z_min [m] (0.004).");
+    prm.declare_entry(
+        "z max", number(s.z_max), Double(), "Free-surface cut-off z_max [m] (0.035).");
+    prm.declare_entry("Centre fraction",
+                      number(s.centre_fraction),
+                      Double(0, 1),
+                      "Band centre: gdot > this times gdot_max(z) (0.8).");
+    prm.declare_entry("Tail fraction",
+                      number(s.tail_fraction),
+                      Double(0, 1),
+                      "Critical state incl. tails: gdot > this times gdot_max(z) (0.1).");
+    prm.declare_entry("Minimum volume fraction",
+                      number(s.min_volume_fraction),
+                      Double(0, 1),
+                      "Nodes with a smaller solid fraction are ignored.");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Fits");
+  {
+    prm.declare_entry("Softness minimum pg_star",
+                      number(f.softness_min_pg_star),
+                      Double(0),
+                      "f_p (Eq. 2.12) is fitted on band-centre data with p_g* above this (4).");
+    prm.declare_entry("Fit softness exponent",
+                      "false",
+                      Bool(),
+                      "Also fit beta of f_p; the thesis keeps 0.5 (too small a p* range).");
+    prm.declare_entry("mu_I minimum pg_star",
+                      number(f.mu_I_min_pg_star),
+                      Double(0),
+                      "mu_I (Eq. 2.14) is fitted on band-centre data with p_g* above this.");
+    prm.declare_entry("Creep minimum p_star",
+                      number(f.creep_min_p_star),
+                      Double(0),
+                      "f_q (Eq. 2.17) is fitted on the tails with p* above this (Fig. 2.7: "
+                      "0.003).");
+    prm.declare_entry("Mohr-Coulomb minimum pg_star",
+                      number(f.mohr_coulomb_min_pg_star),
+                      Double(0),
+                      "tau = mu p + c (Eq. 4.17) on band-centre data with p_g* above this.");
+    prm.declare_entry("Joint refinement",
+                      "true",
+                      Bool(),
+                      "After the sequential fits, refine all determined dry coefficients "
+                      "together with the full law (Eq. 2.22) on all critical-state data.");
+    prm.declare_entry("Maximum relative error",
+                      number(f.options.max_relative_error),
+                      Double(0),
+                      "A coefficient with a larger relative standard error counts as not "
+                      "determined and keeps its thesis value.");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Shear band");
+  {
+    prm.declare_entry("r min",
+                      "0",
+                      Double(0),
+                      "Radial range of the erf fits [m]; r max <= r min: "
+                      "the whole grid.");
+    prm.declare_entry("r max", "0", Double(0), "See 'r min' [m].");
+    prm.declare_entry("z min",
+                      "0",
+                      Double(),
+                      "Height range of the W(z) fit (Eq. 2.34) [m]; "
+                      "z max <= z min: (0, H].");
+    prm.declare_entry("z max", "0", Double(), "See 'z min' [m].");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  {
+    prm.declare_entry("Directory", "calibration_output", FileName(), "Output directory.");
+    prm.declare_entry("Plot",
+                      "true",
+                      Bool(),
+                      "Plot each fit with its data (PNG, needs Python 3 with matplotlib; "
+                      "skipped with a warning otherwise).");
+    prm.declare_entry("Python", "/usr/bin/python3", FileName(), "Python interpreter for plots.");
+    prm.declare_entry("Plot script",
+                      "",
+                      FileName(),
+                      "Plot script; empty: scripts/plot_calibration.py of the source tree.");
+  }
+  prm.leave_subsection();
+}
+
+
+
+void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Input");
+  dry_runs = split_list(prm.get("Dry runs"));
+  wet_runs = split_list(prm.get("Wet runs"));
+  band_run = prm.get("Band run");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Selection");
+  SelectionSettings &s  = fits.selection;
+  s.r_min               = prm.get_double("r min");
+  s.r_max               = prm.get_double("r max");
+  s.z_min               = prm.get_double("z min");
+  s.z_max               = prm.get_double("z max");
+  s.centre_fraction     = prm.get_double("Centre fraction");
+  s.tail_fraction       = prm.get_double("Tail fraction");
+  s.min_volume_fraction = prm.get_double("Minimum volume fraction");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Fits");
+  fits.softness_min_pg_star       = prm.get_double("Softness minimum pg_star");
+  fits.fit_softness_exponent      = prm.get_bool("Fit softness exponent");
+  fits.mu_I_min_pg_star           = prm.get_double("mu_I minimum pg_star");
+  fits.creep_min_p_star           = prm.get_double("Creep minimum p_star");
+  fits.mohr_coulomb_min_pg_star   = prm.get_double("Mohr-Coulomb minimum pg_star");
+  fits.joint_refinement           = prm.get_bool("Joint refinement");
+  fits.options.max_relative_error = prm.get_double("Maximum relative error");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Shear band");
+  band_r_min = prm.get_double("r min");
+  band_r_max = prm.get_double("r max");
+  band_z_min = prm.get_double("z min");
+  band_z_max = prm.get_double("z max");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  output_directory = prm.get("Directory");
+  plot             = prm.get_bool("Plot");
+  python           = prm.get("Python");
+  plot_script      = prm.get("Plot script");
+  prm.leave_subsection();
+
+  if (dry_runs.empty() && wet_runs.empty())
+    throw InputError("Parameters 'Input/Dry runs' and 'Input/Wet runs' are both empty: give at "
+                     "least one output directory of granflow cg.");
+  if (!(s.r_max > s.r_min))
+    throw InputError("Parameter 'Selection/r max' = " + number(s.r_max) +
+                     " is out of range: it must exceed 'Selection/r min' = " + number(s.r_min) +
+                     ".");
+  if (!(s.z_max > s.z_min))
+    throw InputError("Parameter 'Selection/z max' = " + number(s.z_max) +
+                     " is out of range: it must exceed 'Selection/z min' = " + number(s.z_min) +
+                     ".");
+  if (!(s.centre_fraction > s.tail_fraction))
+    throw InputError("Parameter 'Selection/Centre fraction' = " + number(s.centre_fraction) +
+                     " is out of range: it must exceed 'Selection/Tail fraction'.");
+  if (!(fits.options.max_relative_error > 0.0))
+    throw InputError("Parameter 'Fits/Maximum relative error' must be > 0.");
+  if (output_directory.empty())
+    throw InputError("Parameter 'Output/Directory' is empty.");
+}
+
+
+
+std::string calibrated_rheology_prm(const CalibrationResult &result, const rheology::Material &m)
+{
+  std::ostringstream out;
+  out << std::setprecision(10);
+  out << "# Rheology calibrated by granflow calibrate from coarse-grained DEM data.\n"
+      << "# Each coefficient: fitted value (+- standard error, points, R^2), or the thesis value\n"
+      << "# where the data could not determine it. Include it in a solver parameter file.\n"
+      << "subsection Rheology\n"
+      << "  set Model = generalized\n\n"
+      << "  subsection Material\n"
+      << "    set Particle diameter = " << m.particle_diameter << "\n"
+      << "    set Particle density  = " << m.particle_density << "\n"
+      << "    set Contact stiffness = " << m.contact_stiffness << "\n"
+      << "    set Gravity           = " << m.gravity << "\n"
+      << "    set Surface tension   = " << m.surface_tension << "\n"
+      << "    set Contact angle     = " << m.contact_angle * 180.0 / M_PI << "\n"
+      << "  end\n\n"
+      << "  subsection Friction\n";
+  for (const auto &c : result.table)
+  {
+    std::ostringstream comment;
+    comment << std::setprecision(3);
+    if (c.determined)
+      comment << "+- " << c.error << " (" << c.n_points << " points, R^2 = " << c.r_squared << ", "
+              << c.fit << ")";
+    else
+      comment << "thesis value: " << c.note;
+    out << "    # " << c.name << ": " << comment.str() << "\n"
+        << "    set " << std::left << std::setw(9) << c.name << " = " << c.value << "\n";
+  }
+  out << "  end\n\n"
+      << "  subsection Volume fraction\n"
+      << "    set Model = constant\n"
+      << "    # mean solid fraction of the band-centre data\n"
+      << "    set Constant volume fraction = "
+      << std::min(std::max(result.mean_volume_fraction, 0.0), 1.0) << "\n"
+      << "  end\n"
+      << "end\n";
+  return out.str();
+}
+
+
+
+CalibrationRunResult run_calibration(const CalibrationParameters    &par,
+                                     const ParameterInput           &input,
+                                     const dealii::ParameterHandler &prm)
+{
+  CalibrationRunResult    result;
+  std::vector<StatePoint> dry, wet;
+  nlohmann::json          first_summary;
+  std::vector<RunData>    runs;
+  int                     run_index = 0;
+  for (const auto *list : {&par.dry_runs, &par.wet_runs})
+    for (const auto &dir : *list)
+    {
+      RunData    r      = read_run(dir);
+      const bool is_wet = list == &par.wet_runs;
+      auto       pts    = select_critical_state(r.table, par.fits.selection, is_wet, run_index++);
+      std::cout << "calibrate: " << dir << ": " << pts.size() << " critical-state nodes"
+                << (is_wet ? " (wet)" : "") << std::endl;
+      (is_wet ? wet : dry).insert((is_wet ? wet : dry).end(), pts.begin(), pts.end());
+      if (first_summary.is_null())
+        first_summary = r.summary;
+      runs.push_back(std::move(r));
+    }
+  result.n_dry_points = dry.size();
+  result.n_wet_points = wet.size();
+
+  // Material of the Rheology block: that of the first run.
+  try
+  {
+    const auto &g                     = first_summary.at("geometry");
+    const auto &mat                   = first_summary.at("material");
+    result.material.particle_diameter = g.at("mean_diameter").get<double>();
+    result.material.particle_density  = g.at("particle_density").get<double>();
+    result.material.gravity           = g.at("gravity").get<double>();
+    result.material.contact_stiffness = mat.at("contact_stiffness").get<double>();
+    result.material.surface_tension   = mat.at("surface_tension").get<double>();
+    result.material.contact_angle     = mat.at("contact_angle_deg").get<double>() * M_PI / 180.0;
+  }
+  catch (const nlohmann::json::exception &e)
+  {
+    throw InputError(std::string("cg_summary.json lacks geometry/material entries: ") + e.what());
+  }
+
+  result.rheology = calibrate_rheology(dry, wet, par.fits);
+
+  // DEM shear bands of the band run.
+  const RunData *band = &runs.front();
+  if (!par.band_run.empty())
+    band = nullptr;
+  std::size_t k = 0;
+  for (const auto *list : {&par.dry_runs, &par.wet_runs})
+    for (const auto &dir : *list)
+    {
+      if (!par.band_run.empty() && dir == par.band_run)
+        band = &runs[k];
+      ++k;
+    }
+  if (!band)
+    band = &runs.emplace_back(read_run(par.band_run));
+  const auto  &grid = band->summary.at("grid");
+  const double H    = band->summary.at("geometry").at("H").get<double>();
+  const double r_min =
+      par.band_r_max > par.band_r_min ? par.band_r_min : grid.at("r_min").get<double>();
+  const double r_max =
+      par.band_r_max > par.band_r_min ? par.band_r_max : grid.at("r_max").get<double>();
+  result.bands =
+      extract_dem_shear_bands(band->table, r_min, r_max, par.fits.selection.min_volume_fraction);
+  const double z_lo = par.band_z_max > par.band_z_min ? par.band_z_min : 0.0;
+  const double z_hi = par.band_z_max > par.band_z_min ? par.band_z_max : H;
+  result.width_fit  = fit_width_profile(result.bands, H, z_lo, z_hi, par.fits.options);
+
+  // Outputs.
+  RunDirectory dir(par.output_directory);
+  dir.record_parameters(input, prm);
+  dir.write("dem_shear_band.csv", dem_shear_band_csv(result.bands));
+  dir.write("calibrated_rheology.prm", calibrated_rheology_prm(result.rheology, result.material));
+
+  std::ostringstream data;
+  data << "r,z,I,p_star,pg_star,Bo,mu,p,tau,gdot,gdot_ratio,phi,wet,run,centre\n"
+       << std::setprecision(10);
+  for (const auto *v : {&dry, &wet})
+    for (const auto &q : *v)
+      data << q.r << ',' << q.z << ',' << q.I << ',' << q.p_star << ',' << q.pg_star << ',' << q.Bo
+           << ',' << q.mu << ',' << q.p << ',' << q.tau << ',' << q.gdot << ',' << q.gdot_ratio
+           << ',' << q.phi << ',' << (q.wet ? 1 : 0) << ',' << q.run << ','
+           << (q.gdot_ratio > par.fits.selection.centre_fraction ? 1 : 0) << '\n';
+  dir.write("calibration_data.csv", data.str());
+
+  nlohmann::json j;
+  j["dry_runs"]             = par.dry_runs;
+  j["wet_runs"]             = par.wet_runs;
+  j["n_dry_points"]         = result.n_dry_points;
+  j["n_wet_points"]         = result.n_wet_points;
+  j["mean_volume_fraction"] = result.rheology.mean_volume_fraction;
+  for (const auto &c : result.rheology.table)
+    j["coefficients"][c.name] = {{"value", c.value},
+                                 {"standard_error", finite_or_null(c.error)},
+                                 {"n_points", c.n_points},
+                                 {"r_squared", finite_or_null(c.r_squared)},
+                                 {"determined", c.determined},
+                                 {"fit", c.fit},
+                                 {"thesis_value", c.thesis},
+                                 {"note", c.note}};
+  j["mu_o_wet"]     = {{"value", result.rheology.mu_o_wet.value},
+                       {"standard_error", finite_or_null(result.rheology.mu_o_wet.error)},
+                       {"determined", result.rheology.mu_o_wet.determined},
+                       {"thesis_value", 0.15},
+                       {"note", result.rheology.mu_o_wet.note}};
+  j["mohr_coulomb"] = fit_json(result.rheology.mohr_coulomb);
+  for (const auto &f : result.rheology.fits)
+    j["fits"].push_back(fit_json(f));
+  j["shear_band"] = {{"rows", result.bands.size()},
+                     {"H", H},
+                     {"width_fit", fit_json(result.width_fit)},
+                     {"thesis_beta", 0.6}};
+  dir.write("calibration.json", j.dump(2) + "\n");
+
+  std::cout << "calibrate: " << dry.size() << " dry and " << wet.size()
+            << " wet critical-state points; coefficients:\n";
+  for (const auto &c : result.rheology.table)
+    std::cout << "  " << std::left << std::setw(10) << c.name << " = " << std::setw(12) << c.value
+              << (c.determined ? " +- " + number(c.error) : " (not determined: thesis value)")
+              << "\n";
+  std::cout << "calibrate: " << result.bands.size() << " band heights; wrote "
+            << dir.file("calibration.json") << std::endl;
+
+  if (par.plot)
+  {
+    const std::string script = par.plot_script.empty() ? GRANFLOW_PLOT_SCRIPT : par.plot_script;
+    struct stat       st;
+    if (::stat(par.python.c_str(), &st) != 0 || ::stat(script.c_str(), &st) != 0)
+      std::cerr << "calibrate: warning: plots skipped (" << par.python << " or " << script
+                << " not found); CSV and JSON are written." << std::endl;
+    else
+    {
+      const std::string command = "'" + par.python + "' '" + script + "' '" + dir.path() + "'";
+      if (std::system(command.c_str()) != 0)
+        std::cerr << "calibrate: warning: the plot script failed (is matplotlib installed?); CSV "
+                     "and JSON are written."
+                  << std::endl;
+    }
+  }
+  return result;
+}
+} // namespace granflow::calibration

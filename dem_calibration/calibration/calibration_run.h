@@ -1,0 +1,67 @@
+#pragma once
+
+#include "core/parameter_input.h"
+#include "dem_calibration/calibration/rheology_fits.h"
+#include "dem_calibration/calibration/shear_bands.h"
+#include "rheology/material.h"
+
+#include <string>
+#include <vector>
+
+namespace dealii
+{
+class ParameterHandler;
+}
+
+namespace granflow::calibration
+{
+/**
+ * @brief Parameters of `granflow calibrate`: the coarse-grained runs (output directories of
+ * `granflow cg`), the critical-state selection, the fit options, the band extraction and the
+ * output.
+ */
+struct CalibrationParameters
+{
+  std::vector<std::string> dry_runs, wet_runs;
+  std::string              band_run; ///< empty: the first dry (else wet) run
+  FitSettings              fits;
+  double                   band_r_min = 0, band_r_max = 0; ///< max <= min: the grid range
+  double                   band_z_min = 0, band_z_max = 0; ///< W(z) fit range; max <= min: (0, H]
+  std::string              output_directory = "calibration_output";
+  bool                     plot             = true;
+  std::string              python           = "/usr/bin/python3";
+  std::string              plot_script;
+
+  /** @brief Declare sections Input, Selection, Fits, Shear band, Output. */
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  /** @brief Read them; cross-checks throw granflow::InputError. */
+  void parse_parameters(dealii::ParameterHandler &prm);
+};
+
+/** @brief What `granflow calibrate` produced. */
+struct CalibrationRunResult
+{
+  CalibrationResult       rheology;
+  std::vector<DemBandRow> bands;
+  FitReport               width_fit;
+  rheology::Material      material;
+  std::size_t             n_dry_points = 0, n_wet_points = 0;
+};
+
+/**
+ * @brief The `subsection Rheology` block with the calibrated coefficients (comments give the
+ * standard errors), parseable by rheology::RheologyParameters.
+ */
+std::string calibrated_rheology_prm(const CalibrationResult  &result,
+                                    const rheology::Material &material);
+
+/**
+ * @brief Run the calibration: read each run's cg_fields.csv and cg_summary.json, select the
+ * critical state, fit, extract the DEM bands and write calibration.json,
+ * calibrated_rheology.prm, dem_shear_band.csv, calibration_data.csv (and PNG plots if Python
+ * with matplotlib is available).
+ */
+CalibrationRunResult run_calibration(const CalibrationParameters    &parameters,
+                                     const ParameterInput           &input,
+                                     const dealii::ParameterHandler &prm);
+} // namespace granflow::calibration

@@ -1,0 +1,117 @@
+#include "dem_calibration/calibration/shear_bands.h"
+
+#include "core/erf_profile_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+namespace granflow::calibration
+{
+namespace
+{
+double interpolate(const std::vector<double> &x, const std::vector<double> &y, double at)
+{
+  if (at <= x.front())
+    return y.front();
+  for (std::size_t k = 0; k + 1 < x.size(); ++k)
+    if (at <= x[k + 1])
+      return y[k] + (at - x[k]) / (x[k + 1] - x[k]) * (y[k + 1] - y[k]);
+  return y.back();
+}
+} // namespace
+
+
+
+std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &t,
+                                                const double   r_min,
+                                                const double   r_max,
+                                                const double   min_phi)
+{
+  const auto &r = t["r"], &z = t["z"], &omega = t["omega"], &phi = t["phi"], &gdot = t["gdot"],
+             &p = t["p"], &I = t["I"];
+  struct Row
+  {
+    std::vector<double> r, omega, gdot, p, I;
+  };
+  std::map<double, Row> rows;
+  for (std::size_t k = 0; k < t.rows; ++k)
+    if (r[k] >= r_min && r[k] <= r_max && phi[k] >= min_phi && std::isfinite(omega[k]))
+    {
+      Row &row = rows[z[k]];
+      row.r.push_back(r[k]);
+      row.omega.push_back(omega[k]);
+      row.gdot.push_back(gdot[k]);
+      row.p.push_back(p[k]);
+      row.I.push_back(I[k]);
+    }
+  std::vector<DemBandRow> out;
+  for (const auto &[height, row] : rows)
+  {
+    if (row.r.size() < 5)
+      continue;
+    const ErfProfileFit fit = fit_erf_profile(row.r, row.omega);
+    const double        W   = std::abs(fit.W);
+    if (!fit.converged || fit.R_c < r_min || fit.R_c > r_max || !(W < r_max - r_min))
+      continue;
+    DemBandRow b;
+    b.z   = height;
+    b.R_c = fit.R_c;
+    b.W   = W;
+    b.A   = fit.A;
+    b.B   = fit.B;
+    for (double g : row.gdot)
+      if (std::isfinite(g))
+        b.gdot_max = std::max(b.gdot_max, g);
+    b.p        = interpolate(row.r, row.p, fit.R_c);
+    b.I_centre = interpolate(row.r, row.I, fit.R_c);
+    b.fit_rms  = fit.rms;
+    out.push_back(b);
+  }
+  return out;
+}
+
+
+
+std::string dem_shear_band_csv(const std::vector<DemBandRow> &rows)
+{
+  std::ostringstream out;
+  out << "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms\n" << std::setprecision(10);
+  for (const auto &b : rows)
+    out << b.z << ',' << b.R_c << ',' << b.W << ',' << b.A << ',' << b.B << ',' << b.gdot_max << ','
+        << b.p << ',' << b.I_centre << ',' << b.fit_rms << '\n';
+  return out.str();
+}
+
+
+
+FitReport fit_width_profile(const std::vector<DemBandRow> &rows,
+                            const double                   H,
+                            const double                   z_min,
+                            const double                   z_max,
+                            const FitOptions              &options)
+{
+  std::vector<double> zs, W;
+  double              W_max = 0.0;
+  for (const auto &b : rows)
+    if (b.z >= z_min && b.z <= z_max && b.z > 0.0 && b.z <= H)
+    {
+      zs.push_back(b.z);
+      W.push_back(b.W);
+      W_max = std::max(W_max, b.W);
+    }
+  return least_squares(
+      "band width W(z)",
+      "W = W_top [1 - (1 - z/H)^2]^beta (Eq. 2.34)",
+      {{"W_top", W_max > 0 ? W_max : 0.01, true, true}, {"beta", 0.6, true, true}},
+      W,
+      [&](std::size_t i, const std::vector<double> &x)
+      {
+        const double s = 1.0 - zs[i] / H;
+        return x[0] * std::pow(std::max(1.0 - s * s, 0.0), x[1]);
+      },
+      options);
+}
+} // namespace granflow::calibration

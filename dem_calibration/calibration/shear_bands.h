@@ -1,0 +1,40 @@
+#pragma once
+
+#include "dem_calibration/calibration/least_squares.h"
+#include "dem_calibration/calibration/rheology_fits.h"
+
+#include <string>
+#include <vector>
+
+namespace granflow::calibration
+{
+/** @brief One row of dem_shear_band.csv: the erf fit of omega(r) at height z (Eq. 2.28). */
+struct DemBandRow
+{
+  double z = 0, R_c = 0, W = 0, A = 0, B = 0, gdot_max = 0, p = 0, I_centre = 0, fit_rms = 0;
+};
+
+/**
+ * @brief Per height of the coarse-grained table: fit omega(r) = A + B erf((r - R_c)/W) over the
+ * nodes with r in [r_min, r_max] and phi >= min_volume_fraction (core fit_erf_profile); gdot_max
+ * is the largest strain rate of the row, p and I_centre are interpolated at R_c. Rows with
+ * fewer than 5 nodes, a failed fit, R_c outside [r_min, r_max] or W > r_max - r_min are left
+ * out.
+ */
+std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &table,
+                                                double         r_min,
+                                                double         r_max,
+                                                double         min_volume_fraction);
+
+/** @brief CSV with the header `z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms` (as shear_band.csv). */
+std::string dem_shear_band_csv(const std::vector<DemBandRow> &rows);
+
+/**
+ * @brief Fit W(z) = W_top [1 - (1 - z/H)^2]^beta (Eq. 2.34) to the rows with z_min <= z <= z_max.
+ */
+FitReport fit_width_profile(const std::vector<DemBandRow> &rows,
+                            double                         H,
+                            double                         z_min,
+                            double                         z_max,
+                            const FitOptions              &options = {});
+} // namespace granflow::calibration

@@ -1,0 +1,61 @@
+# granflow_ptv: unit tests (GoogleTest) and `granflow ptv` command-line tests on the synthetic
+# data set shipped in data/ (regenerated and compared byte for byte, then analysed and checked).
+add_executable(ptv_test ptv_test.cc)
+target_compile_definitions(ptv_test PRIVATE
+  GRANFLOW_PTV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_link_libraries(ptv_test granflow_ptv GTest::gtest_main)
+deal_ii_setup_target(ptv_test)
+gtest_discover_tests(ptv_test PROPERTIES LABELS ptv)
+
+add_executable(ptv_check_surface_band check_surface_band.cc)
+
+set(G ${CMAKE_BINARY_DIR}/granflow)
+set(P ${CMAKE_SOURCE_DIR}/parameter_files/ptv_synthetic.prm)
+set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)
+set(OUT ${CMAKE_CURRENT_BINARY_DIR})
+
+# The shipped detections are exactly what --generate-synthetic makes from the example file.
+granflow_add_cli_test(NAME ptv_cli_generate_synthetic EXIT_CODE 0 LABEL ptv
+  MATCH "wrote 11488 detections of 60 frames"
+  COMMAND ${G} ptv ${P} --generate-synthetic ${OUT}/regenerated_detections.csv)
+set_tests_properties(ptv_cli_generate_synthetic PROPERTIES FIXTURES_SETUP ptv_regenerated)
+add_test(NAME ptv_cli_shipped_data_reproducible
+  COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/regenerated_detections.csv
+          ${D}/synthetic_detections.csv)
+set_tests_properties(ptv_cli_shipped_data_reproducible PROPERTIES
+  FIXTURES_REQUIRED ptv_regenerated LABELS ptv)
+
+# `granflow ptv` on the shipped data set (the example file reads it relative to itself), then
+# surface_band.csv is checked against the truth: R_c = 65 mm, W = 12 mm, slip = 0.15,
+# f_e = f / 0.95 = 0.0315789 rev/s, each within 3 standard errors.
+granflow_add_cli_test(NAME ptv_cli_synthetic EXIT_CODE 0 LABEL ptv
+  MATCH "Eq\\. 7\\.6 fit to [0-9]+ bins: R_c = 0\\.06[45][0-9]*.*wrote .*surface_band\\.csv"
+  COMMAND ${G} ptv ${P} --set "Output/Directory=${OUT}/ptv_synthetic")
+set_tests_properties(ptv_cli_synthetic PROPERTIES FIXTURES_SETUP ptv_synthetic_run)
+add_test(NAME ptv_cli_surface_band_values
+  COMMAND ptv_check_surface_band ${OUT}/ptv_synthetic/surface_band.csv
+          0.065 0.012 0.15 0.031578947368421)
+set_tests_properties(ptv_cli_surface_band_values PROPERTIES
+  FIXTURES_REQUIRED ptv_synthetic_run LABELS ptv)
+
+# Help, parameters and bad input (exit 2, naming the parameter or column).
+granflow_add_cli_test(NAME ptv_cli_help EXIT_CODE 0 LABEL ptv
+  MATCH "--generate-synthetic" COMMAND ${G} ptv --help)
+granflow_add_cli_test(NAME ptv_cli_print_parameters EXIT_CODE 0 LABEL ptv
+  MATCH "Camera frame rate \\[1/s\\][^#]*# Default: 120"
+  COMMAND ${G} ptv --print-parameters)
+granflow_add_cli_test(NAME ptv_cli_no_file EXIT_CODE 2 LABEL ptv
+  MATCH "parameter file is required" COMMAND ${G} ptv)
+granflow_add_cli_test(NAME ptv_cli_bad_frame_rate EXIT_CODE 2 LABEL ptv
+  MATCH "'Input/Frame rate' = 0 is out of range: it must be > 0"
+  COMMAND ${G} ptv ${P} --set "Input/Frame rate=0")
+granflow_add_cli_test(NAME ptv_cli_bad_pixel_size EXIT_CODE 2 LABEL ptv
+  MATCH "Invalid value '-2e-4' for parameter 'Input/Pixel size'"
+  COMMAND ${G} ptv ${P} --set "Input/Pixel size=-2e-4")
+granflow_add_cli_test(NAME ptv_cli_missing_column EXIT_CODE 2 LABEL ptv
+  MATCH "missing_y_detections\\.csv' has no column 'y'"
+  COMMAND ${G} ptv ${P} --set "Input/Detections file=${D}/missing_y_detections.csv"
+          --set "Output/Directory=${OUT}/ptv_bad")
+granflow_add_cli_test(NAME ptv_cli_missing_file EXIT_CODE 2 LABEL ptv
+  MATCH "Cannot open detections file.*Input/Detections file"
+  COMMAND ${G} ptv ${P} --set "Input/Detections file=no_such.csv")

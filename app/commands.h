@@ -56,6 +56,9 @@ void add_compare_command(CLI::App &app);
 /** @brief Continuum commands: solve, refine, ... (solver_commands.cc). */
 void add_solver_commands(CLI::App &app);
 
+/** @brief `granflow sweep` (sweep_command.cc; needs the solver). */
+void add_sweep_command(CLI::App &app);
+
 /** @brief DEM commands: dem (dem_commands.cc). */
 void add_dem_commands(CLI::App &app);
 

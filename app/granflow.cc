@@ -40,6 +40,7 @@ int main(int argc, char **argv)
   granflow::app::add_compare_command(app);
 #ifdef GRANFLOW_WITH_SOLVER
   granflow::app::add_solver_commands(app);
+  granflow::app::add_sweep_command(app);
 #endif
 #ifdef GRANFLOW_WITH_DEM
   granflow::app::add_dem_commands(app);

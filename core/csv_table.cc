@@ -119,12 +119,19 @@ void CsvTable::add_row(const std::vector<double> &values)
   std::vector<std::string> fields;
   for (const double v : values)
   {
-    std::ostringstream s;
-    s << std::setprecision(std::numeric_limits<double>::max_digits10);
     if (std::isnan(v))
-      s << "nan";
-    else
-      s << v;
+    {
+      fields.push_back("nan");
+      continue;
+    }
+    // Shortest of 15 or 17 digits that reads back exactly: 0.04 stays "0.04".
+    std::ostringstream s;
+    s << std::setprecision(15) << v;
+    if (std::strtod(s.str().c_str(), nullptr) != v)
+    {
+      s.str("");
+      s << std::setprecision(std::numeric_limits<double>::max_digits10) << v;
+    }
     fields.push_back(s.str());
   }
   add_text_row(fields);

@@ -4,6 +4,7 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -79,6 +80,37 @@ void print_json_tree(const nlohmann::json &tree, std::ostream &out, const std::s
     out << indent << "end\n\n";
   }
 }
+
+// Expand `include FILE` lines with FILE relative to the including file (deal.II would resolve
+// them against the working directory), so parameter files can build on each other wherever the
+// run starts from.
+std::string expand_includes(const std::filesystem::path &file, const int depth)
+{
+  if (depth > 16)
+    throw InputError("Parameter file '" + file.string() +
+                     "': 'include' nested more than 16 deep (an include cycle?).");
+  std::ifstream in(file);
+  if (!in)
+    throw InputError("Cannot open parameter file '" + file.string() + "'.");
+  std::ostringstream out;
+  std::string        line;
+  const std::regex   include_line("^\\s*include\\s+(.*\\S)\\s*$");
+  while (std::getline(in, line))
+  {
+    std::smatch       match;
+    const std::string code = line.substr(0, line.find('#'));
+    if (std::regex_match(code, match, include_line))
+    {
+      std::filesystem::path target = match[1].str();
+      if (target.is_relative())
+        target = file.parent_path() / target;
+      out << expand_includes(target, depth + 1) << "\n";
+    }
+    else
+      out << line << "\n";
+  }
+  return out.str();
+}
 } // namespace
 
 
@@ -146,12 +178,10 @@ void read_parameters(dealii::ParameterHandler &prm, const ParameterInput &input)
 {
   if (!input.parameter_file.empty())
   {
-    std::ifstream file(input.parameter_file);
-    if (!file)
-      throw InputError("Cannot open parameter file '" + input.parameter_file + "'.");
+    const std::string text = expand_includes(input.parameter_file, 0);
     try
     {
-      prm.parse_input(input.parameter_file, "", /*skip_undefined=*/false);
+      prm.parse_input_from_string(text, "", /*skip_undefined=*/false);
     }
     catch (const dealii::ExceptionBase &e)
     {

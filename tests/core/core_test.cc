@@ -172,3 +172,30 @@ TEST(RunDirectory, RecordsInputAndFullParameters)
   EXPECT_NE(full.find("Refinements = 5"), std::string::npos) << full;
   EXPECT_NE(full.find("Outer radius = 0.3"), std::string::npos) << full;
 }
+
+
+
+TEST(ParameterInput, IncludeIsRelativeToTheIncludingFile)
+{
+  const auto dir = fresh_directory("include");
+  std::filesystem::create_directories(dir / "base");
+  std::ofstream(dir / "base" / "cell.prm")
+      << "subsection Geometry\n  set Outer radius = 0.25\n  subsection Mesh\n"
+         "    set Refinements = 2\n  end\nend\n";
+  std::ofstream(dir / "study.prm") << "# a study on top of the base cell\ninclude base/cell.prm\n"
+                                      "subsection Geometry\n  subsection Mesh\n"
+                                      "    set Refinements = 7\n  end\nend\n";
+  dealii::ParameterHandler prm;
+  declare(prm);
+  read_parameters(prm, {(dir / "study.prm").string(), {}});
+  prm.enter_subsection("Geometry");
+  EXPECT_EQ(prm.get_double("Outer radius"), 0.25); // from the included file
+  prm.enter_subsection("Mesh");
+  EXPECT_EQ(prm.get_integer("Refinements"), 7); // the including file wins
+  prm.leave_subsection();
+  prm.leave_subsection();
+  std::ofstream(dir / "cycle.prm") << "include cycle.prm\n";
+  dealii::ParameterHandler prm2;
+  declare(prm2);
+  EXPECT_THROW(read_parameters(prm2, {(dir / "cycle.prm").string(), {}}), InputError);
+}

@@ -1,0 +1,219 @@
+// `granflow sweep`: one `granflow solve` per value of one parameter, each in its own folder, as
+// a child process so a failed point (non-convergence, crash) is recorded and the sweep goes on.
+#include "app/commands.h"
+
+#include "core/csv_table.h"
+#include "core/input_error.h"
+#include "core/run_directory.h"
+#include "dem_calibration/compare/band_table.h"
+#include "solver/solver_parameters.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace granflow::app
+{
+namespace
+{
+struct SweepOptions
+{
+  std::string              parameter;
+  std::vector<std::string> values;
+  std::string              output_dir = "output/sweep";
+};
+
+
+
+std::string folder_name(const std::string &parameter, const std::string &value, std::size_t k)
+{
+  // "Geometry/Filling height" = 0.013 -> "03_Filling_height_0.013": sortable and readable.
+  std::string name = parameter.substr(parameter.find_last_of('/') + 1) + "_" + value;
+  for (auto &c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_'))
+      c = '_';
+  std::ostringstream s;
+  s.width(2);
+  s.fill('0');
+  s << k << "_" << name;
+  return s.str();
+}
+
+
+
+// Run `granflow solve` in a child process; stdout and stderr go to log_file. Returns the exit code.
+int run_solve(const std::string              &parameter_file,
+              const std::vector<std::string> &overrides,
+              const std::string              &log_file)
+{
+  std::vector<std::string> args = {"/proc/self/exe", "solve", parameter_file};
+  for (const auto &o : overrides)
+  {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  std::cout.flush();
+  const pid_t pid = ::fork();
+  if (pid < 0)
+    throw std::runtime_error("sweep: fork failed");
+  if (pid == 0)
+  {
+    std::FILE *log = std::fopen(log_file.c_str(), "w");
+    if (log)
+    {
+      ::dup2(fileno(log), STDOUT_FILENO);
+      ::dup2(fileno(log), STDERR_FILENO);
+    }
+    std::vector<char *> argv;
+    for (auto &a : args)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status))
+    return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+
+
+void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
+{
+  if (options.print_parameters)
+  {
+    dealii::ParameterHandler prm;
+    prepare_parameters(options, prm, solver::SolverParameters::declare_parameters);
+    return;
+  }
+  if (sweep.values.empty())
+    throw InputError("--values: give at least one value (comma separated).");
+
+  // Validate every case before the first solve: a typo must not cost a sweep.
+  std::vector<double> filling_heights;
+  for (const auto &value : sweep.values)
+  {
+    dealii::ParameterHandler prm;
+    solver::SolverParameters::declare_parameters(prm);
+    read_parameters(prm, options.input);
+    apply_override(prm, sweep.parameter + "=" + value);
+    solver::SolverParameters p;
+    p.parse_parameters(prm);
+    filling_heights.push_back(p.geometry.filling_height);
+  }
+
+  const RunDirectory       out(sweep.output_dir);
+  CsvTable                 table({"value",
+                                  "converged",
+                                  "exit_code",
+                                  "R_c_surface",
+                                  "W_surface",
+                                  "R_c_half",
+                                  "W_half",
+                                  "torque_rotating_Nm",
+                                  "newton_iterations",
+                                  "wall_time_s"});
+  std::vector<std::string> folders;
+  const double             nan = std::numeric_limits<double>::quiet_NaN();
+  for (std::size_t k = 0; k < sweep.values.size(); ++k)
+  {
+    const std::string &value  = sweep.values[k];
+    const std::string  folder = folder_name(sweep.parameter, value, k);
+    folders.push_back(folder);
+    const std::string        case_dir  = out.file(folder);
+    std::vector<std::string> overrides = options.input.overrides;
+    overrides.push_back(sweep.parameter + "=" + value);
+    overrides.push_back("Output/Directory=" + case_dir);
+    std::cout << "sweep [" << k + 1 << "/" << sweep.values.size() << "] " << sweep.parameter
+              << " = " << value << " ... " << std::flush;
+    std::filesystem::create_directories(case_dir);
+    const int code = run_solve(options.input.parameter_file, overrides, case_dir + "/solve.log");
+
+    double R_s = nan, W_s = nan, R_h = nan, W_h = nan, torque = nan, newton = nan, wall = nan;
+    bool   converged = false;
+    if (code == 0)
+      try
+      {
+        std::ifstream  in(case_dir + "/summary.json");
+        nlohmann::json summary = nlohmann::json::parse(in);
+        converged              = summary.value("converged", false);
+        torque                 = summary.value("torque_rotating_Nm", nan);
+        newton                 = summary.value("newton_iterations", nan);
+        wall                   = summary.value("wall_time_s", nan);
+        const auto band        = compare::BandTable::read(case_dir + "/shear_band.csv");
+        R_s                    = band.R_c.back();
+        W_s                    = band.W.back();
+        R_h                    = band.R_c_at(0.5 * filling_heights[k]);
+        W_h                    = band.W_at(0.5 * filling_heights[k]);
+      }
+      catch (const std::exception &e)
+      {
+        converged = false;
+        std::cout << "(unreadable results: " << e.what() << ") ";
+      }
+    std::cout << (converged ? "converged"
+                            : "FAILED (exit code " + std::to_string(code) + ", see " + folder +
+                                  "/solve.log)")
+              << "\n";
+    double numeric_value = nan;
+    try
+    {
+      numeric_value = std::stod(value);
+    }
+    catch (const std::exception &)
+    {
+    }
+    table.add_row({numeric_value,
+                   converged ? 1.0 : 0.0,
+                   double(code),
+                   R_s,
+                   W_s,
+                   R_h,
+                   W_h,
+                   torque,
+                   newton,
+                   wall});
+    // Rewritten after every point: an interrupted sweep keeps what it has.
+    std::vector<std::string> comments = {"granflow sweep over '" + sweep.parameter + "'",
+                                         "lengths in m, torque in N m (full cell), time in s"};
+    for (std::size_t i = 0; i < folders.size(); ++i)
+      comments.push_back("row " + std::to_string(i + 1) + ": " + folders[i]);
+    out.write("sweep.csv", table.to_string(comments));
+  }
+}
+} // namespace
+
+
+
+void add_sweep_command(CLI::App &app)
+{
+  auto *command = app.add_subcommand(
+      "sweep",
+      "One granflow solve per value of one parameter (each in its own folder); "
+      "writes sweep.csv with surface and mid-height band, torque, iterations, time. "
+      "A failed point is recorded and the sweep goes on.");
+  auto options = add_parameter_options(*command, /*file_required=*/true);
+  auto sweep   = std::make_shared<SweepOptions>();
+  command
+      ->add_option("--param",
+                   sweep->parameter,
+                   "Parameter to vary, as \"Section/Sub/Name\" (e.g. \"Geometry/Filling height\")")
+      ->required();
+  command->add_option("--values", sweep->values, "Values, comma separated")
+      ->delimiter(',')
+      ->required();
+  command->add_option("--out", sweep->output_dir, "Output directory (default output/sweep)");
+  command->callback([options, sweep]() { run_sweep(*options, *sweep); });
+}
+} // namespace granflow::app

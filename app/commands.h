@@ -59,6 +59,9 @@ void add_solver_commands(CLI::App &app);
 /** @brief `granflow sweep` (sweep_command.cc; needs the solver). */
 void add_sweep_command(CLI::App &app);
 
+/** @brief `granflow migrate` (migrate_command.cc; continuum liquid migration). */
+void add_migrate_command(CLI::App &app);
+
 /** @brief DEM commands: dem (dem_commands.cc). */
 void add_dem_commands(CLI::App &app);
 

@@ -41,6 +41,9 @@ int main(int argc, char **argv)
 #ifdef GRANFLOW_WITH_SOLVER
   granflow::app::add_solver_commands(app);
   granflow::app::add_sweep_command(app);
+#ifdef GRANFLOW_WITH_MIGRATION
+  granflow::app::add_migrate_command(app);
+#endif
 #endif
 #ifdef GRANFLOW_WITH_DEM
   granflow::app::add_dem_commands(app);

@@ -59,3 +59,15 @@ granflow_add_cli_test(NAME ptv_cli_missing_column EXIT_CODE 2 LABEL ptv
 granflow_add_cli_test(NAME ptv_cli_missing_file EXIT_CODE 2 LABEL ptv
   MATCH "Cannot open detections file.*Input/Detections file"
   COMMAND ${G} ptv ${P} --set "Input/Detections file=no_such.csv")
+
+# The template for measured data stays a valid parameter file.
+granflow_add_cli_test(NAME ptv_cli_dry_template EXIT_CODE 0 LABEL ptv
+  MATCH "set Model *= erf\n"
+  COMMAND ${G} ptv ${CMAKE_SOURCE_DIR}/parameter_files/ptv_dry_experiment.prm --print-parameters)
+# ... and runs on the shipped synthetic data (its slip makes Eq. 7.3 misfit: only the exit code
+# and the output are checked here).
+granflow_add_cli_test(NAME ptv_cli_dry_template_runs EXIT_CODE 0 LABEL ptv
+  MATCH "Eq\\. 7\\.3 fit to [0-9]+ bins"
+  COMMAND ${G} ptv ${CMAKE_SOURCE_DIR}/parameter_files/ptv_dry_experiment.prm
+          --set "Input/Detections file=${D}/synthetic_detections.csv"
+          --set "Output/Directory=${OUT}/ptv_dry_template")

@@ -337,3 +337,20 @@ TEST(ReferenceData, ThesisTablesLoad)
   EXPECT_DOUBLE_EQ(g.slip, 0.15);
   EXPECT_DOUBLE_EQ(g.f, 0.03);
 }
+
+// The same detections read with the image y axis up: the motion appears clockwise (mirror
+// image), the automatic rotation sense finds it, and centre (px) and band are unchanged.
+TEST(Synthetic, MirroredImageGivesSameBand)
+{
+  const SyntheticSpec spec;
+  const auto          data = generate_synthetic_detections(spec);
+  const auto          down = analyse_detections(data.detections, parameters_with({}));
+  const auto up = analyse_detections(data.detections, parameters_with({"Input/Image y axis=up"}));
+  EXPECT_EQ(down.sense, 1.0);
+  EXPECT_EQ(up.sense, -1.0);
+  EXPECT_NEAR(up.centre_px[0], down.centre_px[0], 1e-6);
+  EXPECT_NEAR(up.centre_px[1], down.centre_px[1], 1e-6);
+  EXPECT_NEAR(up.fit.model.R_c, down.fit.model.R_c, 1e-9);
+  EXPECT_NEAR(up.W, down.W, 1e-9);
+  EXPECT_NEAR(up.fit.model.slip, down.fit.model.slip, 1e-7);
+}

@@ -354,3 +354,22 @@ TEST(Synthetic, MirroredImageGivesSameBand)
   EXPECT_NEAR(up.W, down.W, 1e-9);
   EXPECT_NEAR(up.fit.model.slip, down.fit.model.slip, 1e-7);
 }
+
+// Dry case of thesis Table 7.2 (H = 36 mm, f = 0.03 rps: R_c = 67.4 mm, W = 7.9 mm, no slip)
+// as synthetic data, fitted with Eq. 7.3: R_c, W and f/f_e within 3 standard errors.
+TEST(Synthetic, DryBandWithEquation73)
+{
+  SyntheticSpec spec;
+  spec.band         = {1.0, 0.0674, 0.0079, 0.0};
+  const auto data   = generate_synthetic_detections(spec);
+  const auto result = analyse_detections(data.detections, parameters_with({"Fit/Model=erf"}));
+  std::cout << "dry: R_c = " << result.fit.model.R_c << " +- " << result.R_c_error
+            << ", W = " << result.W << " +- " << result.W_error
+            << ", f/f_e = " << result.fit.model.amplitude << " +- " << result.amplitude_error
+            << "\n";
+  EXPECT_FALSE(result.fit.slip_fitted);
+  EXPECT_EQ(result.fit.model.slip, 0.0);
+  EXPECT_LT(std::abs(result.fit.model.R_c - 0.0674), 3.0 * result.R_c_error);
+  EXPECT_LT(std::abs(result.W - 0.0079), 3.0 * result.W_error);
+  EXPECT_LT(std::abs(result.fit.model.amplitude - 1.0), 3.0 * result.amplitude_error);
+}

@@ -2,6 +2,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Test binaries link deal.II, PETSc and MPI and start slowly on a loaded machine: list their
+# tests when ctest runs (not at build time) and give the listing time.
+set(CMAKE_GTEST_DISCOVER_TESTS_DISCOVERY_MODE PRE_TEST)
+function(gtest_discover_tests)
+  _gtest_discover_tests(${ARGN} DISCOVERY_TIMEOUT 300)
+endfunction()
+
 # Run a command, check its exit code and that its output matches a regular expression:
 # granflow_add_cli_test(NAME name EXIT_CODE n MATCH regex COMMAND args...)
 function(granflow_add_cli_test)

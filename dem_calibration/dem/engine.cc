@@ -193,6 +193,27 @@ Engine::add_particle(const V3 &x, const double r, const std::uint8_t f, const V3
 
 
 
+std::vector<std::size_t> Engine::freeze_outside(const V3 &low, const V3 &high)
+{
+  std::vector<std::size_t> frozen;
+  for (std::size_t i = 0; i < size(); ++i)
+  {
+    const V3 &x = position[i];
+    if ((flags[i] & particle_flags::fixed) || (x.x >= low.x && x.y >= low.y && x.z >= low.z &&
+                                               x.x <= high.x && x.y <= high.y && x.z <= high.z))
+      continue;
+    flags[i] |= particle_flags::fixed;
+    flags[i] &= ~particle_flags::rotating;
+    inverse_mass[i] = inverse_inertia[i] = 0;
+    velocity[i] = angular_velocity[i] = {};
+    reference[i]                      = x;
+    frozen.push_back(i);
+  }
+  return frozen;
+}
+
+
+
 std::size_t Engine::n_free() const
 {
   return std::count_if(
@@ -456,6 +477,8 @@ void Engine::build_lists()
   }
   for (const V3 &x : ghost_position)
     extend(x);
+  if (fixed_grid)
+    lo = grid_low, hi = grid_high;
   double h = cut;
   int    nc[3];
   for (;;)
@@ -1218,6 +1241,9 @@ void Engine::save(std::ostream &out) const
   put(out, density);
   put(out, skin);
   put(out, sort_interval);
+  put(out, fixed_grid);
+  put(out, grid_low);
+  put(out, grid_high);
   put(out, wall_time);
   put(out, walls_moving);
   put(out, time_step);
@@ -1278,6 +1304,9 @@ void Engine::load(std::istream &in)
   get(in, density);
   get(in, skin);
   get(in, sort_interval);
+  get(in, fixed_grid);
+  get(in, grid_low);
+  get(in, grid_high);
   get(in, wall_time);
   get(in, walls_moving);
   get(in, time_step);

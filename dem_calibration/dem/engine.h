@@ -208,6 +208,14 @@ public:
   /** @brief Re-sort particles by cell every this many list builds (0: never). */
   unsigned int sort_interval = 20;
 
+  /** @brief If set, the cell grid covers [grid_low, grid_high] (particles outside go to the
+   * border cells) instead of the bounding box of the particles. */
+  bool fixed_grid = false;
+  V3   grid_low, grid_high;
+  /** @brief Free particles outside [low, high] (escaped from the cell) become fixed at rest and
+   * no longer move; returns the indices of those frozen now. */
+  std::vector<std::size_t> freeze_outside(const V3 &low, const V3 &high);
+
   /** @brief Add a particle; returns its index. Wall particles carry particle_flags. */
   std::size_t add_particle(const V3    &position,
                            double       radius,

@@ -1,0 +1,865 @@
+#include "dem_calibration/dem/simulation.h"
+
+#include "core/atomic_file.h"
+#include "core/input_error.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace granflow::dem
+{
+namespace
+{
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::Integer;
+using dealii::Patterns::Selection;
+
+constexpr double degree = M_PI / 180.0;
+
+[[noreturn]] void range_error(const std::string &name, double value, const std::string &range)
+{
+  std::ostringstream msg;
+  msg << "parameter 'DEM/" << name << "' = " << value << " is out of range: " << range;
+  throw InputError(msg.str());
+}
+
+/** Number-mean of d^3 for the uniform diameter distribution on [a, b]. */
+double mean_cube(const double a, const double b)
+{
+  return b > a ? (std::pow(b, 4) - std::pow(a, 4)) / (4 * (b - a)) : a * a * a;
+}
+} // namespace
+
+
+
+void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("DEM");
+  prm.declare_entry("Output directory",
+                    "output-dem",
+                    dealii::Patterns::Anything(),
+                    "Directory for summary.json, energy.csv, torque.csv, snapshots/, checkpoint/.");
+  prm.declare_entry("End time",
+                    "1.0",
+                    Double(0),
+                    "Duration of shearing after the preparation (s). Snapshot and CSV times "
+                    "'shear_time' count from the start of shear.");
+  prm.declare_entry("Threads",
+                    "2",
+                    Integer(1, 64),
+                    "Threads for the force computation. Results are bitwise reproducible for a "
+                    "given seed and thread count.");
+  prm.declare_entry("Seed", "1", Integer(0), "Seed of the random particle sizes and positions.");
+  prm.declare_entry("Time step",
+                    "0",
+                    Double(0),
+                    "Time step (s); 0 means 'Collision time fraction' times the smallest-pair "
+                    "collision time t_c. Values above 0.1 t_c are rejected (unstable).");
+  prm.declare_entry("Collision time fraction",
+                    "0.02",
+                    Double(1e-6, 0.1),
+                    "dt / t_c when 'Time step' is 0 (t_c of the lightest pair, linear "
+                    "spring-dashpot).");
+  prm.declare_entry("Skin",
+                    "2.2e-4",
+                    Double(0),
+                    "Verlet list skin (m): lists are rebuilt when a particle moved skin/2.");
+  prm.enter_subsection("Output");
+  prm.declare_entry("Energy interval",
+                    "0.01",
+                    Double(0),
+                    "Simulated time between rows of energy.csv and torque.csv (s).");
+  prm.declare_entry("Snapshot interval",
+                    "0.1",
+                    Double(0),
+                    "Simulated shear time between HDF5 snapshots (s); 0: none.");
+  prm.declare_entry("Checkpoint interval",
+                    "0.5",
+                    Double(0),
+                    "Simulated time between checkpoints (s); 0: only at the end.");
+  prm.declare_entry(
+      "Progress interval", "2", Double(0), "Wall-clock time between progress lines (s).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Particles");
+  prm.declare_entry("Minimum diameter",
+                    std::to_string(2.2e-3 / 1.5),
+                    Double(0),
+                    "d_min (m) of the uniform diameter distribution. Default: d_min/d_max = 1/2 "
+                    "with number-mean diameter (d_min + d_max)/2 = 2.2 mm (Table 2.1).");
+  prm.declare_entry("Maximum diameter",
+                    std::to_string(2 * 2.2e-3 / 1.5),
+                    Double(0),
+                    "d_max (m) of the uniform diameter distribution.");
+  prm.declare_entry("Density", "2000", Double(0), "Particle density rho_p (kg/m^3).");
+  prm.declare_entry("Number of particles",
+                    "0",
+                    Integer(0),
+                    "Free particles; 0: enough to fill the cell to the fill height at the "
+                    "solid fraction below.");
+  prm.declare_entry("Solid fraction",
+                    "0.6",
+                    Double(0.05, 0.74),
+                    "Solid fraction used only to compute the number of particles from the fill "
+                    "height.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Contact");
+  prm.declare_entry("Normal stiffness", "120", Double(0), "k (N/m), Table 2.1.");
+  prm.declare_entry("Normal damping", "0.5e-3", Double(0), "gamma_o (kg/s), Table 2.1.");
+  prm.declare_entry("Tangential stiffness ratio",
+                    std::to_string(2.0 / 7.0),
+                    Double(0),
+                    "k_t / k of the tangential history spring.");
+  prm.declare_entry("Tangential damping ratio", "0", Double(0), "gamma_t / gamma_o.");
+  prm.declare_entry("Sliding friction",
+                    "0.01",
+                    Double(0),
+                    "mu_p: |f_t| <= mu_p times the repulsive normal force (Table 2.1).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Adhesion");
+  prm.declare_entry("Model",
+                    "none",
+                    Selection("none|willett|linear"),
+                    "Adhesion during shear: none (dry), willett (liquid bridges, Eqs. 5.1-5.3) or "
+                    "linear (irreversible linear adhesion, Eqs. 4.15-4.16).");
+  prm.declare_entry("Surface tension", "0.02", Double(0), "sigma (N/m), willett.");
+  prm.declare_entry("Contact angle", "20", Double(0, 90), "theta (degrees), willett.");
+  prm.declare_entry("Bridge volume",
+                    "75e-12",
+                    Double(0),
+                    "V_b (m^3) of every bridge without liquid migration, willett (75 nl = "
+                    "Table 2.1).");
+  prm.declare_entry("Linear maximum force",
+                    "0",
+                    Double(0),
+                    "(f_a^max)_lin (N), linear; 0: pi d_p sigma cos(theta) (Eq. 4.12).");
+  prm.declare_entry("Linear adhesive stiffness",
+                    "1",
+                    Double(0),
+                    "k_c (N/m), linear; rupture at S_c = f_a^max / k_c (Eq. 4.16).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Liquid migration");
+  prm.declare_entry("Enabled",
+                    "false",
+                    Bool(),
+                    "Bridge volumes from particle films (Eqs. 5.4-5.6); needs Adhesion/Model = "
+                    "willett.");
+  prm.declare_entry(
+      "Initial film volume", "50e-12", Double(0), "V_f0 (m^3) per free particle (Sec. 5.2.4).");
+  prm.declare_entry("Bridge limit factor",
+                    "0.03",
+                    Double(0),
+                    "beta: V_max = beta r_p^3 with r_p the mean radius (Eq. 5.4).");
+  prm.declare_entry("Initial condition",
+                    "A",
+                    Selection("A|B"),
+                    "A: all liquid in films; B: all liquid in bridges of all pairs within "
+                    "rupture distance (Sec. 5.2.4).");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Geometry");
+  prm.declare_entry("Type",
+                    "split bottom",
+                    Selection("split bottom|periodic box"),
+                    "split bottom: ring cell wedge (Sec. 2.2.1); periodic box: linear "
+                    "split-bottom box periodic in x and y, bottom half y >= L_y/2 moving in x.");
+  prm.declare_entry("Inner radius", "0.0147", Double(0), "R_i (m).");
+  prm.declare_entry("Split radius", "0.085", Double(0), "R_s (m).");
+  prm.declare_entry("Outer radius", "0.110", Double(0), "R_o (m).");
+  prm.declare_entry("Fill height", "0.040", Double(0), "H (m).");
+  prm.declare_entry("Wedge angle", "30", Double(), "phi_w (degrees) in (0, 360]; 360: full cell.");
+  prm.declare_entry("Rotation frequency",
+                    "0.01",
+                    Double(0),
+                    "f (rev/s) of the outer wall and the outer bottom r > R_s.");
+  prm.declare_entry("Gravity", "9.81", Double(0), "g (m/s^2), along -z.");
+  prm.declare_entry("Box length x", "0.02", Double(0), "L_x (m), periodic box.");
+  prm.declare_entry("Box length y", "0.02", Double(0), "L_y (m), periodic box.");
+  prm.declare_entry("Box wall velocity",
+                    "0.01",
+                    Double(),
+                    "Velocity (m/s) in x of the moving bottom half, periodic box.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Preparation");
+  prm.declare_entry("Relaxation energy ratio",
+                    "1e-3",
+                    Double(0),
+                    "Shearing starts when (kinetic + rotational) / gravitational energy is "
+                    "below this (Sec. 5.2.4).");
+  prm.declare_entry("Minimum time", "0.1", Double(0), "Shortest preparation (pouring) time (s).");
+  prm.declare_entry("Maximum time",
+                    "5",
+                    Double(0),
+                    "Longest preparation time (s); the run fails if not relaxed by then.");
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+
+
+void DemParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("DEM");
+  output_directory        = prm.get("Output directory");
+  end_time                = prm.get_double("End time");
+  threads                 = prm.get_integer("Threads");
+  seed                    = prm.get_integer("Seed");
+  time_step               = prm.get_double("Time step");
+  collision_time_fraction = prm.get_double("Collision time fraction");
+  skin                    = prm.get_double("Skin");
+  prm.enter_subsection("Output");
+  energy_interval     = prm.get_double("Energy interval");
+  snapshot_interval   = prm.get_double("Snapshot interval");
+  checkpoint_interval = prm.get_double("Checkpoint interval");
+  progress_interval   = prm.get_double("Progress interval");
+  prm.leave_subsection();
+  prm.enter_subsection("Particles");
+  min_diameter   = prm.get_double("Minimum diameter");
+  max_diameter   = prm.get_double("Maximum diameter");
+  density        = prm.get_double("Density");
+  n_particles    = prm.get_integer("Number of particles");
+  solid_fraction = prm.get_double("Solid fraction");
+  prm.leave_subsection();
+  prm.enter_subsection("Contact");
+  contact.normal_stiffness = prm.get_double("Normal stiffness");
+  contact.normal_damping   = prm.get_double("Normal damping");
+  contact.tangential_stiffness =
+      prm.get_double("Tangential stiffness ratio") * contact.normal_stiffness;
+  contact.tangential_damping = prm.get_double("Tangential damping ratio") * contact.normal_damping;
+  contact.sliding_friction   = prm.get_double("Sliding friction");
+  prm.leave_subsection();
+  prm.enter_subsection("Adhesion");
+  const std::string model           = prm.get("Model");
+  contact.adhesion                  = model == "willett"  ? AdhesionModel::willett
+                                      : model == "linear" ? AdhesionModel::linear
+                                                          : AdhesionModel::none;
+  contact.surface_tension           = prm.get_double("Surface tension");
+  contact.contact_angle             = prm.get_double("Contact angle") * degree;
+  contact.bridge_volume             = prm.get_double("Bridge volume");
+  contact.linear_max_force          = prm.get_double("Linear maximum force");
+  contact.linear_adhesive_stiffness = prm.get_double("Linear adhesive stiffness");
+  if (contact.linear_max_force == 0)
+    contact.linear_max_force =
+        M_PI * mean_diameter() * contact.surface_tension * std::cos(contact.contact_angle);
+  prm.leave_subsection();
+  prm.enter_subsection("Liquid migration");
+  contact.liquid_migration = prm.get_bool("Enabled");
+  initial_film_volume      = prm.get_double("Initial film volume");
+  bridge_limit_factor      = prm.get_double("Bridge limit factor");
+  initial_condition        = prm.get("Initial condition");
+  prm.leave_subsection();
+  prm.enter_subsection("Geometry");
+  geometry           = prm.get("Type");
+  inner_radius       = prm.get_double("Inner radius");
+  split_radius       = prm.get_double("Split radius");
+  outer_radius       = prm.get_double("Outer radius");
+  fill_height        = prm.get_double("Fill height");
+  wedge_angle        = prm.get_double("Wedge angle");
+  rotation_frequency = prm.get_double("Rotation frequency");
+  gravity            = prm.get_double("Gravity");
+  box_x              = prm.get_double("Box length x");
+  box_y              = prm.get_double("Box length y");
+  box_wall_velocity  = prm.get_double("Box wall velocity");
+  prm.leave_subsection();
+  prm.enter_subsection("Preparation");
+  relaxation_ratio     = prm.get_double("Relaxation energy ratio");
+  min_preparation_time = prm.get_double("Minimum time");
+  max_preparation_time = prm.get_double("Maximum time");
+  prm.leave_subsection();
+  prm.leave_subsection();
+  // V_max = beta r_p^3 (Eq. 5.4) with the mean radius
+  contact.max_bridge_volume = bridge_limit_factor * std::pow(0.5 * mean_diameter(), 3);
+  check();
+}
+
+
+
+void DemParameters::check() const
+{
+  if (!(min_diameter > 0))
+    range_error("Particles/Minimum diameter", min_diameter, "must be > 0");
+  if (min_diameter > max_diameter)
+    range_error("Particles/Minimum diameter",
+                min_diameter,
+                "must not exceed Particles/Maximum diameter = " + std::to_string(max_diameter));
+  if (!(wedge_angle > 0 && wedge_angle <= 360))
+    range_error("Geometry/Wedge angle", wedge_angle, "must be in (0, 360] degrees");
+  if (contact.liquid_migration && contact.adhesion != AdhesionModel::willett)
+    throw InputError("parameter 'DEM/Liquid migration/Enabled' = true needs "
+                     "'DEM/Adhesion/Model' = willett");
+  if (contact.adhesion == AdhesionModel::linear && !(contact.linear_adhesive_stiffness > 0))
+    range_error("Adhesion/Linear adhesive stiffness",
+                contact.linear_adhesive_stiffness,
+                "must be > 0 for the linear model");
+  if (geometry == "split bottom")
+  {
+    if (!(inner_radius > 0))
+      range_error("Geometry/Inner radius", inner_radius, "must be > 0");
+    if (!(split_radius > inner_radius && split_radius < outer_radius))
+      range_error(
+          "Geometry/Split radius", split_radius, "must lie between the inner and outer radius");
+    // the fixed particles of the inner and the outer wall must not overlap each other
+    if (outer_radius - inner_radius < 4 * max_diameter)
+      range_error("Geometry/Outer radius",
+                  outer_radius,
+                  "must exceed Inner radius + 4 d_max (the walls would overlap)");
+    if (wedge_angle < 360)
+    {
+      const double reach = 2 * max_diameter + skin + contact.max_interaction_gap();
+      const double arc   = wedge_angle * degree * inner_radius;
+      if (arc < reach)
+        range_error("Geometry/Wedge angle",
+                    wedge_angle,
+                    "too narrow: the arc at the inner radius must exceed " + std::to_string(reach) +
+                        " m (two particle diameters + interaction gap)");
+    }
+  }
+  else
+  {
+    const double reach = 2 * max_diameter + skin + contact.max_interaction_gap();
+    if (box_x < 2 * reach || box_y < 2 * reach)
+      range_error("Geometry/Box length x",
+                  std::min(box_x, box_y),
+                  "box lengths must exceed " + std::to_string(2 * reach) + " m");
+  }
+  if (!(fill_height > 2 * max_diameter))
+    range_error("Geometry/Fill height", fill_height, "must exceed 2 d_max");
+  if (max_preparation_time < min_preparation_time)
+    range_error("Preparation/Maximum time",
+                max_preparation_time,
+                "must not be below Preparation/Minimum time");
+}
+
+
+
+CellGeometry DemParameters::cell_geometry() const
+{
+  CellGeometry g;
+  g.type               = geometry;
+  g.inner_radius       = inner_radius;
+  g.split_radius       = split_radius;
+  g.outer_radius       = outer_radius;
+  g.fill_height        = fill_height;
+  g.wedge_angle        = geometry == "split bottom" ? wedge_angle : 0;
+  g.rotation_frequency = rotation_frequency;
+  g.gravity            = gravity;
+  g.particle_density   = density;
+  g.mean_diameter      = mean_diameter();
+  if (geometry != "split bottom")
+  {
+    g.inner_radius = g.split_radius = g.outer_radius = 0;
+    g.rotation_frequency                             = 0;
+    g.box_x                                          = box_x;
+    g.box_y                                          = box_y;
+  }
+  return g;
+}
+
+
+
+void build_system(Engine &e, const DemParameters &p)
+{
+  p.check();
+  std::mt19937_64                        rng(p.seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const double                           rmin = 0.5 * p.min_diameter, rmax = 0.5 * p.max_diameter;
+  auto random_radius = [&] { return rmin + (rmax - rmin) * unit(rng); };
+
+  e.contact                  = p.contact;
+  e.contact.adhesion         = AdhesionModel::none; // dry preparation (Sec. 5.2.4)
+  e.contact.liquid_migration = false;
+  e.density                  = p.density;
+  e.gravity                  = {0, 0, -p.gravity};
+  e.skin                     = p.skin;
+
+  // Wall lattice spacing: small enough that no free particle passes between wall particles.
+  const double s           = 1.4 * p.min_diameter;
+  const double row         = s * std::sqrt(3.0) / 2;
+  const double spacing     = 1.02 * p.max_diameter; // loose lattice of the free particles
+  const double mean_volume = M_PI / 6 * mean_cube(p.min_diameter, p.max_diameter);
+
+  if (p.geometry == "split bottom")
+  {
+    const double phi = p.wedge_angle * degree;
+    if (p.wedge_angle < 360)
+    {
+      e.periodicity.kind  = Periodicity::Kind::wedge;
+      e.periodicity.angle = phi;
+    }
+    else
+      e.periodicity.kind = Periodicity::Kind::none;
+    e.periodicity.setup();
+    e.wall_motion.angular_velocity = 2 * M_PI * p.rotation_frequency;
+    const double Ri = p.inner_radius, Rs = p.split_radius, Ro = p.outer_radius;
+
+    const double      volume = 0.5 * phi * (Ro * Ro - Ri * Ri) * p.fill_height;
+    const std::size_t n =
+        p.n_particles > 0 ? p.n_particles : std::size_t(p.solid_fraction * volume / mean_volume);
+    // loose ring lattice for the free particles, filled from the bottom
+    std::vector<V3> sites;
+    double          z = rmax * 1.01;
+    while (sites.size() < n)
+    {
+      for (double r = Ri + 1.01 * rmax; r <= Ro - 1.01 * rmax && sites.size() < n; r += spacing)
+      {
+        const int    m     = std::max(1, int(std::floor(phi * r / (spacing * 1.01))));
+        const double shift = unit(rng);
+        for (int j = 0; j < m && sites.size() < n; ++j)
+        {
+          const double a = (j + 0.5 + 0.1 * (shift - 0.5)) * phi / m;
+          sites.push_back({r * std::cos(a), r * std::sin(a), z});
+        }
+        if (phi * r < spacing * 1.01 && p.wedge_angle < 360)
+          break;
+      }
+      z += spacing;
+    }
+    const double top = z + 3 * p.max_diameter;
+
+    // rough walls: bottom (tops at z = 0), inner cylinder (surface at R_i), outer (at R_o)
+    // the bottom reaches under both cylinder walls, so the corners have no gaps
+    for (double r = Ri - rmax + 0.5 * row; r < Ro + rmax; r += row)
+    {
+      const int    m     = std::max(1, int(std::ceil(phi * r / s)));
+      const double shift = unit(rng);
+      for (int j = 0; j < m; ++j)
+      {
+        const double a  = (j + shift) * phi / m;
+        const double rw = random_radius();
+        e.add_particle({r * std::cos(a), r * std::sin(a), -rw},
+                       rw,
+                       particle_flags::fixed | (r > Rs ? particle_flags::rotating : 0));
+      }
+    }
+    for (const bool outer : {false, true})
+    {
+      const double R = outer ? Ro : Ri;
+      const int    m = std::max(1, int(std::ceil(phi * R / s)));
+      int          l = 0;
+      for (double zw = 0.5 * row; zw < top; zw += row, ++l)
+        for (int j = 0; j < m; ++j)
+        {
+          const double a  = (j + 0.5 * (l % 2)) * phi / m;
+          const double rw = random_radius();
+          const double rc = outer ? R + rw : R - rw;
+          e.add_particle({rc * std::cos(a), rc * std::sin(a), zw},
+                         rw,
+                         particle_flags::fixed | (outer ? particle_flags::rotating : 0));
+        }
+    }
+    std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+    for (const V3 &x : sites)
+      e.add_particle(x, random_radius(), 0, {jitter(rng), jitter(rng), 0});
+  }
+  else
+  {
+    e.periodicity.kind     = Periodicity::Kind::box;
+    e.periodicity.length   = {{p.box_x, p.box_y, 0}};
+    e.periodicity.periodic = {{true, true, false}};
+    e.periodicity.setup();
+    e.wall_motion.velocity   = {p.box_wall_velocity, 0, 0};
+    const double      volume = p.box_x * p.box_y * p.fill_height;
+    const std::size_t n =
+        p.n_particles > 0 ? p.n_particles : std::size_t(p.solid_fraction * volume / mean_volume);
+    const int nx = std::max(1, int(std::round(p.box_x / s)));
+    const int ny = 2 * std::max(1, int(std::round(p.box_y / row / 2)));
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+      {
+        const double x  = (i + 0.5 * (j % 2) + 0.25) * p.box_x / nx;
+        const double y  = (j + 0.5) * p.box_y / ny;
+        const double rw = random_radius();
+        e.add_particle({x, y, -rw},
+                       rw,
+                       particle_flags::fixed | (y >= 0.5 * p.box_y ? particle_flags::rotating : 0));
+      }
+    const int                              mx = std::max(1, int(p.box_x / spacing));
+    const int                              my = std::max(1, int(p.box_y / spacing));
+    std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+    std::size_t                            placed = 0;
+    for (int k = 0; placed < n; ++k)
+      for (int j = 0; j < my && placed < n; ++j)
+        for (int i = 0; i < mx && placed < n; ++i, ++placed)
+          e.add_particle(
+              {(i + 0.5) * p.box_x / mx, (j + 0.5) * p.box_y / my, rmax * 1.01 + k * spacing},
+              random_radius(),
+              0,
+              {jitter(rng), jitter(rng), 0});
+  }
+}
+
+
+
+double choose_time_step(const Engine &engine, const DemParameters &p)
+{
+  const double tc = engine.smallest_collision_time();
+  if (p.time_step > 0)
+  {
+    if (p.time_step > 0.1 * tc)
+    {
+      std::ostringstream msg;
+      msg << "parameter 'DEM/Time step' = " << p.time_step
+          << " s is too large for a stable integration: it must not exceed 0.1 t_c = " << 0.1 * tc
+          << " s (t_c = " << tc << " s, smallest-pair collision time)";
+      throw InputError(msg.str());
+    }
+    return p.time_step;
+  }
+  return p.collision_time_fraction * tc;
+}
+
+
+
+// ---------------------------------------------------------------------------------------------
+
+namespace
+{
+void put_string(std::ostream &out, const std::string &s)
+{
+  const std::uint64_t n = s.size();
+  out.write(reinterpret_cast<const char *>(&n), sizeof n);
+  out.write(s.data(), n);
+}
+std::string get_string(std::istream &in)
+{
+  std::uint64_t n = 0;
+  in.read(reinterpret_cast<char *>(&n), sizeof n);
+  if (!in || n > (1ull << 34))
+    throw InputError("checkpoint is truncated or corrupt");
+  std::string s(n, '\0');
+  in.read(s.data(), n);
+  return s;
+}
+template <typename T>
+void put_value(std::ostream &out, const T &v)
+{
+  out.write(reinterpret_cast<const char *>(&v), sizeof v);
+}
+template <typename T>
+void get_value(std::istream &in, T &v)
+{
+  in.read(reinterpret_cast<char *>(&v), sizeof v);
+  if (!in)
+    throw InputError("checkpoint is truncated or corrupt");
+}
+std::uint64_t steps_of(const double interval, const double dt)
+{
+  return interval > 0 ? std::max<std::uint64_t>(1, std::llround(interval / dt)) : 0;
+}
+std::string format_duration(double s)
+{
+  char       buffer[64];
+  const long t = long(s + 0.5);
+  if (t >= 3600)
+    std::snprintf(buffer, sizeof buffer, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else
+    std::snprintf(buffer, sizeof buffer, "%ldm%02lds", t / 60, t % 60);
+  return buffer;
+}
+} // namespace
+
+
+
+DemRun::DemRun(const DemParameters &parameters, const std::string &restart_directory)
+    : p(parameters)
+    , system(std::make_unique<Engine>(parameters.threads))
+    , directory(restart_directory.empty() ? parameters.output_directory : restart_directory)
+{
+  p.check();
+  std::filesystem::create_directories(directory + "/snapshots");
+  std::filesystem::create_directories(directory + "/checkpoint");
+  if (!restart_directory.empty())
+  {
+    const std::string path = directory + "/checkpoint/checkpoint.bin";
+    if (!std::filesystem::exists(path))
+      throw InputError("--restart " + restart_directory + ": no checkpoint " + path);
+    read_checkpoint(path);
+    return;
+  }
+  build_system(*system, p);
+  system->set_time_step(choose_time_step(*system, p));
+  // The cell grid covers the cell (walls included) with a margin; particles that leave it
+  // have escaped and are frozen (counted in summary.json as lost_particles).
+  {
+    Engine &e = *system;
+    V3      lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (const V3 &x : e.position)
+    {
+      lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+      hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    }
+    const double margin = 3 * p.max_diameter;
+    e.grid_low          = lo - V3{margin, margin, margin};
+    e.grid_high         = hi + V3{margin, margin, margin};
+    e.fixed_grid        = true;
+  }
+  energy_csv = "t,kinetic,rotational,elastic,gravitational,n_contacts,n_bridges,liquid_films,"
+               "liquid_bridges,shear_time,phase\n";
+  torque_csv = "t,torque_rotating,torque_static,torque_rotating_full_cell,torque_static_full_cell,"
+               "shear_time\n";
+}
+
+
+
+void DemRun::start_shear()
+{
+  Engine &e        = *system;
+  phase            = 1;
+  shear_start_step = e.steps();
+  e.contact        = p.contact; // adhesion and liquid from now on (Sec. 5.2.4)
+  e.walls_moving   = true;
+  e.wall_time      = 0;
+  e.build_lists(); // the interaction range may have grown
+  if (p.contact.liquid_migration)
+  {
+    const double total = p.initial_film_volume * e.n_free();
+    if (p.initial_condition == "A")
+      e.set_films(p.initial_film_volume);
+    else
+      e.set_bridges(total);
+  }
+  const auto l    = e.liquid();
+  liquid_at_start = l.first + l.second;
+  write_snapshot();
+}
+
+
+
+void DemRun::record_energy()
+{
+  Engine &e = *system;
+  // above the cell is fine (a particle bouncing up while pouring falls back)
+  for (const std::size_t i : e.freeze_outside(e.grid_low, V3{e.grid_high.x, e.grid_high.y, 1e300}))
+  {
+    ++lost_particles;
+    const V3 &x = e.position[i];
+    std::fprintf(stderr,
+                 "\ndem: warning: particle %lld left the cell at t = %g s (x, y, z = %g, %g, %g m) "
+                 "and is frozen there\n",
+                 (long long)e.id[i],
+                 e.time(),
+                 x.x,
+                 x.y,
+                 x.z);
+  }
+  const EnergyReport r  = e.energy();
+  const double       t  = e.time();
+  const double       ts = phase == 0 ? 0.0 : (e.steps() - shear_start_step) * e.dt();
+  char               line[512];
+  std::snprintf(line,
+                sizeof line,
+                "%.10g,%.10g,%.10g,%.10g,%.10g,%llu,%llu,%.10g,%.10g,%.10g,%s\n",
+                t,
+                r.kinetic,
+                r.rotational,
+                r.elastic,
+                r.gravitational,
+                (unsigned long long)r.contacts,
+                (unsigned long long)r.bridges,
+                r.liquid_films,
+                r.liquid_bridges,
+                ts,
+                phase == 0 ? "preparation" : "shear");
+  energy_csv += line;
+  const auto   tq    = e.wall_torques();
+  const double scale = p.geometry == "split bottom" ? 360.0 / p.wedge_angle : 1.0;
+  std::snprintf(line,
+                sizeof line,
+                "%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",
+                t,
+                tq.first,
+                tq.second,
+                tq.first * scale,
+                tq.second * scale,
+                ts);
+  torque_csv += line;
+  if (phase == 0)
+  {
+    preparation_ratio = (r.kinetic + r.rotational) / std::max(r.gravitational, 1e-300);
+    if (t >= p.min_preparation_time && preparation_ratio < p.relaxation_ratio)
+      start_shear();
+    else if (t > p.max_preparation_time)
+    {
+      std::ostringstream msg;
+      msg << "the packing did not relax within DEM/Preparation/Maximum time = "
+          << p.max_preparation_time << " s: E_kin/E_grav = " << preparation_ratio << " > "
+          << p.relaxation_ratio << "; raise the maximum time or the ratio";
+      throw ComputationError(msg.str());
+    }
+  }
+}
+
+
+
+void DemRun::write_snapshot()
+{
+  Engine  &e = *system;
+  Snapshot s;
+  s.time       = e.time();
+  s.shear_time = (e.steps() - shear_start_step) * e.dt();
+  s.step       = e.steps();
+  s.geometry   = p.cell_geometry();
+  e.fill_snapshot(s);
+  char name[64];
+  std::snprintf(
+      name, sizeof name, "/snapshots/snapshot_%06llu.h5", (unsigned long long)snapshot_count++);
+  write_snapshot_hdf5(directory + name, s);
+}
+
+
+
+void DemRun::write_checkpoint()
+{
+  std::ostringstream out(std::ios::binary);
+  put_string(out, "granflow-dem-run-1");
+  put_value(out, phase);
+  put_value(out, shear_start_step);
+  put_value(out, snapshot_count);
+  put_value(out, liquid_at_start);
+  put_value(out, preparation_ratio);
+  put_value(out, lost_particles);
+  put_string(out, energy_csv);
+  put_string(out, torque_csv);
+  system->save(out);
+  write_file_atomically(directory + "/checkpoint/checkpoint.bin", out.str());
+  write_file_atomically(directory + "/energy.csv", energy_csv);
+  write_file_atomically(directory + "/torque.csv", torque_csv);
+}
+
+
+
+void DemRun::read_checkpoint(const std::string &path)
+{
+  std::ifstream in(path, std::ios::binary);
+  if (get_string(in) != "granflow-dem-run-1")
+    throw InputError(path + " is not a granflow DEM checkpoint");
+  get_value(in, phase);
+  get_value(in, shear_start_step);
+  get_value(in, snapshot_count);
+  get_value(in, liquid_at_start);
+  get_value(in, preparation_ratio);
+  get_value(in, lost_particles);
+  energy_csv = get_string(in);
+  torque_csv = get_string(in);
+  system->load(in);
+}
+
+
+
+std::string DemRun::run(const bool show_progress)
+{
+  Engine             &e                = *system;
+  const double        dt               = e.dt();
+  const std::uint64_t energy_every     = steps_of(p.energy_interval, dt);
+  const std::uint64_t snapshot_every   = steps_of(p.snapshot_interval, dt);
+  const std::uint64_t checkpoint_every = steps_of(p.checkpoint_interval, dt);
+  const std::uint64_t end_steps        = std::llround(p.end_time / dt);
+  if (energy_every == 0)
+    throw InputError("parameter 'DEM/Output/Energy interval' must be > 0");
+
+  const auto          start      = std::chrono::steady_clock::now();
+  auto                last       = start;
+  const std::uint64_t first_step = e.steps();
+  if (first_step == 0 && phase == 0)
+    record_energy();
+  while (phase != 2)
+  {
+    const std::uint64_t s    = e.steps();
+    std::uint64_t       next = (s / energy_every + 1) * energy_every;
+    if (checkpoint_every > 0)
+      next = std::min(next, (s / checkpoint_every + 1) * checkpoint_every);
+    if (phase == 1)
+    {
+      const std::uint64_t into = s - shear_start_step;
+      if (snapshot_every > 0)
+        next = std::min(next, shear_start_step + (into / snapshot_every + 1) * snapshot_every);
+      next = std::min(next, shear_start_step + std::max(end_steps, into + 1));
+    }
+    next = std::min(next, s + 500);
+    e.run(next - s);
+    const std::uint64_t now = e.steps();
+    if (now % energy_every == 0)
+      record_energy();
+    if (phase == 1)
+    {
+      const std::uint64_t into = now - shear_start_step;
+      if (snapshot_every > 0 && into % snapshot_every == 0 && into > 0)
+        write_snapshot();
+      if (into >= end_steps)
+        phase = 2;
+    }
+    if (checkpoint_every > 0 && now % checkpoint_every == 0 && phase != 2)
+      write_checkpoint();
+
+    const auto   clock   = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(clock - start).count();
+    if (show_progress &&
+        (std::chrono::duration<double>(clock - last).count() >= p.progress_interval || phase == 2))
+    {
+      last               = clock;
+      const double rate  = (now - first_step) / std::max(elapsed, 1e-9);
+      const double shear = phase == 0 ? 0.0 : (now - shear_start_step) * dt;
+      std::string  eta   = phase == 0 ? "preparing"
+                                      : format_duration((shear_start_step + end_steps -
+                                                      std::min(now, shear_start_step + end_steps)) /
+                                                     std::max(rate, 1e-9));
+      std::fprintf(stderr,
+                   "\rdem: t = %.4f s, %s %.4f / %.4f s | %.0f steps/s | %.3g particle-steps/s "
+                   "| ETA %s   ",
+                   e.time(),
+                   phase == 0 ? "preparation, E_kin/E_grav" : "shear",
+                   phase == 0 ? preparation_ratio : shear,
+                   p.end_time,
+                   rate,
+                   rate * e.size(),
+                   eta.c_str());
+      std::fflush(stderr);
+    }
+  }
+  if (show_progress)
+    std::fprintf(stderr, "\n");
+  write_checkpoint();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  nlohmann::json j;
+  const auto     l              = e.liquid();
+  j["particles"]                = e.n_free();
+  j["wall_particles"]           = e.size() - e.n_free();
+  j["steps"]                    = e.steps();
+  j["steps_this_run"]           = e.steps() - first_step;
+  j["time_step_s"]              = dt;
+  j["collision_time_s"]         = e.smallest_collision_time();
+  j["simulated_time_s"]         = e.time();
+  j["shear_start_time_s"]       = shear_start_step * dt;
+  j["shear_time_s"]             = (e.steps() - shear_start_step) * dt;
+  j["preparation_energy_ratio"] = preparation_ratio;
+  j["wall_time_s"]              = wall;
+  j["threads"]                  = p.threads;
+  j["particle_steps_per_s"]     = double(e.steps() - first_step) * e.size() / std::max(wall, 1e-9);
+  j["wall_time_per_simulated_second"] = wall / std::max((e.steps() - first_step) * dt, 1e-300);
+  j["total_liquid_start_m3"]          = liquid_at_start;
+  j["total_liquid_end_m3"]            = l.first + l.second;
+  j["bridge_formations"]              = e.liquid_events().formations;
+  j["bridge_ruptures"]                = e.liquid_events().ruptures;
+  j["neighbour_list_builds"]          = e.n_list_builds();
+  j["snapshots"]                      = snapshot_count;
+  j["lost_particles"]                 = lost_particles;
+  const std::string text              = j.dump(2) + "\n";
+  write_file_atomically(directory + "/summary.json", text);
+  return text;
+}
+} // namespace granflow::dem

@@ -14,6 +14,7 @@ add_library(granflow_solver STATIC
   solver_parameters.cc
   split_bottom_mesh.cc
   swirl_solver.cc
+  full_solver.cc
   shear_band.cc
   split_bottom_run.cc)
 target_include_directories(granflow_solver PUBLIC ${CMAKE_SOURCE_DIR})

@@ -67,6 +67,7 @@ struct ViscosityValue
 {
   double eta        = 0.0; ///< eta_s [Pa s]
   double deta_dgdot = 0.0; ///< d eta_s / d gdot [Pa s^2]
+  double deta_dp    = 0.0; ///< d eta_s / d p [s] (mechanical pressure, full mode)
 };
 
 /**

@@ -274,10 +274,12 @@ void LinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "the Schur complement; full mode) or 'direct' (sparse LU, small problems). "
                       "The iterative choice that does not fit the mode is mapped to the one that "
                       "does.");
-    prm.declare_entry("Relative tolerance",
-                      str(d.relative_tolerance),
-                      Double(0, 1),
-                      "Residual reduction of the linear solver per Newton step [-].");
+    prm.declare_entry(
+        "Relative tolerance",
+        str(d.relative_tolerance),
+        Double(0, 1),
+        "Residual reduction of the linear solver per Newton step [-]: the lower bound of the "
+        "Eisenstat-Walker-type forcing min(1e-3, residual ratio) used in each step.");
     prm.declare_entry("Maximum iterations",
                       str(d.max_iterations),
                       Integer(1, 100000),

@@ -2,6 +2,7 @@
 
 #include "core/input_error.h"
 #include "core/run_directory.h"
+#include "solver/full_solver.h"
 #include "solver/split_bottom_mesh.h"
 #include "solver/swirl_solver.h"
 
@@ -17,6 +18,7 @@
 #include <iomanip>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 namespace granflow::solver
@@ -242,22 +244,39 @@ void remove_old_results(const RunDirectory &dir, const MPI_Comm comm)
 
 
 
-void write_fields(const SwirlSolver    &solver,
-                  const RheologyFields &fields,
-                  const RunDirectory   &dir,
-                  const bool            hdf5,
-                  const MPI_Comm        comm)
+/** @brief The full-mode unknowns for write_fields(). */
+struct SystemFields
+{
+  const DoFHandler<2>        *dofs     = nullptr;
+  const LA::MPI::BlockVector *solution = nullptr;
+};
+
+
+
+void write_fields(const DoFHandler<2>   &scalar_dofs,
+                  const Mapping<2>      &mapping,
+                  const LA::MPI::Vector &u_theta,
+                  const RheologyFields  &fields,
+                  const SystemFields    &system,
+                  const RunDirectory    &dir,
+                  const bool             hdf5,
+                  const MPI_Comm         comm)
 {
   DataOut<2> data_out;
-  data_out.attach_dof_handler(solver.dof_handler());
-  data_out.add_data_vector(solver.solution(), "u_theta");
-  data_out.add_data_vector(solver.solution(), fields);
-  Vector<float> subdomain(solver.triangulation().n_active_cells());
+  data_out.attach_triangulation(scalar_dofs.get_triangulation());
+  data_out.add_data_vector(scalar_dofs, u_theta, "u_theta");
+  data_out.add_data_vector(scalar_dofs, u_theta, fields);
+  if (system.dofs != nullptr)
+  {
+    const std::vector<std::string> names{"u_r", "u_theta_full", "u_z", "p_dyn"};
+    data_out.add_data_vector(*system.dofs, *system.solution, names);
+  }
+  Vector<float> subdomain(scalar_dofs.get_triangulation().n_active_cells());
   for (auto &s : subdomain)
-    s = solver.triangulation().locally_owned_subdomain();
+    s = scalar_dofs.get_triangulation().locally_owned_subdomain();
   data_out.add_data_vector(subdomain, "subdomain");
-  const unsigned int degree = solver.dof_handler().get_fe().degree;
-  data_out.build_patches(solver.mapping(), degree, DataOut<2>::curved_inner_cells);
+  const unsigned int degree = scalar_dofs.get_fe().degree;
+  data_out.build_patches(mapping, degree, DataOut<2>::curved_inner_cells);
 
   const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
   const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
@@ -336,9 +355,11 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   Timer              timer;
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
   ConditionalOStream pcout(std::cout, rank == 0 && !parameters.output.quiet);
-  if (parameters.mode == SolverParameters::Mode::full)
-    throw InputError("Parameter 'Mode' = full is not available in this version; use 'Mode = "
-                     "swirl'.");
+  const bool         full_mode = parameters.mode == SolverParameters::Mode::full;
+  if (full_mode && parameters.rheology.volume_fraction_model ==
+                       rheology::RheologyParameters::VolumeFractionModel::closure)
+    throw InputError("Parameter 'Rheology/Volume fraction/Model' = closure is available in "
+                     "swirl mode only; use 'Mode = swirl' or a constant volume fraction.");
 
   const RunDirectory dir(parameters.output.directory);
   remove_old_results(dir, comm);
@@ -354,58 +375,95 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   auto pressure =
       std::make_shared<LithostaticPressure>(rh.material, H, rh.constant_volume_fraction);
 
-  SwirlSolver solver(
-      comm, geo, parameters.mesh, parameters.nonlinear, parameters.linear, parameters.output.quiet);
   const double R_s = geo.split_radius;
   // DESIGN 3.2: static inner wall and inner bottom, rotating outer wall and outer bottom; the
   // split vertex itself gets the mean of the two sides.
-  solver.set_boundary_velocity(
-      [=](const Point<2> &x)
-      {
-        const double tol = 1e-9 * geo.outer_radius;
-        const double u   = 2.0 * M_PI * f * x[0];
-        if (std::abs(x[0] - geo.outer_radius) < tol)
-          return u;
-        if (std::abs(x[1]) < tol)
-          return std::abs(x[0] - R_s) < tol ? 0.5 * u : (x[0] > R_s ? u : 0.0);
-        return 0.0;
-      },
-      {boundary_id::inner_wall,
-       boundary_id::outer_wall,
-       boundary_id::inner_bottom,
-       boundary_id::outer_bottom});
-  solver.set_torque_boundaries({boundary_id::outer_wall, boundary_id::outer_bottom},
-                               {boundary_id::inner_wall, boundary_id::inner_bottom});
-  solver.set_viscosity(
-      [staged](const double gdot, const double p, const Point<2> &, const double floor)
-      {
-        const auto v = staged->at(floor).evaluate(gdot, std::max(p, 0.0));
-        return ViscosityValue{v.eta, v.deta_dgdot};
-      },
-      rh.regularization.strain_rate_floor);
-  solver.set_pressure([pressure](const double z) { return (*pressure)(z); });
-  solver.make_mesh();
+  const auto swirl_bc = [=](const Point<2> &x)
+  {
+    const double tol = 1e-9 * geo.outer_radius;
+    const double u   = 2.0 * M_PI * f * x[0];
+    if (std::abs(x[0] - geo.outer_radius) < tol)
+      return u;
+    if (std::abs(x[1]) < tol)
+      return std::abs(x[0] - R_s) < tol ? 0.5 * u : (x[0] > R_s ? u : 0.0);
+    return 0.0;
+  };
+  const std::set<types::boundary_id> walls{boundary_id::inner_wall,
+                                           boundary_id::outer_wall,
+                                           boundary_id::inner_bottom,
+                                           boundary_id::outer_bottom};
+  const std::set<types::boundary_id> rotating{boundary_id::outer_wall, boundary_id::outer_bottom};
+  const std::set<types::boundary_id> stationary{boundary_id::inner_wall, boundary_id::inner_bottom};
+  const auto eta = [staged](const double gdot, const double p, const Point<2> &, const double floor)
+  {
+    const auto v = staged->at(floor).evaluate(gdot, std::max(p, 0.0));
+    return ViscosityValue{v.eta, v.deta_dgdot, v.deta_dp};
+  };
+  const auto p_lith = [pressure](const double z) { return (*pressure)(z); };
 
   SolveReport report;
-  report.n_cells   = solver.triangulation().n_global_active_cells();
-  report.n_dofs    = solver.dof_handler().n_dofs();
-  report.mpi_ranks = Utilities::MPI::n_mpi_processes(comm);
-  report.h_min     = solver.minimal_cell_diameter();
-  pcout << "granflow solve: swirl mode, " << report.n_cells << " cells, " << report.n_dofs
-        << " DoFs, " << report.mpi_ranks << " MPI rank(s)" << std::endl;
-
+  report.mpi_ranks                                = Utilities::MPI::n_mpi_processes(comm);
   const rheology::ShearViscosity &final_viscosity = staged->at(rh.regularization.strain_rate_floor);
+
+  std::unique_ptr<SwirlSolver> swirl;
+  std::unique_ptr<FullSolver>  full;
+  DoFHandler<2>                swirl_dofs; // full mode: u_theta as a scalar field
+  LA::MPI::Vector              swirl_field;
+  if (!full_mode)
+  {
+    swirl = std::make_unique<SwirlSolver>(comm,
+                                          geo,
+                                          parameters.mesh,
+                                          parameters.nonlinear,
+                                          parameters.linear,
+                                          parameters.output.quiet);
+    swirl->set_boundary_velocity(swirl_bc, walls);
+    swirl->set_torque_boundaries(rotating, stationary);
+    swirl->set_viscosity(eta, rh.regularization.strain_rate_floor);
+    swirl->set_pressure(p_lith);
+    swirl->make_mesh();
+    report.n_cells = swirl->triangulation().n_global_active_cells();
+    report.n_dofs  = swirl->dof_handler().n_dofs();
+    report.h_min   = swirl->minimal_cell_diameter();
+  }
+  else
+  {
+    full = std::make_unique<FullSolver>(comm,
+                                        geo,
+                                        parameters.mesh,
+                                        parameters.nonlinear,
+                                        parameters.linear,
+                                        parameters.output.quiet);
+    full->set_boundary_velocity(swirl_bc, walls, {boundary_id::free_surface});
+    full->set_torque_boundaries(rotating, stationary);
+    full->set_viscosity(eta, rh.regularization.strain_rate_floor);
+    full->set_pressure(p_lith,
+                       parameters.pressure_model == SolverParameters::PressureModel::mechanical);
+    full->set_density(rh.material.particle_density * rh.constant_volume_fraction);
+    full->make_mesh();
+    report.n_cells = full->triangulation().n_global_active_cells();
+    report.n_dofs  = full->dof_handler().n_dofs();
+    report.h_min   = full->minimal_cell_diameter();
+  }
+  pcout << "granflow solve: " << (full_mode ? "full" : "swirl") << " mode, " << report.n_cells
+        << " cells, " << report.n_dofs << " DoFs, " << report.mpi_ranks << " MPI rank(s)"
+        << std::endl;
+
   try
   {
-    report.statistics = solver.solve(false);
-    if (rh.volume_fraction_model == rheology::RheologyParameters::VolumeFractionModel::closure)
+    if (full_mode)
+      report.statistics = full->solve(false);
+    else
+      report.statistics = swirl->solve(false);
+    if (!full_mode &&
+        rh.volume_fraction_model == rheology::RheologyParameters::VolumeFractionModel::closure)
     {
       bool converged = false;
       for (unsigned int k = 0; k < parameters.nonlinear.pressure_iterations; ++k)
       {
         const double old_bottom = pressure->bottom();
         pressure->set_volume_fraction(
-            averaged_volume_fraction(solver, rh, final_viscosity, *pressure, H));
+            averaged_volume_fraction(*swirl, rh, final_viscosity, *pressure, H));
         ++report.pressure_iterations;
         const double change = std::abs(pressure->bottom() - old_bottom) / old_bottom;
         pcout << "  volume-fraction iteration " << k + 1 << ": bottom pressure "
@@ -415,12 +473,12 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
           converged = true;
           break;
         }
-        const SolveStatistics s = solver.solve(true);
-        report.statistics.newton_iterations += s.newton_iterations;
-        report.statistics.total_linear_iterations += s.total_linear_iterations;
-        report.statistics.final_residual = s.final_residual;
+        const SolveStatistics st = swirl->solve(true);
+        report.statistics.newton_iterations += st.newton_iterations;
+        report.statistics.total_linear_iterations += st.total_linear_iterations;
+        report.statistics.final_residual = st.final_residual;
         report.statistics.history.insert(
-            report.statistics.history.end(), s.history.begin(), s.history.end());
+            report.statistics.history.end(), st.history.begin(), st.history.end());
       }
       if (!converged)
         throw ComputationError(
@@ -434,26 +492,35 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   catch (const ComputationError &)
   {
     if (rank == 0)
-      dir.write("failed_convergence.csv", convergence_csv(solver.solve_history()));
+      dir.write("failed_convergence.csv",
+                convergence_csv(full_mode ? full->solve_history() : swirl->solve_history()));
     throw;
   }
 
-  report.torques         = solver.torques();
-  report.bottom_pressure = pressure->bottom();
-  report.bands           = extract_shear_bands(
-      solver.dof_handler(),
-      solver.mapping(),
-      solver.solution(),
-      geo,
-      f,
-      parameters.output.band_heights,
-      parameters.output.radial_samples,
-      [pressure](double z) { return (*pressure)(z); },
-      final_viscosity);
+  if (full_mode)
+    full->extract_swirl(swirl_dofs, swirl_field);
+  const DoFHandler<2>   &band_dofs  = full_mode ? swirl_dofs : swirl->dof_handler();
+  const LA::MPI::Vector &band_field = full_mode ? swirl_field : swirl->solution();
+  const Mapping<2>      &mapping    = full_mode ? full->mapping() : swirl->mapping();
+  report.torques                    = full_mode ? full->torques() : swirl->torques();
+  report.bottom_pressure            = pressure->bottom();
+  report.bands                      = extract_shear_bands(band_dofs,
+                                     mapping,
+                                     band_field,
+                                     geo,
+                                     f,
+                                     parameters.output.band_heights,
+                                     parameters.output.radial_samples,
+                                     p_lith,
+                                     final_viscosity);
   if (parameters.output.write_fields)
   {
     const RheologyFields fields(final_viscosity, rh, *pressure, f);
-    write_fields(solver, fields, dir, parameters.output.write_hdf5, comm);
+    SystemFields         system;
+    if (full_mode)
+      system = {&full->dof_handler(), &full->solution()};
+    write_fields(
+        band_dofs, mapping, band_field, fields, system, dir, parameters.output.write_hdf5, comm);
   }
   report.wall_time = timer.wall_time();
 

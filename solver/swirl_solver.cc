@@ -313,10 +313,13 @@ double SwirlSolver::residual_ratio(const LA::MPI::Vector &rhs, const LA::MPI::Ve
 
 
 
-unsigned int SwirlSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b)
+unsigned int
+SwirlSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b, const double forcing)
 {
-  x                       = 0.0;
-  const double  tolerance = std::max(linear.relative_tolerance * b.l2_norm(), 1e-300);
+  x = 0.0;
+  // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence.
+  const double tolerance =
+      std::max(std::max(linear.relative_tolerance, std::min(1e-3, forcing)) * b.l2_norm(), 1e-300);
   SolverControl control(linear.max_iterations, tolerance);
   try
   {
@@ -359,6 +362,10 @@ unsigned int SwirlSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector
            "floor'.";
     throw ComputationError(msg.str());
   }
+  if (!std::isfinite(x.l2_norm()))
+    throw ComputationError("the linear solver returned a non-finite Newton update; try a larger "
+                           "'Rheology/Regularization/Strain rate floor' or more 'Nonlinear "
+                           "solver/Picard iterations'.");
   zero_constraints.distribute(x);
   return control.last_step();
 }
@@ -423,7 +430,7 @@ void SwirlSolver::solve_stages(const bool warm_start, SolveStatistics &stats)
              true,
              system_rhs,
              full_residual);
-    const unsigned int its = solve_linear(newton_update, system_rhs);
+    const unsigned int its = solve_linear(newton_update, system_rhs, 0.0);
     owned.add(1.0, newton_update);
     nonzero_constraints.distribute(owned);
     present_solution = owned;
@@ -457,7 +464,7 @@ void SwirlSolver::solve_stages(const bool warm_start, SolveStatistics &stats)
       }
       if (it == n_picard + nonlinear.max_iterations)
         break;
-      const unsigned int its = solve_linear(newton_update, system_rhs);
+      const unsigned int its = solve_linear(newton_update, system_rhs, ratio);
       stats.total_linear_iterations += its;
 
       // Backtracking line search on the interior residual (Armijo).

@@ -142,7 +142,7 @@ private:
   void zero_constrained_entries(LA::MPI::Vector &v) const;
 
   /** @brief Solve system_matrix x = b; returns iterations. */
-  unsigned int solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b);
+  unsigned int solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b, double forcing);
 
   MPI_Comm                                        mpi_communicator;
   CellGeometry                                    geometry;

@@ -2,6 +2,7 @@
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
 #include "core/parameter_input.h"
+#include "solver/full_solver.h"
 #include "solver/solver_parameters.h"
 #include "solver/split_bottom_mesh.h"
 #include "solver/split_bottom_run.h"
@@ -434,6 +435,120 @@ TEST(SplitBottom, NonConvergenceLeavesNoResults)
   EXPECT_FALSE(std::filesystem::exists(output_dir + "/not_converged/summary.json"));
   EXPECT_FALSE(std::filesystem::exists(output_dir + "/not_converged/shear_band.csv"));
   EXPECT_TRUE(std::filesystem::exists(output_dir + "/not_converged/failed_convergence.csv"));
+}
+
+
+
+// Full mode (u_r, u_theta, u_z, p_dyn), manufactured solution with all three velocity
+// components, variable viscosity eta = 1 + r z, inertia (rho = 1, centrifugal and Coriolis
+// terms) and a mass source; body force from tests/solver/mms_full.py (sympy). Taylor-Hood Q2-Q1:
+// velocity L2 order 3, pressure L2 order 2.
+TEST(FullSolver, ManufacturedSolutionConverges)
+{
+  auto u_exact = [](const dealii::Point<2> &x)
+  {
+    dealii::Tensor<1, 3> u;
+    u[0] = std::sin(x[0]) * std::cos(x[1]);
+    u[1] = x[0] * x[0] * std::sin(x[1]);
+    u[2] = std::cos(x[0]) * std::exp(x[1]) / 3.0;
+    return u;
+  };
+  auto p_exact = [](const dealii::Point<2> &x) { return std::sin(x[0] * x[1]) - std::sin(2.0); };
+  std::vector<double> eu, ep;
+  for (unsigned int level = 0; level < 4; ++level)
+  {
+    CellGeometry g;
+    g.inner_radius   = 1.0;
+    g.outer_radius   = 2.0;
+    g.split_radius   = 1.5;
+    g.filling_height = 1.0;
+    MeshParameters m;
+    m.radial_cells      = 2u << level;
+    m.vertical_cells    = 2u << level;
+    m.radial_grading    = 1.0;
+    m.vertical_grading  = 1.0;
+    m.split_refinements = 0;
+    NonlinearSolverParameters n;
+    n.picard_iterations        = 0;
+    n.continuation_start_floor = 0.0;
+    n.tolerance                = 1e-11;
+    LinearSolverParameters l;
+    l.relative_tolerance = 1e-12;
+    FullSolver solver(MPI_COMM_WORLD, g, m, n, l, true);
+    solver.set_boundary_velocity_vector(u_exact, {0, 1, 2, 3, 4});
+    solver.set_viscosity(
+        [](double, double, const dealii::Point<2> &x, double) {
+          return ViscosityValue{1.0 + x[0] * x[1], 0.0, 0.0};
+        },
+        1e-4);
+    solver.set_density(1.0);
+    solver.set_body_force(
+        [](const dealii::Point<2> &x)
+        {
+          const double         R = x[0], z = x[1];
+          dealii::Tensor<1, 3> f;
+          f[0] = (1.0 / 3.0) *
+                 (pow(R, 2) * (-3 * pow(R, 3) * pow(sin(z), 2) +
+                               R * (exp(z) + 3 * sin(z)) * sin(R) - 6 * z * cos(R) * cos(z) +
+                               3 * z * cos(R * z) + (R * z + 1) * (exp(z) + 3 * cos(z)) * sin(R) +
+                               (6 * R * z + 6) * sin(R) * cos(z) -
+                               1.0 / 4.0 * (cos(2 * R - z) - cos(2 * R + z)) * exp(z) +
+                               3 * sin(R) * cos(R) * pow(cos(z), 2)) -
+                  6 * R * (R * z + 1) * cos(R) * cos(z) + (6 * R * z + 6) * sin(R) * cos(z)) /
+                 pow(R, 2);
+          f[1] = pow(R, 3) * z * sin(z) - pow(R, 3) * cos(z) +
+                 (1.0 / 3.0) * pow(R, 2) * exp(z) * cos(R) * cos(z) + pow(R, 2) * sin(z) -
+                 4 * R * z * sin(z) + (3.0 / 4.0) * R * (cos(R - 2 * z) - cos(R + 2 * z)) -
+                 3 * sin(z);
+          f[2] = (1.0 / 9.0) *
+                 (R * (-6 * R * exp(z) * cos(R) + 9 * R * cos(R * z) +
+                       3 * z * (exp(z) + 3 * sin(z)) * sin(R) - 6 * (R * z + 1) * exp(z) * cos(R) +
+                       (3 * R * z + 3) * (exp(z) + 3 * sin(z)) * cos(R) +
+                       exp(2 * z) * pow(cos(R), 2) - 3 * exp(z) * pow(sin(R), 2) * cos(z)) +
+                  (3 * R * z + 3) * (exp(z) + 3 * sin(z)) * sin(R)) /
+                 R;
+          return f;
+        });
+    solver.set_mass_source(
+        [](const dealii::Point<2> &x)
+        {
+          const double R = x[0], z = x[1];
+          return ((1.0 / 3.0) * R * (exp(z) + 3 * cos(z)) * cos(R) + sin(R) * cos(z)) / R;
+        });
+    solver.make_mesh();
+    solver.solve();
+    const auto e = solver.l2_errors(u_exact, p_exact);
+    eu.push_back(e[0]);
+    ep.push_back(e[1]);
+  }
+  for (unsigned int k = 1; k < eu.size(); ++k)
+  {
+    std::cout << "full MMS: level " << k << " velocity L2 " << eu[k] << " order "
+              << order(eu[k - 1], eu[k]) << ", pressure L2 " << ep[k] << " order "
+              << order(ep[k - 1], ep[k]) << std::endl;
+    EXPECT_GE(order(eu[k - 1], eu[k]), 2.8);
+    EXPECT_GE(order(ep[k - 1], ep[k]), 1.8);
+  }
+}
+
+
+
+// At the thesis rotation rate 0.01 rps the secondary flow is negligible: swirl-only and full
+// modes give the same band (within 1 %) and torque.
+TEST(SplitBottom, SwirlAndFullModesAgree)
+{
+  Case        swirl("refinement_study.prm", {}, "mode_swirl");
+  Case        full("refinement_study.prm", {"Mode=full"}, "mode_full");
+  SolveReport s = swirl.solve(), f = full.solve();
+  ASSERT_EQ(s.bands.size(), f.bands.size());
+  for (std::size_t k = 0; k < s.bands.size(); ++k)
+  {
+    EXPECT_NEAR(f.bands[k].R_c, s.bands[k].R_c, 0.01 * s.bands[k].R_c) << s.bands[k].z;
+    EXPECT_NEAR(f.bands[k].W, s.bands[k].W, 0.01 * s.bands[k].W) << s.bands[k].z;
+  }
+  EXPECT_NEAR(f.torques.rotating, s.torques.rotating, 0.01 * s.torques.rotating);
+  EXPECT_LT(f.torques.relative_imbalance(), 1e-3);
+  EXPECT_GT(f.n_dofs, 3 * s.n_dofs);
 }
 
 

@@ -1,0 +1,837 @@
+#include "solver/full_solver.h"
+
+#include "core/input_error.h"
+#include "solver/split_bottom_mesh.h"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/dofs/dof_renumbering.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/block_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+namespace granflow::solver
+{
+using namespace dealii;
+
+namespace
+{
+/** @brief The 4-component boundary function (u_r, u_theta, u_z, p). */
+class VelocityFunction : public Function<2>
+{
+public:
+  explicit VelocityFunction(std::function<Tensor<1, 3>(const Point<2> &)> f)
+      : Function<2>(4)
+      , f(std::move(f))
+  {
+  }
+  double value(const Point<2> &x, const unsigned int c) const override
+  {
+    return c < 3 ? f(x)[c] : 0.0;
+  }
+
+private:
+  std::function<Tensor<1, 3>(const Point<2> &)> f;
+};
+
+
+
+/** @brief Axisymmetric strain rate of shape function or field, ordering (r, theta, z). */
+SymmetricTensor<2, 3>
+strain_of_component(const unsigned int c, const double phi, const Tensor<1, 2> &g, const double r)
+{
+  SymmetricTensor<2, 3> D;
+  if (c == 0)
+  {
+    D[0][0] = g[0];
+    D[1][1] = phi / r;
+    D[0][2] = 0.5 * g[1];
+  }
+  else if (c == 1)
+  {
+    D[0][1] = 0.5 * (g[0] - phi / r);
+    D[1][2] = 0.5 * g[1];
+  }
+  else if (c == 2)
+  {
+    D[2][2] = g[1];
+    D[0][2] = 0.5 * g[0];
+  }
+  return D;
+}
+
+
+
+double divergence_of_component(const unsigned int  c,
+                               const double        phi,
+                               const Tensor<1, 2> &g,
+                               const double        r)
+{
+  return c == 0 ? g[0] + phi / r : (c == 2 ? g[1] : 0.0);
+}
+
+
+
+/**
+ * @brief Upper block-triangular preconditioner (step-55 style): Schur complement approximated by
+ * the 1/eta-weighted pressure mass matrix (CG + Jacobi), velocity block by GMRES + AMG to a loose
+ * tolerance (the operator is nonsymmetric with inertia and the mechanical pressure).
+ */
+class BlockPreconditioner
+{
+public:
+  BlockPreconditioner(const LA::MPI::BlockSparseMatrix  &system,
+                      const LA::MPI::BlockSparseMatrix  &preconditioner,
+                      const LA::MPI::PreconditionAMG    &amg,
+                      const LA::MPI::PreconditionJacobi &jacobi,
+                      const IndexSet                    &owned_u)
+      : system(system)
+      , preconditioner(preconditioner)
+      , amg(amg)
+      , jacobi(jacobi)
+      , utmp(owned_u, system.get_mpi_communicator())
+  {
+  }
+
+  void vmult(LA::MPI::BlockVector &dst, const LA::MPI::BlockVector &src) const
+  {
+    {
+      SolverControl             control(1000, 1e-8 * src.block(1).l2_norm() + 1e-300);
+      SolverCG<LA::MPI::Vector> cg(control);
+      dst.block(1) = 0.0;
+      cg.solve(preconditioner.block(1, 1), dst.block(1), src.block(1), jacobi);
+      dst.block(1) *= -1.0;
+    }
+    system.block(0, 1).vmult(utmp, dst.block(1));
+    utmp *= -1.0;
+    utmp += src.block(0);
+    if (inner_tolerance <= 0.0)
+      amg.vmult(dst.block(0), utmp);
+    else
+    {
+      SolverControl                control(200, inner_tolerance * utmp.l2_norm() + 1e-300);
+      SolverGMRES<LA::MPI::Vector> gmres(control);
+      dst.block(0) = 0.0;
+      try
+      {
+        gmres.solve(system.block(0, 0), dst.block(0), utmp, amg);
+      }
+      catch (const SolverControl::NoConvergence &)
+      {
+        // A loose inner solve is enough: FGMRES absorbs the variation.
+      }
+      inner_iterations += control.last_step();
+    }
+  }
+
+  mutable unsigned int inner_iterations = 0;
+  /** @brief Relative tolerance of the inner velocity solve; <= 0: one AMG V-cycle. */
+  double inner_tolerance = 0.0;
+
+private:
+  const LA::MPI::BlockSparseMatrix  &system, &preconditioner;
+  const LA::MPI::PreconditionAMG    &amg;
+  const LA::MPI::PreconditionJacobi &jacobi;
+  mutable LA::MPI::Vector            utmp;
+};
+} // namespace
+
+
+
+FullSolver::FullSolver(MPI_Comm                         communicator,
+                       const CellGeometry              &geometry_,
+                       const MeshParameters            &mesh,
+                       const NonlinearSolverParameters &nonlinear_,
+                       const LinearSolverParameters    &linear_,
+                       const bool                       quiet)
+    : mpi_communicator(communicator)
+    , geometry(geometry_)
+    , mesh_parameters(mesh)
+    , nonlinear(nonlinear_)
+    , linear(linear_)
+    , pcout(std::cout, !quiet && Utilities::MPI::this_mpi_process(communicator) == 0)
+    , tria(communicator,
+           Triangulation<2>::MeshSmoothing(Triangulation<2>::smoothing_on_refinement |
+                                           Triangulation<2>::smoothing_on_coarsening))
+    , fe(FE_Q<2>(mesh.velocity_degree), 3, FE_Q<2>(mesh.velocity_degree - 1), 1)
+    , map(1)
+    , dofs(tria)
+    , pressure_function([](double) { return 0.0; })
+{
+  geometry.validate();
+  if (mesh.velocity_degree < 2)
+    throw InputError("Parameter 'Mesh/Velocity degree' = " + std::to_string(mesh.velocity_degree) +
+                     " is out of range: full mode needs >= 2 (Taylor-Hood).");
+}
+
+
+
+void FullSolver::set_boundary_velocity(std::function<double(const Point<2> &)> swirl,
+                                       const std::set<types::boundary_id>     &ids,
+                                       const std::set<types::boundary_id>     &surface)
+{
+  boundary_velocity = [swirl](const Point<2> &x)
+  {
+    Tensor<1, 3> u;
+    u[1] = swirl(x);
+    return u;
+  };
+  dirichlet_ids = ids;
+  surface_ids   = surface;
+}
+
+
+
+void FullSolver::set_boundary_velocity_vector(std::function<Tensor<1, 3>(const Point<2> &)> u,
+                                              const std::set<types::boundary_id>           &ids)
+{
+  boundary_velocity = std::move(u);
+  dirichlet_ids     = ids;
+  surface_ids.clear();
+}
+
+
+
+void FullSolver::set_torque_boundaries(const std::set<types::boundary_id> &rotating,
+                                       const std::set<types::boundary_id> &stationary)
+{
+  rotating_ids   = rotating;
+  stationary_ids = stationary;
+}
+
+
+
+void FullSolver::set_viscosity(ViscosityFunction f, const double floor)
+{
+  viscosity   = std::move(f);
+  final_floor = floor;
+}
+
+
+
+void FullSolver::set_pressure(std::function<double(double)> p, const bool mechanical)
+{
+  pressure_function   = std::move(p);
+  mechanical_pressure = mechanical;
+}
+
+
+
+void FullSolver::set_density(const double rho)
+{
+  density = rho;
+}
+
+
+
+void FullSolver::set_body_force(std::function<Tensor<1, 3>(const Point<2> &)> force)
+{
+  body_force = std::move(force);
+}
+
+
+
+void FullSolver::set_mass_source(std::function<double(const Point<2> &)> source)
+{
+  mass_source = std::move(source);
+}
+
+
+
+void FullSolver::make_mesh()
+{
+  tria.clear();
+  make_split_bottom_mesh(tria, geometry, mesh_parameters);
+  setup();
+}
+
+
+
+void FullSolver::refine_global()
+{
+  tria.refine_global(1);
+  setup();
+}
+
+
+
+double FullSolver::minimal_cell_diameter() const
+{
+  return GridTools::minimal_cell_diameter(tria);
+}
+
+
+
+void FullSolver::setup()
+{
+  dofs.distribute_dofs(fe);
+  const std::vector<unsigned int> block_component{0, 0, 0, 1};
+  DoFRenumbering::component_wise(dofs, block_component);
+  const auto n_per_block            = DoFTools::count_dofs_per_fe_block(dofs, block_component);
+  const types::global_dof_index n_u = n_per_block[0], n_p = n_per_block[1];
+  locally_owned         = dofs.locally_owned_dofs();
+  locally_relevant      = DoFTools::extract_locally_relevant_dofs(dofs);
+  owned_partitioning    = {locally_owned.get_view(0, n_u), locally_owned.get_view(n_u, n_u + n_p)};
+  relevant_partitioning = {locally_relevant.get_view(0, n_u),
+                           locally_relevant.get_view(n_u, n_u + n_p)};
+
+  hanging_constraints.clear();
+  hanging_constraints.reinit(locally_relevant);
+  DoFTools::make_hanging_node_constraints(dofs, hanging_constraints);
+  hanging_constraints.close();
+
+  const FEValuesExtractors::Vector dummy(0);
+  (void)dummy;
+  const ComponentMask              velocity_mask(std::vector<bool>{true, true, true, false});
+  const ComponentMask              uz_mask(std::vector<bool>{false, false, true, false});
+  const ComponentMask              ut_mask(std::vector<bool>{false, true, false, false});
+  const VelocityFunction           bc(boundary_velocity);
+  const Functions::ZeroFunction<2> zero(4);
+
+  // The pressure is fixed up to a constant: pin p_dyn = 0 at the corner (R_o, H).
+  const Point<2>          corner(geometry.outer_radius, geometry.filling_height);
+  types::global_dof_index pinned = numbers::invalid_dof_index;
+  for (const auto &cell : dofs.active_cell_iterators())
+    if (!cell->is_artificial())
+      for (const unsigned int v : cell->vertex_indices())
+        if (cell->vertex(v).distance(corner) < 1e-9 * geometry.outer_radius)
+          pinned = cell->vertex_dof_index(v, 3);
+
+  for (auto *c : {&nonzero_constraints, &zero_constraints})
+  {
+    c->clear();
+    c->reinit(locally_relevant);
+    c->merge(hanging_constraints);
+    for (const auto id : dirichlet_ids)
+    {
+      if (c == &nonzero_constraints)
+        VectorTools::interpolate_boundary_values(map, dofs, id, bc, *c, velocity_mask);
+      else
+        VectorTools::interpolate_boundary_values(map, dofs, id, zero, *c, velocity_mask);
+    }
+    for (const auto id : surface_ids)
+      VectorTools::interpolate_boundary_values(map, dofs, id, zero, *c, uz_mask);
+    if (pinned != numbers::invalid_dof_index && !c->is_constrained(pinned))
+      c->add_line(pinned);
+    c->close();
+  }
+
+  dirichlet_dofs      = DoFTools::extract_boundary_dofs(dofs, velocity_mask, dirichlet_ids);
+  const IndexSet rot  = DoFTools::extract_boundary_dofs(dofs, ut_mask, rotating_ids);
+  const IndexSet stat = DoFTools::extract_boundary_dofs(dofs, ut_mask, stationary_ids);
+  std::map<types::global_dof_index, Point<2>> support;
+  DoFTools::map_dofs_to_support_points(map, dofs, support);
+  rotating_weights.clear();
+  stationary_weights.clear();
+  for (const auto i : locally_owned)
+  {
+    const bool in_rot = rot.is_element(i), in_stat = stat.is_element(i);
+    if (!in_rot && !in_stat)
+      continue;
+    const double r = support.at(i)[0];
+    const double w = (in_rot && in_stat) ? 0.5 : 1.0;
+    if (in_rot)
+      rotating_weights[i] = w * r;
+    if (in_stat)
+      stationary_weights[i] = w * r;
+  }
+
+  BlockDynamicSparsityPattern dsp(relevant_partitioning);
+  DoFTools::make_sparsity_pattern(dofs, dsp, zero_constraints, false);
+  SparsityTools::distribute_sparsity_pattern(
+      dsp, locally_owned, mpi_communicator, locally_relevant);
+  system_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
+  preconditioner_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
+
+  present_solution.reinit(owned_partitioning, relevant_partitioning, mpi_communicator);
+  system_rhs.reinit(owned_partitioning, mpi_communicator);
+  full_residual.reinit(owned_partitioning, mpi_communicator);
+  newton_update.reinit(owned_partitioning, mpi_communicator);
+  have_solution = false;
+}
+
+
+
+void FullSolver::assemble(const LA::MPI::BlockVector &u,
+                          const double                floor,
+                          const Linearization         linearization,
+                          const bool                  assemble_matrix,
+                          LA::MPI::BlockVector       &rhs,
+                          LA::MPI::BlockVector       &full) const
+{
+  auto &matrix = const_cast<LA::MPI::BlockSparseMatrix &>(system_matrix);
+  auto &pmat   = const_cast<LA::MPI::BlockSparseMatrix &>(preconditioner_matrix);
+  if (assemble_matrix)
+  {
+    matrix = 0.0;
+    pmat   = 0.0;
+  }
+  rhs  = 0.0;
+  full = 0.0;
+
+  const QGauss<2>    quadrature(fe.degree + 1);
+  FEValues<2>        fv(map,
+                 fe,
+                 quadrature,
+                 update_values | update_gradients | update_quadrature_points | update_JxW_values);
+  const unsigned int n  = fe.n_dofs_per_cell();
+  const unsigned int nq = quadrature.size();
+
+  FullMatrix<double>                     cell_matrix(n, n), cell_pmat(n, n);
+  Vector<double>                         cell_residual(n), cell_rhs(n);
+  std::vector<types::global_dof_index>   indices(n);
+  std::vector<Vector<double>>            values(nq, Vector<double>(4));
+  std::vector<std::vector<Tensor<1, 2>>> grads(nq, std::vector<Tensor<1, 2>>(4));
+  std::vector<SymmetricTensor<2, 3>>     D_phi(n);
+  std::vector<double>                    div_phi(n), phi(n);
+  std::vector<unsigned int>              comp(n);
+  std::vector<Tensor<1, 2>>              grad_phi(n);
+  for (unsigned int i = 0; i < n; ++i)
+    comp[i] = fe.system_to_component_index(i).first;
+  const bool inertia = linearization != Linearization::stokes && density > 0.0;
+
+  for (const auto &cell : dofs.active_cell_iterators())
+    if (cell->is_locally_owned())
+    {
+      fv.reinit(cell);
+      fv.get_function_values(u, values);
+      fv.get_function_gradients(u, grads);
+      cell_matrix   = 0.0;
+      cell_pmat     = 0.0;
+      cell_residual = 0.0;
+      for (unsigned int q = 0; q < nq; ++q)
+      {
+        const Point<2>       &x  = fv.quadrature_point(q);
+        const double          r  = x[0];
+        const double          rw = r * fv.JxW(q);
+        SymmetricTensor<2, 3> D;
+        double                div = 0.0;
+        for (unsigned int c = 0; c < 3; ++c)
+        {
+          D += strain_of_component(c, values[q](c), grads[q][c], r);
+          div += divergence_of_component(c, values[q](c), grads[q][c], r);
+        }
+        const double p_dyn = values[q](3);
+        const double gdot  = std::sqrt(0.5 * (D * D)); // Eq. 2.4
+
+        ViscosityValue v;
+        double         p_rheo = pressure_function(x[1]);
+        if (mechanical_pressure)
+          p_rheo += p_dyn;
+        const bool p_clamped = p_rheo < 0.0;
+        p_rheo               = std::max(p_rheo, 0.0);
+        if (linearization == Linearization::stokes)
+          v.eta = 1.0;
+        else
+          v = viscosity(gdot, p_rheo, x, floor);
+        double dcoef = 0.0, dpcoef = 0.0;
+        if (linearization == Linearization::newton)
+        {
+          if (gdot > 1e-300)
+          {
+            double deta = v.deta_dgdot;
+            if (v.eta + deta * gdot < 0.0) // Fraters et al. 2019
+              deta = -0.9 * v.eta / gdot;
+            dcoef = deta / gdot; // d(2 eta D) = ... + 2 eta' D (D:dD)/(2 gdot)
+          }
+          if (mechanical_pressure && !p_clamped)
+            dpcoef = v.deta_dp;
+        }
+
+        // Velocity, convection (u.grad)u in cylindrical components.
+        const double ur = values[q](0), ut = values[q](1), uz = values[q](2);
+        Tensor<1, 3> conv;
+        if (inertia)
+        {
+          conv[0] = ur * grads[q][0][0] + uz * grads[q][0][1] - ut * ut / r;
+          conv[1] = ur * grads[q][1][0] + uz * grads[q][1][1] + ur * ut / r;
+          conv[2] = ur * grads[q][2][0] + uz * grads[q][2][1];
+        }
+        const Tensor<1, 3> f      = body_force ? body_force(x) : Tensor<1, 3>();
+        const double       source = mass_source ? mass_source(x) : 0.0;
+
+        for (unsigned int i = 0; i < n; ++i)
+        {
+          phi[i]      = fv.shape_value(i, q);
+          grad_phi[i] = fv.shape_grad(i, q);
+          if (comp[i] < 3)
+          {
+            D_phi[i]   = strain_of_component(comp[i], phi[i], grad_phi[i], r);
+            div_phi[i] = divergence_of_component(comp[i], phi[i], grad_phi[i], r);
+          }
+        }
+        for (unsigned int i = 0; i < n; ++i)
+        {
+          const unsigned int ci = comp[i];
+          double             R  = 0.0;
+          if (ci < 3)
+            R = 2.0 * v.eta * (D * D_phi[i]) - p_dyn * div_phi[i] +
+                (density * conv[ci] - f[ci]) * phi[i];
+          else
+            R = -(div - source) * phi[i];
+          cell_residual(i) += R * rw;
+          if (!assemble_matrix)
+            continue;
+          const double DDi = ci < 3 ? D * D_phi[i] : 0.0;
+          for (unsigned int j = 0; j < n; ++j)
+          {
+            const unsigned int cj = comp[j];
+            double             J  = 0.0;
+            if (ci < 3 && cj < 3)
+            {
+              J = 2.0 * v.eta * (D_phi[j] * D_phi[i]) + dcoef * (D * D_phi[j]) * DDi;
+              if (inertia)
+              {
+                // d[(u.grad)u]_ci in direction phi_j e_cj.
+                const double pj = phi[j];
+                const auto  &gj = grad_phi[j];
+                double       dc = 0.0;
+                // (u.grad) du
+                if (ci == cj)
+                  dc += ur * gj[0] + uz * gj[1];
+                // (du.grad) u
+                if (cj == 0)
+                  dc += pj * grads[q][ci][0];
+                if (cj == 2)
+                  dc += pj * grads[q][ci][1];
+                // hoop terms
+                if (ci == 0 && cj == 1)
+                  dc += -2.0 * ut * pj / r;
+                if (ci == 1 && cj == 0)
+                  dc += ut * pj / r;
+                if (ci == 1 && cj == 1)
+                  dc += ur * pj / r;
+                J += density * dc * phi[i];
+              }
+            }
+            else if (ci < 3 && cj == 3)
+              J = -phi[j] * div_phi[i] + 2.0 * dpcoef * phi[j] * DDi;
+            else if (ci == 3 && cj < 3)
+              J = -phi[i] * div_phi[j];
+            cell_matrix(i, j) += J * rw;
+            if (ci == 3 && cj == 3)
+              cell_pmat(i, j) += phi[i] * phi[j] / v.eta * rw;
+          }
+        }
+      }
+      cell->get_dof_indices(indices);
+      for (unsigned int i = 0; i < n; ++i)
+        cell_rhs(i) = -cell_residual(i);
+      if (assemble_matrix)
+      {
+        zero_constraints.distribute_local_to_global(cell_matrix, cell_rhs, indices, matrix, rhs);
+        zero_constraints.distribute_local_to_global(cell_pmat, indices, pmat);
+      }
+      else
+        zero_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
+      hanging_constraints.distribute_local_to_global(cell_residual, indices, full);
+    }
+  if (assemble_matrix)
+  {
+    matrix.compress(VectorOperation::add);
+    pmat.compress(VectorOperation::add);
+  }
+  rhs.compress(VectorOperation::add);
+  full.compress(VectorOperation::add);
+}
+
+
+
+double FullSolver::residual_ratio(const LA::MPI::BlockVector &rhs,
+                                  const LA::MPI::BlockVector &full) const
+{
+  double reaction2 = 0.0;
+  for (const auto i : dirichlet_dofs)
+    if (locally_owned.is_element(i))
+      reaction2 += full(i) * full(i);
+  reaction2 = Utilities::MPI::sum(reaction2, mpi_communicator);
+  return rhs.l2_norm() / (reaction2 > 0.0 ? std::sqrt(reaction2) : 1.0);
+}
+
+
+
+unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
+                                      const LA::MPI::BlockVector &b,
+                                      const double                forcing)
+{
+  x = 0.0;
+  // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence.
+  const double tolerance =
+      std::max(std::max(linear.relative_tolerance, std::min(1e-3, forcing)) * b.l2_norm(), 1e-300);
+  SolverControl control(linear.max_iterations, tolerance);
+
+  LA::MPI::PreconditionAMG                 amg;
+  LA::MPI::PreconditionAMG::AdditionalData data;
+#ifdef GRANFLOW_LA_PETSC
+  data.symmetric_operator = false;
+#else
+  std::vector<std::vector<bool>> constant_modes;
+  DoFTools::extract_constant_modes(
+      dofs, ComponentMask(std::vector<bool>{true, true, true, false}), constant_modes);
+  data.constant_modes        = constant_modes;
+  data.elliptic              = true;
+  data.higher_order_elements = true;
+  data.smoother_sweeps       = 2;
+  data.aggregation_threshold = 0.02;
+#endif
+  amg.initialize(system_matrix.block(0, 0), data);
+  LA::MPI::PreconditionJacobi jacobi;
+  jacobi.initialize(preconditioner_matrix.block(1, 1));
+  BlockPreconditioner preconditioner(
+      system_matrix, preconditioner_matrix, amg, jacobi, owned_partitioning[0]);
+
+  try
+  {
+    SolverFGMRES<LA::MPI::BlockVector> fgmres(
+        control, SolverFGMRES<LA::MPI::BlockVector>::AdditionalData(100));
+    fgmres.solve(system_matrix, x, b, preconditioner);
+  }
+  catch (const SolverControl::NoConvergence &e)
+  {
+    std::ostringstream msg;
+    msg << "the linear solver (FGMRES with the block preconditioner) did not reach the "
+           "relative tolerance "
+        << linear.relative_tolerance << " within " << e.last_step << " iterations (residual "
+        << e.last_residual
+        << "). Try a larger 'Linear solver/Maximum iterations', a looser 'Linear "
+           "solver/Relative tolerance' or a larger 'Rheology/Regularization/Strain rate "
+           "floor'.";
+    throw ComputationError(msg.str());
+  }
+  if (!std::isfinite(x.l2_norm()))
+    throw ComputationError("the linear solver returned a non-finite Newton update; try a larger "
+                           "'Rheology/Regularization/Strain rate floor' or more 'Nonlinear "
+                           "solver/Picard iterations'.");
+  zero_constraints.distribute(x);
+  return control.last_step();
+}
+
+
+
+SolveStatistics FullSolver::solve(const bool warm_start)
+{
+  last_stats = SolveStatistics();
+  try
+  {
+    solve_stages(warm_start, last_stats);
+  }
+  catch (const ComputationError &)
+  {
+    have_solution = false;
+    throw;
+  }
+  return last_stats;
+}
+
+
+
+void FullSolver::solve_stages(const bool warm_start, SolveStatistics &stats)
+{
+  AssertThrow(viscosity, ExcMessage("FullSolver: no viscosity set."));
+  Timer                timer;
+  LA::MPI::BlockVector owned(owned_partitioning, mpi_communicator);
+  LA::MPI::BlockVector evaluation_point(
+      owned_partitioning, relevant_partitioning, mpi_communicator);
+  LA::MPI::BlockVector trial_rhs(owned_partitioning, mpi_communicator),
+      trial_full(owned_partitioning, mpi_communicator);
+
+  auto log = [&](const IterationRecord &rec)
+  {
+    stats.history.push_back(rec);
+    pcout << "  stage " << rec.stage << "  gdot_0 " << std::setw(9) << std::setprecision(3)
+          << rec.strain_rate_floor << "  " << std::setw(9) << rec.kind << " " << std::setw(3)
+          << rec.iteration << "  residual " << std::setw(10) << std::setprecision(4) << rec.residual
+          << "  step " << std::setw(6) << rec.step_length << "  linear " << std::setw(4)
+          << rec.linear_iterations << "  t " << std::setprecision(3) << rec.time << " s"
+          << std::endl;
+  };
+
+  std::vector<double> floors;
+  if (!warm_start)
+    for (double f = nonlinear.continuation_start_floor; f > final_floor * (1.0 + 1e-12);
+         f *= nonlinear.continuation_factor)
+      floors.push_back(f);
+  floors.push_back(final_floor);
+
+  if (!warm_start || !have_solution)
+  {
+    owned = 0.0;
+    nonzero_constraints.distribute(owned);
+    present_solution = owned;
+    assemble(
+        present_solution, floors.front(), Linearization::stokes, true, system_rhs, full_residual);
+    const unsigned int its = solve_linear(newton_update, system_rhs, 0.0);
+    owned.add(1.0, newton_update);
+    nonzero_constraints.distribute(owned);
+    present_solution = owned;
+    stats.total_linear_iterations += its;
+    log({0, floors.front(), 0, "newtonian", 0.0, 1.0, its, timer.wall_time()});
+  }
+
+  double ratio = 0.0;
+  for (unsigned int stage = 0; stage < floors.size(); ++stage)
+  {
+    const double       floor     = floors[stage];
+    const bool         last      = stage + 1 == floors.size();
+    const double       tolerance = last ? nonlinear.tolerance : nonlinear.stage_tolerance;
+    const unsigned int n_picard  = (stage == 0 && !warm_start) ? nonlinear.picard_iterations : 0;
+    bool               stage_converged = false;
+    for (unsigned int it = 0; it <= n_picard + nonlinear.max_iterations; ++it)
+    {
+      const bool picard = it < n_picard;
+      assemble(present_solution,
+               floor,
+               picard ? Linearization::picard : Linearization::newton,
+               true,
+               system_rhs,
+               full_residual);
+      ratio = residual_ratio(system_rhs, full_residual);
+      if (!picard && ratio < tolerance)
+      {
+        stage_converged = true;
+        log({stage, floor, it, "converged", ratio, 0.0, 0, timer.wall_time()});
+        break;
+      }
+      if (it == n_picard + nonlinear.max_iterations || !std::isfinite(ratio))
+        break;
+      const unsigned int its = solve_linear(newton_update, system_rhs, ratio);
+      stats.total_linear_iterations += its;
+      const double norm0 = system_rhs.l2_norm();
+      double       alpha = 1.0;
+      while (true)
+      {
+        owned = present_solution;
+        owned.add(alpha, newton_update);
+        evaluation_point = owned;
+        if (!nonlinear.line_search)
+          break;
+        assemble(evaluation_point, floor, Linearization::newton, false, trial_rhs, trial_full);
+        const double norm = trial_rhs.l2_norm();
+        if (std::isfinite(norm) && norm <= (1.0 - 1e-4 * alpha) * norm0)
+          break;
+        if (alpha * 0.5 < nonlinear.min_step_length)
+          break;
+        alpha *= 0.5;
+      }
+      present_solution = evaluation_point;
+      if (picard)
+        ++stats.picard_iterations;
+      else
+        ++stats.newton_iterations;
+      log({stage, floor, it, picard ? "picard" : "newton", ratio, alpha, its, timer.wall_time()});
+    }
+    ++stats.stages;
+    if (!stage_converged)
+    {
+      std::ostringstream msg;
+      msg << "Newton (full mode) did not converge in continuation stage " << stage
+          << " (strain-rate floor " << floor << " 1/s): residual ratio " << ratio << " after "
+          << nonlinear.max_iterations << " iterations, criterion 'Nonlinear solver/"
+          << (last ? "Tolerance" : "Stage tolerance") << "' = " << tolerance
+          << ". Try more 'Nonlinear solver/Maximum iterations', a gentler 'Continuation "
+             "factor' (closer to 1), more 'Picard iterations', or a larger "
+             "'Rheology/Regularization/Strain rate floor'.";
+      stats.final_residual = ratio;
+      throw ComputationError(msg.str());
+    }
+  }
+  stats.converged      = true;
+  stats.final_residual = ratio;
+  have_solution        = true;
+}
+
+
+
+Torques FullSolver::torques() const
+{
+  Torques              t;
+  LA::MPI::BlockVector rhs(owned_partitioning, mpi_communicator),
+      full(owned_partitioning, mpi_communicator);
+  assemble(present_solution, final_floor, Linearization::newton, false, rhs, full);
+  for (const auto &[i, w] : rotating_weights)
+    t.rotating += full(i) * w;
+  for (const auto &[i, w] : stationary_weights)
+    t.stationary += full(i) * w;
+  t.rotating   = 2.0 * M_PI * Utilities::MPI::sum(t.rotating, mpi_communicator);
+  t.stationary = 2.0 * M_PI * Utilities::MPI::sum(t.stationary, mpi_communicator);
+  // The face integral is the swirl solver's diagnostic; here the reactions are reported twice.
+  t.rotating_flux = t.rotating;
+  t.static_flux   = t.stationary;
+  return t;
+}
+
+
+
+std::array<double, 2>
+FullSolver::l2_errors(const std::function<Tensor<1, 3>(const Point<2> &)> &velocity,
+                      const std::function<double(const Point<2> &)>       &pressure) const
+{
+  const QGauss<2> quadrature(fe.degree + 2);
+  FEValues<2> fv(map, fe, quadrature, update_values | update_quadrature_points | update_JxW_values);
+  std::vector<Vector<double>> values(quadrature.size(), Vector<double>(4));
+  double                      eu = 0.0, ep = 0.0;
+  for (const auto &cell : dofs.active_cell_iterators())
+    if (cell->is_locally_owned())
+    {
+      fv.reinit(cell);
+      fv.get_function_values(present_solution, values);
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+      {
+        const Point<2>    &x  = fv.quadrature_point(q);
+        const Tensor<1, 3> ue = velocity(x);
+        const double       rw = x[0] * fv.JxW(q);
+        for (unsigned int c = 0; c < 3; ++c)
+          eu += (values[q](c) - ue[c]) * (values[q](c) - ue[c]) * rw;
+        ep += (values[q](3) - pressure(x)) * (values[q](3) - pressure(x)) * rw;
+      }
+    }
+  return {{std::sqrt(Utilities::MPI::sum(eu, mpi_communicator)),
+           std::sqrt(Utilities::MPI::sum(ep, mpi_communicator))}};
+}
+
+
+
+void FullSolver::extract_swirl(DoFHandler<2> &scalar_dofs, LA::MPI::Vector &u_theta) const
+{
+  const FE_Q<2> scalar_fe(mesh_parameters.velocity_degree);
+  scalar_dofs.reinit(tria);
+  scalar_dofs.distribute_dofs(scalar_fe);
+  const IndexSet     owned    = scalar_dofs.locally_owned_dofs();
+  const IndexSet     relevant = DoFTools::extract_locally_relevant_dofs(scalar_dofs);
+  LA::MPI::Vector    tmp(owned, mpi_communicator);
+  const unsigned int n = scalar_fe.n_dofs_per_cell();
+  std::vector<types::global_dof_index> scalar_indices(n), system_indices(fe.n_dofs_per_cell());
+  Vector<double>                       cell_values(fe.n_dofs_per_cell());
+  auto                                 scalar_cell = scalar_dofs.begin_active();
+  for (const auto &cell : dofs.active_cell_iterators())
+  {
+    if (cell->is_locally_owned())
+    {
+      cell->get_dof_values(present_solution, cell_values);
+      scalar_cell->get_dof_indices(scalar_indices);
+      for (unsigned int i = 0; i < n; ++i)
+        if (owned.is_element(scalar_indices[i]))
+          tmp[scalar_indices[i]] = cell_values(fe.component_to_system_index(1, i));
+    }
+    ++scalar_cell;
+  }
+  tmp.compress(VectorOperation::insert);
+  u_theta.reinit(owned, relevant, mpi_communicator);
+  u_theta = tmp;
+}
+} // namespace granflow::solver

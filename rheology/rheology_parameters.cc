@@ -42,10 +42,42 @@ void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     prm.declare_entry("Model",
                       defaults.model,
-                      Selection("constant|mu(I)|generalized"),
+                      Selection("constant|mu(I)|generalized|nonlocal"),
                       "Friction law mu: 'constant' (mu = mu_o, rate independent), 'mu(I)' "
-                      "(Eq. 2.14 only, Jop et al.) or 'generalized' (Eq. 2.22: mu_I f_q f_p f_g "
-                      "f_c, each factor switchable in 'Friction').");
+                      "(Eq. 2.14 only, Jop et al.), 'generalized' (Eq. 2.22: mu_I f_q f_p f_g "
+                      "f_c, each factor switchable in 'Friction') or 'nonlocal' (nonlocal "
+                      "granular fluidity, see subsection 'Nonlocal').");
+
+    prm.enter_subsection("Nonlocal");
+    {
+      const auto &n = defaults.nonlocal;
+      prm.declare_entry("Local law",
+                        n.local_law,
+                        Selection("mu(I)|generalized"),
+                        "Local part of the nonlocal fluidity model: 'mu(I)' (mu_s, mu_2, I_0 "
+                        "below, Henann & Kamrin 2013) or 'generalized' (Eq. 2.22 without the "
+                        "creep factor f_q, coefficients from 'Friction').");
+      prm.declare_entry("mu_s",
+                        to_string(n.mu_s),
+                        Double(0),
+                        "Static friction mu_s [-] of the local mu(I) part (glass beads 0.3819).");
+      prm.declare_entry("mu_2",
+                        to_string(n.mu_2),
+                        Double(0),
+                        "Limiting friction mu_2 [-] of the local mu(I) part (glass beads "
+                        "0.6435); must exceed mu_s.");
+      prm.declare_entry("I_0",
+                        to_string(n.I_0),
+                        Double(0),
+                        "Inertial-number scale I_0 [-]; b = (mu_2 - mu_s)/I_0 (glass beads "
+                        "0.278). Must be > 0.");
+      prm.declare_entry("A",
+                        to_string(n.A),
+                        Double(0),
+                        "Nonlocal amplitude A [-]: cooperativity length xi = A d / sqrt|mu - "
+                        "mu_s| (glass beads 0.48). Must be > 0.");
+    }
+    prm.leave_subsection();
 
     prm.enter_subsection("Material");
     {
@@ -224,6 +256,16 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     model = prm.get("Model");
 
+    prm.enter_subsection("Nonlocal");
+    {
+      nonlocal.local_law = prm.get("Local law");
+      nonlocal.mu_s      = prm.get_double("mu_s");
+      nonlocal.mu_2      = prm.get_double("mu_2");
+      nonlocal.I_0       = prm.get_double("I_0");
+      nonlocal.A         = prm.get_double("A");
+    }
+    prm.leave_subsection();
+
     prm.enter_subsection("Material");
     {
       material.particle_diameter = prm.get_double("Particle diameter");
@@ -297,6 +339,11 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
   require_positive(regularization.strain_rate_floor, "Regularization/Strain rate floor");
   require_positive(regularization.pressure_floor, "Regularization/Pressure floor");
   require_positive(regularization.viscosity_min, "Regularization/Minimum viscosity");
+  require_positive(nonlocal.I_0, "Nonlocal/I_0");
+  require_positive(nonlocal.A, "Nonlocal/A");
+  if (!(nonlocal.mu_2 > nonlocal.mu_s))
+    throw InputError("Parameter 'Rheology/Nonlocal/mu_2' = " + to_string(nonlocal.mu_2) +
+                     " is out of range: it must exceed 'mu_s' = " + to_string(nonlocal.mu_s) + ".");
   if (!(regularization.viscosity_max > regularization.viscosity_min))
     throw InputError("Parameter 'Rheology/Regularization/Maximum viscosity' = " +
                      to_string(regularization.viscosity_max) +
@@ -308,7 +355,20 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
 
 std::shared_ptr<const FrictionLaw> RheologyParameters::create_friction_law() const
 {
-  return rheology::create_friction_law(model, friction, switches);
+  if (!is_nonlocal())
+    return rheology::create_friction_law(model, friction, switches);
+  if (nonlocal.local_law == "generalized")
+  {
+    FactorSwitches no_creep = switches;
+    no_creep.creep          = false;
+    return rheology::create_friction_law("generalized", friction, no_creep);
+  }
+  // mu(I) of Henann & Kamrin: mu_s + (mu_2 - mu_s) I / (I + I_0), i.e. Eq. 2.14's form
+  FrictionCoefficients c = friction;
+  c.mu_o                 = nonlocal.mu_s;
+  c.mu_inf               = nonlocal.mu_2;
+  c.I_o                  = nonlocal.I_0;
+  return rheology::create_friction_law("mu(I)", c, switches);
 }
 
 

@@ -38,13 +38,31 @@ struct RheologyParameters
   VolumeFractionCoefficients volume_fraction_coefficients;
   Regularization             regularization;
 
+  /**
+   * @brief Nonlocal granular fluidity (Kamrin & Koval 2012, Henann & Kamrin 2013): used when
+   * Model = nonlocal. The local part is either the glass-bead mu(I) of Henann & Kamrin or the
+   * generalized law of Eq. 2.22 without the creep factor (whose role the nonlocal term takes).
+   */
+  struct Nonlocal
+  {
+    std::string local_law = "mu(I)"; ///< "mu(I)" (mu_s, mu_2, I_0) or "generalized"
+    double      mu_s      = 0.3819;  ///< static friction
+    double      mu_2      = 0.6435;  ///< limiting friction
+    double      I_0       = 0.278;   ///< inertial-number scale; b = (mu_2 - mu_s) / I_0
+    double      A         = 0.48;    ///< nonlocal amplitude: xi = A d / sqrt|mu - mu_s|
+  } nonlocal;
+
+  /** @brief True if Model selects the nonlocal fluidity model (solved by its own solver). */
+  bool is_nonlocal() const { return model == "nonlocal"; }
+
   /** @brief Declare `subsection Rheology` (entered and left here). */
   static void declare_parameters(dealii::ParameterHandler &prm);
 
   /** @brief Read `subsection Rheology`; cross-checks throw granflow::InputError. */
   void parse_parameters(dealii::ParameterHandler &prm);
 
-  /** @brief The friction law selected by `Model`. */
+  /** @brief The local friction law selected by `Model` (for Model = nonlocal: its local part,
+   *  the generalized law without creep or mu(I) with mu_s, mu_2, I_0). */
   std::shared_ptr<const FrictionLaw> create_friction_law() const;
 
   /** @brief eta_s(gdot, p) with this material, law and regularization. */

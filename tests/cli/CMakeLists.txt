@@ -86,3 +86,12 @@ granflow_add_cli_test(NAME cli_bad_mixed_state EXIT_CODE 2 LABEL cli
 granflow_add_cli_test(NAME cli_bad_incomplete_state EXIT_CODE 2 LABEL cli
   MATCH "needs all four"
   COMMAND ${G} rheology --I 0.01 --p-star 0.001)
+
+# Model = nonlocal: the local part of the fluidity model, here glass-bead mu(I) at I = I_0:
+# mu = mu_s + (mu_2 - mu_s) / 2 = 0.5127
+granflow_add_cli_test(NAME cli_rheology_nonlocal_local_part EXIT_CODE 0 LABEL cli
+  MATCH "^mu = 0\\.5127\n"
+  COMMAND ${G} rheology --set "Rheology/Model=nonlocal" --I 0.278 --p-star 0.001 --pg-star 3 --Bo 0)
+granflow_add_cli_test(NAME cli_bad_nonlocal_friction EXIT_CODE 2 LABEL cli
+  MATCH "'Rheology/Nonlocal/mu_2' = 0\\.3 is out of range: it must exceed 'mu_s' = 0\\.3819"
+  COMMAND ${G} rheology --set "Rheology/Nonlocal/mu_2=0.3" --I 0.01 --p-star 0 --pg-star 1 --Bo 0)

@@ -10,3 +10,9 @@ deal_ii_setup_target(granflow_dem)
 
 set(GRANFLOW_DEM_COMMAND_SOURCES ${CMAKE_SOURCE_DIR}/app/dem_commands.cc PARENT_SCOPE)
 set(GRANFLOW_DEM_LIBRARIES granflow_dem PARENT_SCOPE)
+
+# Small tools next to the DEM benchmarks (band check, benchmark driver).
+add_executable(dem_band_profile ${CMAKE_SOURCE_DIR}/benchmarks/dem/band_profile.cc)
+target_link_libraries(dem_band_profile granflow_dem)
+deal_ii_setup_target(dem_band_profile)
+set_target_properties(dem_band_profile PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

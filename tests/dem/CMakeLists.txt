@@ -2,3 +2,29 @@ add_executable(dem_test snapshot_test.cc contact_test.cc liquid_test.cc)
 target_link_libraries(dem_test granflow_dem GTest::gtest_main)
 deal_ii_setup_target(dem_test)
 gtest_discover_tests(dem_test PROPERTIES LABELS dem)
+
+# Restart after SIGKILL reproduces the uninterrupted run bit for bit (tiny cell, ~1 min).
+add_test(NAME dem_restart_bitwise
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_test.sh ${CMAKE_BINARY_DIR}/granflow
+    ${CMAKE_SOURCE_DIR}/parameter_files/dem_split_bottom_tiny.prm
+    ${CMAKE_CURRENT_BINARY_DIR}/restart_work)
+set_tests_properties(dem_restart_bitwise PROPERTIES LABELS dem TIMEOUT 600)
+
+# Bad inputs give clear input errors (exit code 2) naming the parameter.
+set(_dem_prm ${CMAKE_SOURCE_DIR}/parameter_files/dem_split_bottom_tiny.prm)
+granflow_add_cli_test(NAME dem_bad_diameters EXIT_CODE 2 LABEL dem
+  MATCH "Minimum diameter.*must not exceed"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Particles/Minimum diameter=0.004")
+granflow_add_cli_test(NAME dem_bad_wedge_large EXIT_CODE 2 LABEL dem
+  MATCH "Wedge angle.*must be in"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Geometry/Wedge angle=400")
+granflow_add_cli_test(NAME dem_bad_wedge_zero EXIT_CODE 2 LABEL dem
+  MATCH "Wedge angle.*must be in"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Geometry/Wedge angle=0")
+granflow_add_cli_test(NAME dem_bad_time_step EXIT_CODE 2 LABEL dem
+  MATCH "Time step.*too large"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Time step=1e-4")
+granflow_add_cli_test(NAME dem_overlapping_walls EXIT_CODE 2 LABEL dem
+  MATCH "Outer radius.*overlap"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Geometry/Split radius=0.021"
+    --set "DEM/Geometry/Outer radius=0.022")

@@ -258,3 +258,34 @@ TEST(DemPeriodicWedge, ContactAcrossThePlaneEqualsContactInside)
   EXPECT_NEAR(across.y, inside.y, 1e-9 * scale);
   EXPECT_NEAR(across.z, inside.z, 1e-9 * scale);
 }
+
+#include "dem_calibration/dem/simulation.h"
+
+TEST(DemStaticBed, BottomReactionEqualsWeight)
+{
+  DemParameters p;
+  p.geometry                 = "periodic box";
+  p.box_x                    = 0.015;
+  p.box_y                    = 0.015;
+  p.fill_height              = 0.008;
+  p.box_wall_velocity        = 0;
+  p.contact.normal_damping   = 5e-3; // settles fast
+  p.contact.sliding_friction = 0.3;
+  Engine e(2);
+  build_system(e, p);
+  e.set_time_step(choose_time_step(e, p));
+  double weight = 0;
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (!(e.flags[i] & particle_flags::fixed))
+      weight += e.mass_of(i) * p.gravity;
+  for (int k = 0; k < 200; ++k)
+  {
+    e.run(500);
+    const auto en = e.energy();
+    if (en.kinetic + en.rotational < 1e-9 * en.gravitational && e.time() > 0.1)
+      break;
+  }
+  const auto   f        = e.wall_forces();
+  const double reaction = -(f.first.z + f.second.z);
+  EXPECT_NEAR(reaction / weight, 1.0, 5e-3);
+}

@@ -16,3 +16,7 @@ add_executable(dem_band_profile ${CMAKE_SOURCE_DIR}/benchmarks/dem/band_profile.
 target_link_libraries(dem_band_profile granflow_dem)
 deal_ii_setup_target(dem_band_profile)
 set_target_properties(dem_band_profile PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_executable(dem_benchmark ${CMAKE_SOURCE_DIR}/benchmarks/dem/dem_benchmark.cc)
+target_link_libraries(dem_benchmark granflow_dem)
+deal_ii_setup_target(dem_benchmark)
+set_target_properties(dem_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

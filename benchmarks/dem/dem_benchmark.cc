@@ -1,0 +1,104 @@
+// granflow side of the DEM benchmark against LAMMPS (run_benchmark.sh): a dense bed of about
+// 11,000 spheres of the thesis material in a box periodic in x and y on a rough bottom whose
+// half y >= L_y/2 moves slowly in x (a linear split-bottom shear). The bed is settled, written
+// as a LAMMPS data file + input script with the same contact law, dt and skin, then timed in
+// granflow on 1 and 2 threads.
+//   dem_benchmark OUTDIR [STEPS]
+#include "dem_calibration/dem/simulation.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+using namespace granflow::dem;
+
+int main(int argc, char **argv)
+{
+  if (argc < 2)
+    {
+      std::fprintf(stderr, "usage: %s OUTDIR [STEPS]\n", argv[0]);
+      return 2;
+    }
+  const std::string out   = argv[1];
+  const long        steps = argc > 2 ? std::atol(argv[2]) : 2000;
+  DemParameters     p;
+  p.geometry          = "periodic box";
+  p.box_x             = 0.05;
+  p.box_y             = 0.05;
+  p.fill_height       = 0.045;
+  p.box_wall_velocity = 0.01;
+  p.threads           = 2;
+  Engine settle(2);
+  build_system(settle, p);
+  const double dt = choose_time_step(settle, p);
+  settle.set_time_step(dt);
+  settle.contact.normal_damping = 5e-3; // settle quickly; timing uses the thesis damping
+  std::fprintf(stderr, "settling %zu particles (%zu free) ...\n", settle.size(), settle.n_free());
+  settle.run(std::lround(0.3 / dt));
+  settle.contact.normal_damping = p.contact.normal_damping;
+  settle.walls_moving           = true;
+  std::stringstream state;
+  settle.save(state);
+
+  // LAMMPS data file and input script for the same state and contact law
+  {
+    std::ofstream data(out + "/bench.data");
+    double        zlo = 1e300, zhi = -1e300;
+    for (const V3 &x : settle.position)
+      zlo = std::min(zlo, x.z), zhi = std::max(zhi, x.z);
+    data.precision(17);
+    data << "granflow DEM benchmark bed\n\n"
+         << settle.size() << " atoms\n3 atom types\n\n"
+         << "0 " << p.box_x << " xlo xhi\n0 " << p.box_y << " ylo yhi\n"
+         << zlo - 0.005 << " " << zhi + 0.02 << " zlo zhi\n\nAtoms # sphere\n\n";
+    for (std::size_t i = 0; i < settle.size(); ++i)
+      {
+        const int type = !(settle.flags[i] & particle_flags::fixed) ? 1 :
+                         (settle.flags[i] & particle_flags::rotating) ? 3 : 2;
+        const V3 &x = settle.position[i];
+        data << i + 1 << " " << type << " " << 2 * settle.radius[i] << " " << p.density << " "
+             << x.x << " " << x.y << " " << x.z << "\n";
+      }
+    data << "\nVelocities\n\n";
+    for (std::size_t i = 0; i < settle.size(); ++i)
+      {
+        const V3 &v = settle.velocity[i], &w = settle.angular_velocity[i];
+        data << i + 1 << " " << v.x << " " << v.y << " " << v.z << " " << w.x << " " << w.y
+             << " " << w.z << "\n";
+      }
+    // LAMMPS damps with m_eff * gamma_n; granflow with a constant gamma_o (kg/s): use the
+    // mean-particle m_eff for gamma_n = gamma_o / m_eff.
+    const double mean_mass = p.density * M_PI / 6 * std::pow(p.mean_diameter(), 3);
+    std::ofstream in(out + "/bench.in");
+    in.precision(17);
+    in << "units si\natom_style sphere\nboundary p p f\nnewton off\ncomm_modify vel yes\n"
+       << "read_data bench.data\n"
+       << "group flow type 1\ngroup wall type 2 3\ngroup moving type 3\ngroup static type 2\n"
+       << "neighbor " << p.skin << " bin\nneigh_modify delay 0 every 1 check yes exclude type 2 2 "
+       << "exclude type 3 3 exclude type 2 3\n"
+       << "pair_style gran/hooke/history " << p.contact.normal_stiffness << " "
+       << p.contact.tangential_stiffness << " " << p.contact.normal_damping / (mean_mass / 2)
+       << " 0 " << p.contact.sliding_friction << " 1\npair_coeff * *\n"
+       << "timestep " << dt << "\n"
+       << "fix integrate flow nve/sphere\nfix gravity flow gravity 9.81 vector 0 0 -1\n"
+       << "fix still static setforce 0 0 0\nvelocity static set 0 0 0\n"
+       << "fix shear moving move linear " << p.box_wall_velocity << " 0 0\n"
+       << "thermo 1000\nrun " << steps << "\n";
+  }
+
+  for (const unsigned int threads : {1u, 2u})
+    {
+      Engine e(threads);
+      state.seekg(0);
+      e.load(state);
+      const auto start = std::chrono::steady_clock::now();
+      e.run(steps);
+      const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf("granflow threads=%u atoms=%zu steps=%ld wall=%.3f s particle_steps_per_s=%.4g\n",
+                  threads, e.size(), steps, wall, double(e.size()) * steps / wall);
+      std::fflush(stdout);
+    }
+  return 0;
+}

@@ -1,0 +1,31 @@
+#!/bin/bash
+# granflow vs LAMMPS on the same dense sheared bed (~11,000 spheres + rough bottom), same contact
+# law (linear spring-dashpot, tangential history, Coulomb friction), dt and skin.
+# Prints particle-steps per second of both, 1 and 2 threads, and the ratio.
+#   bash benchmarks/dem/run_benchmark.sh BUILD_DIR [STEPS]
+set -eu
+build=${1:-build}
+steps=${2:-2000}
+work=$(mktemp -d)
+if ! command -v lmp > /dev/null; then
+  echo "installing LAMMPS (Debian package lammps) ..."
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=sudo
+  $sudo_cmd apt-get install -y lammps > /dev/null
+fi
+"$build/dem_benchmark" "$work" "$steps" | tee "$work/granflow.txt"
+cd "$work"
+lammps_rate() { # threads
+  local log="lammps_$1.log" extra=()
+  [ "$1" -gt 1 ] && extra=(-sf omp -pk omp "$1")
+  OMP_NUM_THREADS=$1 lmp -in bench.in -log "$log" "${extra[@]}" > /dev/null
+  awk '/^Loop time of/ {print $(NF-3) * $(NF-1) / $4}' "$log"
+}
+l1=$(lammps_rate 1)
+l2=$(lammps_rate 2)
+g1=$(awk '/threads=1/ {sub("particle_steps_per_s=", "", $NF); print $NF}' granflow.txt)
+g2=$(awk '/threads=2/ {sub("particle_steps_per_s=", "", $NF); print $NF}' granflow.txt)
+printf "\n%-10s %8s %22s %22s %8s\n" code threads "granflow p-steps/s" "LAMMPS p-steps/s" ratio
+printf "%-10s %8d %22.4g %22.4g %8.2f\n" dry 1 "$g1" "$l1" "$(echo "$g1 / $l1" | bc -l)"
+printf "%-10s %8d %22.4g %22.4g %8.2f\n" dry 2 "$g2" "$l2" "$(echo "$g2 / $l2" | bc -l)"
+echo "(work files in $work)"

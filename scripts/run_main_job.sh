@@ -4,4 +4,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_dependencies.sh
 bash scripts/build.sh
-./build/granflow rheology parameter_files/rheology_example.prm --gdot 0.5 --pressure 400
+./build/granflow solve parameter_files/split_bottom_dry.prm

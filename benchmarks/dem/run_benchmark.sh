@@ -15,11 +15,15 @@ if ! command -v lmp > /dev/null; then
 fi
 "$build/dem_benchmark" "$work" "$steps" | tee "$work/granflow.txt"
 cd "$work"
-lammps_rate() { # threads
-  local log="lammps_$1.log" extra=()
-  [ "$1" -gt 1 ] && extra=(-sf omp -pk omp "$1")
-  OMP_NUM_THREADS=$1 lmp -in bench.in -log "$log" "${extra[@]}" > /dev/null
-  awk '/^Loop time of/ {print $(NF-3) * $(NF-1) / $4}' "$log"
+lammps_rate() { # processes (Debian's LAMMPS has no OPENMP package: parallel runs use MPI)
+  local log="lammps_$1.log"
+  if [ "$1" -gt 1 ]; then
+    mpirun --allow-run-as-root --oversubscribe -np "$1" lmp -in bench.in -log "$log" > /dev/null
+  else
+    lmp -in bench.in -log "$log" > /dev/null
+  fi
+  # "Loop time of T on P procs for N steps with M atoms"
+  awk '/^Loop time of/ {print $9 * $12 / $4}' "$log"
 }
 l1=$(lammps_rate 1)
 l2=$(lammps_rate 2)

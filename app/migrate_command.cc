@@ -1,0 +1,63 @@
+// `granflow migrate FILE.prm`: continuum liquid migration (thesis Ch. 6, Eq. 6.1); the work is in
+// granflow_migration, this file binds the command line and makes the plot.
+#include "app/commands.h"
+
+#include "solver/migration/migration_parameters.h"
+#include "solver/migration/migration_run.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace granflow::app
+{
+namespace
+{
+// The PNG of x_c(t) is optional: the CSV files are complete without Python.
+void plot_front(const std::string &directory)
+{
+  const char                 *env_dir = std::getenv("GRANFLOW_SCRIPTS_DIR");
+  const std::filesystem::path script =
+      std::filesystem::path(env_dir ? env_dir : GRANFLOW_SCRIPTS_DIR) / "plot_liquid_front.py";
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + script.string() + "' '" + directory +
+                              "/liquid_front.csv' --out '" + directory + "/liquid_front.png'";
+  if (std::system(command.c_str()) != 0)
+    std::cerr << "granflow migrate: warning: the plot could not be made (" << command
+              << "); liquid_front.csv is complete.\n";
+}
+} // namespace
+
+
+
+void add_migrate_command(CLI::App &app)
+{
+  auto *sub = app.add_subcommand(
+      "migrate",
+      "Continuum liquid migration (thesis Ch. 6): dQ/dt = D_liq lap(gdot Q) (Eq. 6.1) in the "
+      "planar or ring split-bottom cell, or its 1D (Eq. 6.3), drift-only (Eq. 6.8) and "
+      "diffusion-only (Eq. 6.14) forms. Writes liquid_front.csv (Eq. 6.2), conservation.csv, "
+      "fields.pvd, summary.json and liquid_front.png.");
+  auto options = add_parameter_options(*sub, true);
+  sub->callback(
+      [options]()
+      {
+        dealii::ParameterHandler prm;
+        if (!prepare_parameters(*options, prm, migration::MigrationParameters::declare_parameters))
+          return;
+        migration::MigrationParameters parameters;
+        parameters.parse_parameters(prm);
+        const auto report = migration::run_migration(parameters, prm, options->input);
+        std::cout << "granflow migrate: " << report.n_steps << " steps, " << report.n_dofs
+                  << " unknowns, max relative change of the total liquid "
+                  << report.max_conservation_error << ", " << report.wall_time << " s; results in "
+                  << report.directory << "\n";
+        if (parameters.plot)
+          plot_front(report.directory);
+      });
+}
+} // namespace granflow::app

@@ -1,0 +1,461 @@
+#include "solver/migration/migration_parameters.h"
+
+#include "core/input_error.h"
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace granflow::migration
+{
+namespace
+{
+using dealii::Patterns::Bool;
+using dealii::Patterns::Double;
+using dealii::Patterns::Integer;
+using dealii::Patterns::List;
+using dealii::Patterns::Selection;
+
+std::string str(const double v)
+{
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+
+
+[[noreturn]] void
+out_of_range(const std::string &entry, const double value, const std::string &range)
+{
+  throw InputError("Parameter '" + entry + "' = " + str(value) + " is out of range: " + range +
+                   ".");
+}
+
+
+
+void require_positive(const std::string &entry, const double value)
+{
+  if (!(value > 0.0) || !std::isfinite(value))
+    out_of_range(entry, value, "must be > 0");
+}
+} // namespace
+
+
+
+std::string to_string(const Geometry g)
+{
+  return g == Geometry::planar ? "planar" : "ring";
+}
+
+std::string to_string(const ShearRateSource s)
+{
+  switch (s)
+  {
+    case ShearRateSource::prescribed:
+      return "prescribed";
+    case ShearRateSource::constant:
+      return "constant";
+    case ShearRateSource::shear_band_file:
+      return "shear band file";
+    case ShearRateSource::solve:
+      return "solve";
+  }
+  return "";
+}
+
+std::string to_string(const Equation e)
+{
+  switch (e)
+  {
+    case Equation::full:
+      return "full";
+    case Equation::drift:
+      return "drift";
+    case Equation::diffusion:
+      return "diffusion";
+  }
+  return "";
+}
+
+std::string to_string(const Reduction r)
+{
+  return r == Reduction::none ? "none" : "1d";
+}
+
+
+
+void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const MigrationParameters d;
+  prm.enter_subsection("Cell");
+  {
+    prm.declare_entry(
+        "Geometry",
+        to_string(d.geometry),
+        Selection("planar|ring"),
+        "planar: the linear split-bottom cell of Ch. 6 (Fig. 6.1), x across the "
+        "split at x = 0, z up, periodic in y. ring: the split-bottom ring cell on the "
+        "r-z half plane (axisymmetric, r-weighted).");
+    prm.declare_entry(
+        "Width",
+        str(d.width),
+        Double(0),
+        "Planar cell: width L_x [m] across the split; the cell is -L_x/2 < x < L_x/2. "
+        "Table 6.1: 30 d.");
+    prm.declare_entry(
+        "Height", str(d.height), Double(0), "Filling height H [m] (both cells). Table 6.1: 8 d.");
+    prm.declare_entry(
+        "Inner radius", str(d.inner_radius), Double(0), "Ring cell: inner radius R_i [m].");
+    prm.declare_entry(
+        "Outer radius", str(d.outer_radius), Double(0), "Ring cell: outer radius R_o [m].");
+    prm.declare_entry("Split radius",
+                      str(d.split_radius),
+                      Double(0),
+                      "Ring cell: radius R_s [m] of the bottom split, R_i < R_s < R_o.");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Shear band");
+  {
+    prm.declare_entry(
+        "Source",
+        to_string(d.source),
+        Selection("prescribed|constant|shear band file|solve"),
+        "Shear rate gdot of Eq. 6.1. prescribed: Gaussian band gdot = v/(W sqrt(pi)) "
+        "exp(-(x/W)^2) (Sec. 6.2.3), W(z) from Eq. 2.34, centre at the split (planar) or on the "
+        "straight line from (R_s, 0) to (Top centre, H) (ring). constant: gdot = Constant shear "
+        "rate everywhere (Eq. 6.1 is then plain diffusion). shear band file: the erf-consistent "
+        "Gaussian from R_c, W, B per height of a shear_band.csv written by `granflow solve` "
+        "(ring). "
+        "solve: run `granflow solve` on Flow parameter file first (outputs in <Directory>/flow), "
+        "then as 'shear band file'.");
+    prm.declare_entry("Velocity jump",
+                      str(d.velocity_jump),
+                      Double(0),
+                      "Planar cell: relative velocity v [m/s] of the two halves (Table 6.1: "
+                      "0.036 sqrt(d g)).");
+    prm.declare_entry("Rotation frequency",
+                      str(d.rotation_frequency),
+                      Double(0),
+                      "Ring cell, prescribed band: rotation frequency f [rev/s]; the velocity jump "
+                      "across the band at radius r is 2 pi f r.");
+    prm.declare_entry("Top width",
+                      str(d.top_width),
+                      Double(0),
+                      "Band width W_top [m] at the free surface (Eq. 2.34).");
+    prm.declare_entry("Width exponent",
+                      str(d.width_exponent),
+                      Double(0, 5),
+                      "Exponent beta of Eq. 2.34: W(z) = W_top [1 - (1 - z/H)^2]^beta (0.6 dry).");
+    prm.declare_entry("Minimum width",
+                      str(d.minimum_width),
+                      Double(0),
+                      "Floor of W(z) [m]: Eq. 2.34 gives W = 0 at z = 0, where the band would be a "
+                      "delta function; W = max(W(z), Minimum width).");
+    prm.declare_entry("Top centre",
+                      str(d.top_centre),
+                      Double(0),
+                      "Ring cell, prescribed band: band centre R_c [m] at z = H; R_c(z) is linear "
+                      "from R_s at z = 0.");
+    prm.declare_entry("Constant shear rate",
+                      str(d.constant_shear_rate),
+                      Double(0),
+                      "Source = constant: the shear rate [1/s].");
+    prm.declare_entry(
+        "Shear band file",
+        "",
+        dealii::Patterns::Anything(),
+        "Source = shear band file: path of a shear_band.csv (columns z,R_c,W,A,B,...).");
+    prm.declare_entry(
+        "Flow parameter file",
+        "",
+        dealii::Patterns::Anything(),
+        "Source = solve: parameter file of `granflow solve` (ring cell); its Geometry "
+        "and Rotation frequency replace the Cell entries here.");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Migration");
+  {
+    prm.declare_entry("Equation",
+                      to_string(d.equation),
+                      Selection("full|drift|diffusion"),
+                      "full: dQ/dt = D_liq lap(gdot Q) (Eq. 6.1; Eq. 6.3 with Reduction = 1d). "
+                      "drift / diffusion: only the drift or only the diffusion term of the "
+                      "transformed Eq. 6.5 (Eqs. 6.8 and 6.14), written back in x: "
+                      "dQ/dt = div(Q grad(D)/2) and dQ/dt = div(sqrt(D) grad(sqrt(D) Q)), "
+                      "D = D_liq gdot; their fluxes add up to the full one. Both need Reduction "
+                      "= 1d (Eq. 6.5 transforms the 1D Eq. 6.3).");
+    prm.declare_entry("Reduction",
+                      to_string(d.reduction),
+                      Selection("none|1d"),
+                      "none: the x-z (r-z) field. 1d: x (r) only, one independent problem at each "
+                      "of the Front heights (Eq. 6.3, no diffusion in z).");
+    prm.declare_entry("Liquid diffusivity",
+                      str(d.liquid_diffusivity),
+                      Double(),
+                      "D_liq [m^2] of Eq. 6.1 (Sec. 6.3.1 fitted 2e-5). Must be > 0.");
+    prm.declare_entry("Initial liquid density",
+                      str(d.initial_density),
+                      Double(),
+                      "Q_0 [-], liquid volume per unit volume at t = 0 (and the threshold of "
+                      "Eq. 6.2). Must be > 0.");
+    prm.declare_entry("Initial condition",
+                      "uniform",
+                      Selection("uniform|gaussian pulse"),
+                      "uniform: Q = Q_0. gaussian pulse: Q = Q_0 + A exp(-|x - x_0|^2/(2 "
+                      "sigma_0^2)) (verification against the spreading Gaussian).");
+    prm.declare_entry(
+        "Pulse amplitude", str(d.pulse_amplitude), Double(0), "Gaussian pulse: amplitude A [-].");
+    prm.declare_entry("Pulse width", str(d.pulse_width), Double(0), "Gaussian pulse: sigma_0 [m].");
+    prm.declare_entry("Pulse x", str(d.pulse_x), Double(), "Gaussian pulse: centre x_0 (r_0) [m].");
+    prm.declare_entry("Pulse z",
+                      str(d.pulse_z),
+                      Double(),
+                      "Gaussian pulse: centre z_0 [m]; negative: the pulse is uniform in z.");
+    prm.declare_entry("Conservation tolerance",
+                      str(d.conservation_tolerance),
+                      Double(0, 1),
+                      "Largest allowed relative change of the total liquid; checked at every "
+                      "output time, a larger change stops the run with an error.");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Time");
+  {
+    prm.declare_entry("End time", str(d.end_time), Double(), "Simulated time [s]. Must be > 0.");
+    prm.declare_entry("Time step",
+                      str(d.time_step),
+                      Double(),
+                      "Implicit Euler time step [s]. Must be > 0 and <= End time.");
+    prm.declare_entry("Output interval",
+                      str(d.output_interval),
+                      Double(),
+                      "Time [s] between rows of liquid_front.csv (and conservation checks); "
+                      "rounded to a whole number of time steps.");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Mesh");
+  {
+    prm.declare_entry("Cells across",
+                      std::to_string(d.cells_across),
+                      Integer(2, 100000),
+                      "Uniform cells in x (r) across the cell.");
+    prm.declare_entry("Cells vertical",
+                      std::to_string(d.cells_vertical),
+                      Integer(1, 100000),
+                      "Uniform cells in z (unused with Reduction = 1d).");
+    prm.declare_entry(
+        "Degree", std::to_string(d.degree), Integer(1, 4), "Polynomial degree of the Q_k field.");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  {
+    prm.declare_entry("Directory", d.directory, dealii::Patterns::Anything(), "Output directory.");
+    prm.declare_entry("Front heights",
+                      "0.0088, 0.0132",
+                      List(Double(0)),
+                      "Heights z [m] at which liquid_front.csv reports x_c (Eq. 6.2), the peak "
+                      "position and Q_max (0 < z <= H). Fig. 6.3: z = 8 mm and 12 mm.");
+    prm.declare_entry("Samples across",
+                      std::to_string(d.samples_across),
+                      Integer(10, 1000000),
+                      "Samples of Q along x (r) per height for Eq. 6.2.");
+    prm.declare_entry("Write fields", "true", Bool(), "Write Q and gdot as vtu + fields.pvd.");
+    prm.declare_entry("Fields every",
+                      std::to_string(d.fields_every),
+                      Integer(1, 1000000),
+                      "Write the fields at every k-th output time (and at the end).");
+    prm.declare_entry("Plot",
+                      "true",
+                      Bool(),
+                      "Make liquid_front.png with scripts/plot_liquid_front.py (python3 + "
+                      "matplotlib); the CSV files are written without it.");
+    prm.declare_entry("Quiet", "false", Bool(), "No progress lines on the terminal.");
+  }
+  prm.leave_subsection();
+}
+
+
+
+void MigrationParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Cell");
+  geometry     = prm.get("Geometry") == "ring" ? Geometry::ring : Geometry::planar;
+  width        = prm.get_double("Width");
+  height       = prm.get_double("Height");
+  inner_radius = prm.get_double("Inner radius");
+  outer_radius = prm.get_double("Outer radius");
+  split_radius = prm.get_double("Split radius");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Shear band");
+  {
+    const std::string s = prm.get("Source");
+    source              = s == "constant"          ? ShearRateSource::constant
+                          : s == "shear band file" ? ShearRateSource::shear_band_file
+                          : s == "solve"           ? ShearRateSource::solve
+                                                   : ShearRateSource::prescribed;
+    velocity_jump       = prm.get_double("Velocity jump");
+    rotation_frequency  = prm.get_double("Rotation frequency");
+    top_width           = prm.get_double("Top width");
+    width_exponent      = prm.get_double("Width exponent");
+    minimum_width       = prm.get_double("Minimum width");
+    top_centre          = prm.get_double("Top centre");
+    constant_shear_rate = prm.get_double("Constant shear rate");
+    shear_band_file     = prm.get("Shear band file");
+    flow_parameter_file = prm.get("Flow parameter file");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Migration");
+  {
+    const std::string e    = prm.get("Equation");
+    equation               = e == "drift"       ? Equation::drift
+                             : e == "diffusion" ? Equation::diffusion
+                                                : Equation::full;
+    reduction              = prm.get("Reduction") == "1d" ? Reduction::one_dim : Reduction::none;
+    liquid_diffusivity     = prm.get_double("Liquid diffusivity");
+    initial_density        = prm.get_double("Initial liquid density");
+    initial_condition      = prm.get("Initial condition") == "gaussian pulse"
+                                 ? InitialCondition::gaussian_pulse
+                                 : InitialCondition::uniform;
+    pulse_amplitude        = prm.get_double("Pulse amplitude");
+    pulse_width            = prm.get_double("Pulse width");
+    pulse_x                = prm.get_double("Pulse x");
+    pulse_z                = prm.get_double("Pulse z");
+    conservation_tolerance = prm.get_double("Conservation tolerance");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Time");
+  end_time        = prm.get_double("End time");
+  time_step       = prm.get_double("Time step");
+  output_interval = prm.get_double("Output interval");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Mesh");
+  cells_across   = prm.get_integer("Cells across");
+  cells_vertical = prm.get_integer("Cells vertical");
+  degree         = prm.get_integer("Degree");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Output");
+  directory = prm.get("Directory");
+  front_heights.clear();
+  for (const auto &s : dealii::Utilities::split_string_list(prm.get("Front heights")))
+    front_heights.push_back(dealii::Utilities::string_to_double(s));
+  samples_across = prm.get_integer("Samples across");
+  write_fields   = prm.get_bool("Write fields");
+  fields_every   = prm.get_integer("Fields every");
+  plot           = prm.get_bool("Plot");
+  quiet          = prm.get_bool("Quiet");
+  prm.leave_subsection();
+
+  validate();
+}
+
+
+
+void MigrationParameters::validate() const
+{
+  require_positive("Migration/Liquid diffusivity", liquid_diffusivity);
+  require_positive("Migration/Initial liquid density", initial_density);
+  require_positive("Time/Time step", time_step);
+  require_positive("Time/End time", end_time);
+  if (time_step > end_time * (1 + 1e-12))
+    out_of_range("Time/Time step", time_step, "must be <= End time = " + str(end_time));
+  require_positive("Time/Output interval", output_interval);
+  require_positive("Cell/Height", height);
+  if (geometry == Geometry::planar)
+    require_positive("Cell/Width", width);
+  else
+  {
+    require_positive("Cell/Inner radius", inner_radius);
+    if (!(split_radius > inner_radius))
+      out_of_range(
+          "Cell/Split radius", split_radius, "must be > Inner radius = " + str(inner_radius));
+    if (!(outer_radius > split_radius))
+      out_of_range(
+          "Cell/Outer radius", outer_radius, "must be > Split radius = " + str(split_radius));
+  }
+  if (source == ShearRateSource::prescribed)
+  {
+    require_positive("Shear band/Top width", top_width);
+    require_positive("Shear band/Minimum width", minimum_width);
+    if (geometry == Geometry::planar)
+      require_positive("Shear band/Velocity jump", velocity_jump);
+    else
+    {
+      require_positive("Shear band/Rotation frequency", rotation_frequency);
+      if (!(top_centre > inner_radius && top_centre < outer_radius))
+        out_of_range("Shear band/Top centre",
+                     top_centre,
+                     "must lie inside the cell, " + str(inner_radius) + " < R_c < " +
+                         str(outer_radius));
+    }
+  }
+  if (source == ShearRateSource::constant)
+    require_positive("Shear band/Constant shear rate", constant_shear_rate);
+  if (source == ShearRateSource::shear_band_file || source == ShearRateSource::solve)
+  {
+    if (geometry != Geometry::ring)
+      throw InputError("Parameter 'Shear band/Source' = " + to_string(source) +
+                       " needs 'Cell/Geometry' = ring: the continuum flow solver computes the ring "
+                       "cell; use Source = prescribed for the planar cell.");
+    if (source == ShearRateSource::shear_band_file && shear_band_file.empty())
+      throw InputError("Parameter 'Shear band/Shear band file' is empty but Source = shear band "
+                       "file: give the path of a shear_band.csv.");
+    if (source == ShearRateSource::solve && flow_parameter_file.empty())
+      throw InputError("Parameter 'Shear band/Flow parameter file' is empty but Source = solve.");
+  }
+  // Eq. 6.5 transforms the 1D Eq. 6.3; in x-z the drift part alone is not well posed with
+  // this scheme (d D/dz near the bottom compresses the liquid without bound).
+  if (equation != Equation::full && reduction != Reduction::one_dim)
+    throw InputError("Parameter 'Migration/Equation' = " + to_string(equation) +
+                     " needs 'Migration/Reduction' = 1d: the drift-diffusion form (Eq. 6.5) is "
+                     "the transformation of the 1D Eq. 6.3.");
+  if (initial_condition == InitialCondition::gaussian_pulse)
+    require_positive("Migration/Pulse width", pulse_width);
+  if (front_heights.empty())
+    throw InputError("Parameter 'Output/Front heights' is empty: give at least one height.");
+  for (const double z : front_heights)
+    if (!(z > 0.0 && z <= height * (1 + 1e-12)))
+      out_of_range(
+          "Output/Front heights", z, "each height must satisfy 0 < z <= H = " + str(height));
+}
+
+
+
+unsigned int MigrationParameters::n_steps() const
+{
+  return std::max(1u, static_cast<unsigned int>(std::lround(end_time / time_step)));
+}
+
+
+
+unsigned int MigrationParameters::steps_per_output() const
+{
+  return std::max(1u, static_cast<unsigned int>(std::lround(output_interval / time_step)));
+}
+
+
+
+double MigrationParameters::x_min() const
+{
+  return geometry == Geometry::planar ? -0.5 * width : inner_radius;
+}
+
+
+
+double MigrationParameters::x_max() const
+{
+  return geometry == Geometry::planar ? 0.5 * width : outer_radius;
+}
+} // namespace granflow::migration

@@ -1,0 +1,52 @@
+# Liquid migration (Ch. 6): conservation, diffusion against the spreading Gaussian (with order),
+# x_c(t -> 0) (Sec. 6.4), drift only against Eq. 6.13, command line and bad input.
+add_executable(migration_test migration_test.cc)
+target_link_libraries(migration_test granflow_migration GTest::gtest_main)
+target_compile_definitions(migration_test PRIVATE
+  GRANFLOW_MIGRATION_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+deal_ii_setup_target(migration_test)
+gtest_discover_tests(migration_test PROPERTIES LABELS migration DISCOVERY_TIMEOUT 60)
+
+set(G ${CMAKE_BINARY_DIR}/granflow)
+set(P ${CMAKE_SOURCE_DIR}/parameter_files)
+set(O ${CMAKE_CURRENT_BINARY_DIR}/output)
+
+# The Table 6.1 planar case, shortened to 10 s: liquid_front.csv, summary.json (and the plot).
+add_test(NAME migration_cli_planar
+  COMMAND ${CMAKE_COMMAND}
+    -DGRANFLOW=${G} -DPRM=${P}/migrate_planar.prm -DOUT=${O}/planar
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_migrate.cmake)
+set_tests_properties(migration_cli_planar PROPERTIES LABELS migration TIMEOUT 120)
+
+granflow_add_cli_test(NAME migration_cli_ring_short EXIT_CODE 0 LABEL migration
+  MATCH "max relative change of the total liquid"
+  COMMAND ${G} migrate ${P}/migrate_ring.prm --set "Time/End time=2" --set "Output/Plot=false"
+          --set "Mesh/Cells across=60" --set "Mesh/Cells vertical=12"
+          --set "Output/Directory=${O}/ring" --set "Output/Quiet=true")
+granflow_add_cli_test(NAME migration_cli_ring_band_file EXIT_CODE 0 LABEL migration
+  MATCH "max relative change of the total liquid"
+  COMMAND ${G} migrate ${P}/migrate_ring.prm --set "Time/End time=2" --set "Output/Plot=false"
+          --set "Shear band/Source=shear band file"
+          --set "Shear band/Shear band file=${CMAKE_CURRENT_SOURCE_DIR}/data/ring_dry_shear_band.csv"
+          --set "Mesh/Cells across=60" --set "Mesh/Cells vertical=12"
+          --set "Output/Directory=${O}/ring_band_file" --set "Output/Quiet=true")
+granflow_add_cli_test(NAME migration_bad_diffusivity EXIT_CODE 2 LABEL migration
+  MATCH "'Migration/Liquid diffusivity' = -1"
+  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Migration/Liquid diffusivity=-1"
+          --set "Output/Directory=${O}/bad")
+granflow_add_cli_test(NAME migration_bad_zero_diffusivity EXIT_CODE 2 LABEL migration
+  MATCH "'Migration/Liquid diffusivity' = 0"
+  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Migration/Liquid diffusivity=0"
+          --set "Output/Directory=${O}/bad")
+granflow_add_cli_test(NAME migration_bad_time_step EXIT_CODE 2 LABEL migration
+  MATCH "'Time/Time step' = 0"
+  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Time/Time step=0"
+          --set "Output/Directory=${O}/bad")
+granflow_add_cli_test(NAME migration_bad_negative_time_step EXIT_CODE 2 LABEL migration
+  MATCH "'Time/Time step' = -0.1"
+  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Time/Time step=-0.1"
+          --set "Output/Directory=${O}/bad")
+granflow_add_cli_test(NAME migration_bad_band_source EXIT_CODE 2 LABEL migration
+  MATCH "'Shear band/Source'"
+  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Shear band/Source=shear band file"
+          --set "Output/Directory=${O}/bad")

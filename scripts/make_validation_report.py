@@ -161,6 +161,23 @@ class Report:
             self.out(f"| {H * 1e3:.0f} | {r['R_c_surface'] * 1e3:.2f} | {law * 1e3:.2f} | "
                      f"{(r['R_c_surface'] - law) * 1e3:+.2f} | {r['W_surface'] * 1e3:.2f} |")
         self.out("")
+        # Table 7.1 against the continuum, interpolated to the measured filling heights.
+        diffs = []
+        for e in exp:
+            H_e = e["H_mm"] * 1e-3
+            for a, b in zip(rows, rows[1:]):
+                if a["value"] <= H_e <= b["value"]:
+                    t = (H_e - a["value"]) / (b["value"] - a["value"])
+                    rc = a["R_c_surface"] + t * (b["R_c_surface"] - a["R_c_surface"])
+                    w = a["W_surface"] + t * (b["W_surface"] - a["W_surface"])
+                    diffs.append((e["H_mm"], rc * 1e3 - e["R_c_mm"], w * 1e3 - e["W_mm"]))
+        if diffs:
+            mean_dr = sum(abs(d[1]) for d in diffs) / len(diffs)
+            mean_dw = sum(d[2] for d in diffs) / len(diffs)
+            self.out(f"Against the {len(diffs)} Table 7.1 measurements (d = 1.7 mm glass beads, "
+                     f"f = 0.03 rev/s): mean |R_c continuum - R_c measured| = {mean_dr:.2f} mm, "
+                     f"mean W continuum - W measured = {mean_dw:+.2f} mm. The measured centres lie "
+                     "inside the 5/2 law in this cell, the continuum follows the law.", "")
         if len(rows) >= 2:
             Hs = [math.log(r["value"]) for r in rows]
             Ws = [math.log(r["W_surface"]) for r in rows]
@@ -184,6 +201,25 @@ class Report:
         ax[1].set_ylabel("surface W [mm]")
         ax[1].legend()
         self.figure(fig, "filling_height.png", cmd)
+
+    def rotation_rate(self):
+        d = os.path.join(self.work, "sweep_rotation_rate")
+        values = "0.01,0.03,0.07,0.19,0.50"
+        cmd = self.run(["sweep", "parameter_files/sweep_rotation_rate.prm", "--param",
+                        "Operating conditions/Rotation frequency", "--values", values, "--out", d],
+                       os.path.join(d, "sweep.csv"))
+        rows = read_csv(os.path.join(ROOT, d, "sweep.csv"))
+        exp = read_csv(os.path.join(ROOT, "tests", "ptv", "data", "experiment_surface_bands.csv"))
+        exp = {round(r["f_rev_per_s"], 3): r for r in exp if r["series"] == "rotation_rate"}
+        self.out("## Rotation rate (H = 36 mm) against Table 7.2", "",
+                 "| f [rev/s] | converged | R_c(H) [mm] | W(H) [mm] | R_c Table 7.2 [mm] | "
+                 "W Table 7.2 [mm] | torque [N m] |", "| --- | --- | --- | --- | --- | --- | --- |")
+        for r in rows:
+            e = exp.get(round(r["value"], 3))
+            self.out(f"| {r['value']:.2f} | {int(r['converged'])} | {r['R_c_surface'] * 1e3:.2f} | "
+                     f"{r['W_surface'] * 1e3:.2f} | {e['R_c_mm'] if e else '-'} | "
+                     f"{e['W_mm'] if e else '-'} | {r['torque_rotating_Nm']:.4g} |")
+        self.out("", f"*Made by:* `{cmd}`", "")
 
     def cohesion(self):
         d = os.path.join(self.work, "sweep_surface_tension")
@@ -267,6 +303,7 @@ def main():
     skip = set(args.skip.split(","))
     for name, section in (("default", report.default_case), ("refinement", report.refinement),
                           ("filling_height", report.filling_height),
+                          ("rotation_rate", report.rotation_rate),
                           ("cohesion", report.cohesion)):
         if name not in skip:
             section()

@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Plot the liquid front x_c(t) (Eq. 6.2) and Q_max(t) from `granflow migrate`'s liquid_front.csv.
 
-usage: plot_liquid_front.py liquid_front.csv [--out liquid_front.png] [--heights z1,z2,...]
+usage: plot_liquid_front.py liquid_front.csv [--out liquid_front.png] [--heights z1,z2,...] [--peak]
+
+Solid: x_c on the right (x > centre, r > R_c) side; dash-dot: the left side when it differs
+(ring cell); dashed with --peak: the position of the largest Q; dot: sqrt(1.5) W (Sec. 6.4).
 """
 import argparse
 import csv
@@ -28,6 +31,7 @@ def main():
     parser.add_argument("--heights", default="",
                         help="comma-separated heights z [m]; the nearest stored ones are plotted "
                              "(default: all)")
+    parser.add_argument("--peak", action="store_true", help="also plot the peak position of Q")
     args = parser.parse_args()
 
     rows = read_rows(args.csv)
@@ -44,10 +48,18 @@ def main():
         sel = [r for r in rows if r["z"] == z]
         t = [r["t"] for r in sel]
         label = "z = %.1f mm" % (1e3 * z)
-        ax_front.plot(t, [1e3 * r["x_c_right"] for r in sel], "-", color=color,
+        right = [r["x_c_right"] for r in sel]
+        left = [r["x_c_left"] for r in sel]
+        ax_front.plot(t, [1e3 * x for x in right], "-", color=color,
                       label=label + ", x_c (Eq. 6.2)")
-        ax_front.plot(t, [1e3 * r["x_peak_right"] for r in sel], "--", color=color,
-                      label=label + ", peak of Q")
+        differs = any(abs(a - b) > 1e-6 * max(abs(a), 1e-30)
+                      for a, b in zip(left, right) if not (math.isnan(a) or math.isnan(b)))
+        if differs:
+            ax_front.plot(t, [1e3 * x for x in left], "-.", color=color,
+                          label=label + ", x_c left side")
+        if args.peak:
+            ax_front.plot(t, [1e3 * r["x_peak_right"] for r in sel], "--", color=color,
+                          label=label + ", peak of Q")
         W = sel[0]["W"]
         if not math.isnan(W):
             ax_front.plot([t[0]], [1e3 * math.sqrt(1.5) * W], "o", color=color)

@@ -50,3 +50,21 @@ granflow_add_cli_test(NAME migration_bad_band_source EXIT_CODE 2 LABEL migration
   MATCH "'Shear band/Source'"
   COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Shear band/Source=shear band file"
           --set "Output/Directory=${O}/bad")
+# The ring cell driven by a continuum solve first (coarse mesh of refinement_study.prm).
+granflow_add_cli_test(NAME migration_cli_ring_solve EXIT_CODE 0 LABEL migration
+  MATCH "granflow solve: converged.*max relative change of the total liquid"
+  COMMAND ${G} migrate ${P}/migrate_ring.prm --set "Time/End time=2" --set "Output/Plot=false"
+          --set "Shear band/Source=solve"
+          --set "Shear band/Flow parameter file=${P}/refinement_study.prm"
+          --set "Mesh/Cells across=60" --set "Mesh/Cells vertical=12"
+          --set "Output/Directory=${O}/ring_solve" --set "Output/Quiet=true")
+# Drift only (Eq. 6.8) in the 1D reduction writes the comparison with Eq. 6.13.
+granflow_add_cli_test(NAME migration_cli_drift_1d EXIT_CODE 0 LABEL migration
+  MATCH "max relative change of the total liquid"
+  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Time/End time=5" --set "Output/Plot=false"
+          --set "Migration/Equation=drift" --set "Migration/Reduction=1d"
+          --set "Output/Directory=${O}/drift_1d" --set "Output/Quiet=true")
+granflow_add_cli_test(NAME migration_bad_drift_2d EXIT_CODE 2 LABEL migration
+  MATCH "'Migration/Equation' = drift needs 'Migration/Reduction' = 1d"
+  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Migration/Equation=drift"
+          --set "Output/Directory=${O}/bad")

@@ -21,3 +21,22 @@ granflow_add_cli_test(NAME compare_cli_needs_reference EXIT_CODE 2 LABEL compare
 granflow_add_cli_test(NAME compare_cli_missing_band EXIT_CODE 2 LABEL compare
   MATCH "--dem '.*': no dem_shear_band.csv"
   COMMAND ${CMAKE_BINARY_DIR}/granflow compare --continuum ${D}/continuum --dem ${D} --out ${CMAKE_CURRENT_BINARY_DIR}/out_y)
+
+# A PTV surface band (granflow ptv on the shipped synthetic detections) next to a continuum run.
+if(GRANFLOW_WITH_PTV)
+  add_test(NAME compare_ptv_surface_band
+    COMMAND ${CMAKE_BINARY_DIR}/granflow ptv ${CMAKE_SOURCE_DIR}/parameter_files/ptv_synthetic.prm
+            --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/ptv")
+  # synthetic truth R_c = 65 mm; continuum test band surface R_c = 73 mm: dR_c = +8 mm
+  granflow_add_cli_test(NAME compare_cli_ptv_experiment EXIT_CODE 0 LABEL compare
+    MATCH "compare: 9 heights"
+    COMMAND ${CMAKE_BINARY_DIR}/granflow compare --continuum ${D}/continuum
+            --experiment ${CMAKE_CURRENT_BINARY_DIR}/ptv/surface_band.csv
+            --out ${CMAKE_CURRENT_BINARY_DIR}/out_ptv)
+  add_test(NAME compare_ptv_json
+    COMMAND ${CMAKE_COMMAND} -DJSON=${CMAKE_CURRENT_BINARY_DIR}/out_ptv/comparison.json
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ptv_json.cmake)
+  set_tests_properties(compare_ptv_surface_band compare_ptv_json PROPERTIES LABELS compare)
+  set_tests_properties(compare_cli_ptv_experiment PROPERTIES DEPENDS compare_ptv_surface_band)
+  set_tests_properties(compare_ptv_json PROPERTIES DEPENDS compare_cli_ptv_experiment)
+endif()

@@ -93,7 +93,7 @@ private:
   bool                 factorised = false;
   double               dt         = 0.0;
 
-  Vector<double> Q, diffusivity, rhs, residual, correction;
+  Vector<double> Q, diffusivity, rhs;
 };
 
 
@@ -132,8 +132,6 @@ Problem<dim>::Problem(const ProblemSetup &s)
     Q[i]              = setup.initial(x, z);
   }
   rhs.reinit(dofs.n_dofs());
-  residual.reinit(dofs.n_dofs());
-  correction.reinit(dofs.n_dofs());
 
   DynamicSparsityPattern dsp(dofs.n_dofs());
   DoFTools::make_sparsity_pattern(dofs, dsp);
@@ -232,14 +230,11 @@ void Problem<dim>::step()
 {
   if (!factorised)
     throw std::logic_error("MigrationProblem::step() before set_time_step()");
-  // (M + dt K) Q^{n+1} = M Q^n, then one step of iterative refinement against round-off.
+  // (M + dt K) Q^{n+1} = M Q^n with the factorised matrix. (One step of iterative refinement
+  // changed the conservation error only at the 1e-16 level, so it is not done.)
   mass.vmult(rhs, Q);
   Vector<double> next(rhs);
   solver.solve(next);
-  system.residual(residual, next, rhs);
-  correction = residual;
-  solver.solve(correction);
-  next += correction;
   Q = next;
   ++steps;
   time = start_time + steps * dt;

@@ -47,7 +47,7 @@ struct ProblemSetup
  * over the test functions (sum_i v_i = 1) vanishes: the total liquid int Q (r) is conserved by
  * the scheme up to round-off. gdot does not change in time, so the matrix M + dt K is factorised
  * once (UMFPACK, direct: an iterative solver's residual would break conservation at its
- * tolerance); each step solves once and refines once.
+ * tolerance); each step is one forward/backward substitution.
  */
 class MigrationProblem
 {

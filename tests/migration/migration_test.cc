@@ -190,16 +190,26 @@ TEST(MigrationFront, InitialPeakIsSqrtOnePointFiveW)
   EXPECT_NEAR(front.left.peak / W / std::sqrt(1.5), 1.0, 0.02);
   EXPECT_NEAR(ratio_centroid / std::sqrt(2.0), 1.0, 0.02);
 
-  // The same in the x-z field (Eq. 6.1): d^2 gdot/dz^2 (W grows with z) adds to the source and
-  // moves the first peak outwards, here by about 12 % (reported, not the Sec. 6.4 check).
+  // The same in the x-z field (Eq. 6.1): dQ/dt(0) = D_liq Q_0 lap(gdot), and d^2 gdot/dz^2 (W
+  // grows with z) moves the first peak outwards, to the maximum of lap(gdot) along x.
   MigrationProblem field(planar_setup(p, profile, 2, 0.0, 264, 64, Equation::full));
   field.set_time_step(1e-3);
   field.step();
-  const auto front2 = liquid_front(x, field.sample(x, z), 0.0, p.initial_density);
+  const auto   front2 = liquid_front(x, field.sample(x, z), 0.0, p.initial_density);
+  double       x_lap = 0.0, lap_max = -1e300;
+  const double h = 1e-5;
+  for (const double xi : linspace(0.0, 0.03, 30001))
+  {
+    const auto   g = [&](double a, double b) { return profile.shear_rate(a, b); };
+    const double lap =
+        (g(xi + h, z) + g(xi - h, z) + g(xi, z + h) + g(xi, z - h) - 4 * g(xi, z)) / (h * h);
+    if (lap > lap_max)
+      lap_max = lap, x_lap = xi;
+  }
   std::cout << "t -> 0 (Eq. 6.1, x-z): x_peak/W = " << front2.right.peak / W
-            << ", x_c/W = " << front2.right.centroid / W << "\n";
-  EXPECT_GT(front2.right.peak / W / std::sqrt(1.5), 1.0);
-  EXPECT_LT(front2.right.peak / W / std::sqrt(1.5), 1.3);
+            << " (max of lap gdot: " << x_lap / W << "), x_c/W = " << front2.right.centroid / W
+            << "\n";
+  EXPECT_NEAR(front2.right.peak / x_lap, 1.0, 0.03);
 }
 
 

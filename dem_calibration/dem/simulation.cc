@@ -428,7 +428,10 @@ void build_system(Engine &e, const DemParameters &p)
       }
       z += spacing;
     }
-    const double top = z + 3 * p.max_diameter;
+    // The nearly elastic beads (e ~ 0.97) splash while pouring and some rise well above their
+    // starting height, so the cylinder walls reach twice the top of the loose lattice: a wall
+    // only 3 d_max above it let a few beads escape over the rim.
+    const double top = 2 * z + 3 * p.max_diameter;
 
     // rough walls: bottom (tops at z = 0), inner cylinder (surface at R_i), outer (at R_o)
     // the bottom reaches under both cylinder walls, so the corners have no gaps

@@ -48,3 +48,10 @@ set_tests_properties(calibration_calibrated_block_runs PROPERTIES
   FIXTURES_REQUIRED synthetic_calibration)
 granflow_add_cli_test(NAME calibration_calibrate_no_runs EXIT_CODE 2 LABEL calibration
   MATCH "Dry runs" COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm --set "Input/Dry runs=")
+
+# End to end: granflow dem (tiny cell) -> cg -> calibrate (-> solve with the calibrated block).
+add_test(NAME calibration_pipeline
+  COMMAND ${CMAKE_COMMAND} -DGRANFLOW=${G} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DWORK=${B}/pipeline -DWITH_SOLVER=${GRANFLOW_WITH_SOLVER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_test.cmake)
+set_tests_properties(calibration_pipeline PROPERTIES LABELS "calibration;pipeline" TIMEOUT 600)

@@ -1,0 +1,154 @@
+# End-to-end pipeline on the tiny DEM cell: granflow dem -> granflow cg -> granflow calibrate
+# (-> granflow solve with the calibrated Rheology block when the solver is built).
+#   cmake -DGRANFLOW=... -DSOURCE_DIR=... -DWORK=... -DWITH_SOLVER=ON|OFF -P pipeline_test.cmake
+# Asserts: every coefficient in calibration.json is a finite number, >= 100 critical-state points
+# and >= 2 coefficients determined by the data; the DEM
+# shows a band (erf centre inside the cell, finite positive width, outer material faster than
+# inner) at three heights; the solve converges and has its band inside the cell.
+cmake_minimum_required(VERSION 3.19) # string(JSON)
+
+set(R_i 0.020)
+set(R_o 0.045)
+set(H 0.015)
+
+function(run_step name)
+  string(TIMESTAMP t0 "%s")
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY ${WORK}
+    RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  string(TIMESTAMP t1 "%s")
+  math(EXPR dt "${t1} - ${t0}")
+  if(NOT code EQUAL 0)
+    message(FATAL_ERROR "${name} failed (exit ${code})\n${out}\n${err}")
+  endif()
+  message(STATUS "${name}: ok in ${dt} s")
+endfunction()
+
+# a finite decimal number (rejects nan, inf, null and empty)
+set(number_re "^[-+]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?$")
+function(require_in_range what value low high)
+  if(NOT "${value}" MATCHES "${number_re}")
+    message(FATAL_ERROR "${what} = '${value}' is not a finite number")
+  endif()
+  if(value LESS low OR value GREATER high)
+    message(FATAL_ERROR "${what} = ${value} outside [${low}, ${high}]")
+  endif()
+endfunction()
+
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+# 1. DEM: the tiny cell, 0.5 s of shear at 0.2 rev/s, a snapshot every 0.05 s
+run_step("granflow dem" ${GRANFLOW} dem ${SOURCE_DIR}/parameter_files/dem_split_bottom_tiny.prm
+  --set "DEM/Output directory=dem" --set "DEM/Output/Progress interval=1000")
+foreach(f summary.json energy.csv torque.csv snapshots/snapshot_000010.h5)
+  if(NOT EXISTS ${WORK}/dem/${f})
+    message(FATAL_ERROR "granflow dem did not write ${f}")
+  endif()
+endforeach()
+
+# 2. CG over the second half of the shear (the band is established after ~0.1 s)
+run_step("granflow cg" ${GRANFLOW} cg ${SOURCE_DIR}/parameter_files/cg_split_bottom.prm
+  "--set" "Input/Snapshot files=dem/snapshots/snapshot_*.h5" "--set" "Input/Start time=0.25"
+  "--set" "Output/Directory=cg" "--set" "Output/Write vtk=false")
+
+# 3. Calibration with the Sec. 2.2.4 selection shrunk to the tiny cell: 2 d from both cylinder
+#    walls and from the free surface, 1 d from the bottom
+run_step("granflow calibrate" ${GRANFLOW} calibrate
+  ${SOURCE_DIR}/parameter_files/calibrate_split_bottom.prm
+  "--set" "Input/Dry runs=cg" "--set" "Output/Directory=calibration" "--set" "Output/Plot=false"
+  "--set" "Selection/r min=0.0244" "--set" "Selection/r max=0.0406"
+  "--set" "Selection/z min=0.002" "--set" "Selection/z max=0.0106")
+
+file(READ ${WORK}/calibration/calibration.json json)
+string(JSON n_coefficients LENGTH "${json}" coefficients)
+if(n_coefficients LESS 10)
+  message(FATAL_ERROR "calibration.json has only ${n_coefficients} coefficients")
+endif()
+math(EXPR last "${n_coefficients} - 1")
+set(n_determined 0)
+foreach(k RANGE ${last})
+  string(JSON name MEMBER "${json}" coefficients ${k})
+  string(JSON value GET "${json}" coefficients ${name} value)
+  require_in_range("coefficient ${name}" "${value}" -1e6 1e6)
+  string(JSON determined GET "${json}" coefficients ${name} determined)
+  if(determined)
+    math(EXPR n_determined "${n_determined} + 1")
+  endif()
+  message(STATUS "  ${name} = ${value} (determined: ${determined})")
+endforeach()
+# 0.5 s of shear in a 600-particle cell spans too small an I range for all of mu_I; the data
+# must still determine some coefficients and every value (fitted or thesis) must be finite
+string(JSON n_points GET "${json}" n_dry_points)
+if(n_points LESS 100 OR n_determined LESS 2)
+  message(FATAL_ERROR "${n_points} critical-state points, ${n_determined} coefficients determined")
+endif()
+string(JSON mu_o GET "${json}" coefficients mu_o value)
+string(JSON mu_inf GET "${json}" coefficients mu_inf value)
+require_in_range("mu_o" "${mu_o}" 0.01 1.0)
+require_in_range("mu_inf" "${mu_inf}" 0.01 1.0)
+
+# DEM band at three heights (quarter, half, three quarters of H)
+file(STRINGS ${WORK}/calibration/dem_shear_band.csv rows)
+list(GET rows 0 header)
+if(NOT header STREQUAL "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms")
+  message(FATAL_ERROR "dem_shear_band.csv header '${header}'")
+endif()
+list(REMOVE_AT rows 0)
+list(LENGTH rows n_rows)
+if(n_rows LESS 10)
+  message(FATAL_ERROR "dem_shear_band.csv has only ${n_rows} rows")
+endif()
+foreach(fraction 25 50 75)
+  math(EXPR k "${n_rows} * ${fraction} / 100")
+  list(GET rows ${k} row)
+  string(REPLACE "," ";" row "${row}")
+  list(GET row 0 z)
+  list(GET row 1 R_c)
+  list(GET row 2 W)
+  list(GET row 4 B)
+  message(STATUS "  DEM band at z = ${z} m: R_c = ${R_c} m, W = ${W} m, B = ${B}")
+  require_in_range("DEM R_c(z = ${z})" "${R_c}" ${R_i} ${R_o})
+  require_in_range("DEM W(z = ${z})" "${W}" 1e-4 0.025)
+  # omega/(2 pi f) rises by 2 B across the band: the outer material moves, the inner does not
+  require_in_range("DEM band amplitude B(z = ${z})" "${B}" 0.15 1.0)
+endforeach()
+
+# 4. Continuum solve of the same cell with the calibrated block
+if(WITH_SOLVER)
+  file(WRITE ${WORK}/solve.prm
+"# the dry split-bottom solve with the calibrated rheology, in the tiny DEM cell
+include ${SOURCE_DIR}/parameter_files/split_bottom_dry.prm
+include calibration/calibrated_rheology.prm
+subsection Geometry
+  set Inner radius   = ${R_i}
+  set Outer radius   = ${R_o}
+  set Split radius   = 0.035
+  set Filling height = ${H}
+end
+subsection Operating conditions
+  set Rotation frequency = 0.2
+end
+subsection Mesh
+  set Radial cells       = 24
+  set Vertical cells     = 10
+  set Global refinements = 0
+  set Split refinements  = 2
+end
+subsection Output
+  set Directory          = solve
+  set Shear band heights = 30
+end
+")
+  run_step("granflow solve" ${GRANFLOW} solve solve.prm)
+  file(READ ${WORK}/solve/summary.json summary)
+  string(JSON converged GET "${summary}" converged)
+  if(NOT converged)
+    message(FATAL_ERROR "the calibrated solve did not converge")
+  endif()
+  string(JSON R_c GET "${summary}" R_c_mid_height_m)
+  string(JSON W GET "${summary}" W_mid_height_m)
+  message(STATUS "  continuum band at H/2: R_c = ${R_c} m, W = ${W} m")
+  require_in_range("continuum R_c(H/2)" "${R_c}" ${R_i} ${R_o})
+  require_in_range("continuum W(H/2)" "${W}" 1e-4 0.025)
+endif()
+message(STATUS "pipeline ok")

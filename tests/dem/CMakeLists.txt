@@ -28,3 +28,10 @@ granflow_add_cli_test(NAME dem_overlapping_walls EXIT_CODE 2 LABEL dem
   MATCH "Outer radius.*overlap"
   COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Geometry/Split radius=0.021"
     --set "DEM/Geometry/Outer radius=0.022")
+
+# The Table 2.1 dry parameter file runs (shortened) and writes all outputs (~10 s).
+add_test(NAME dem_dry_parameter_file_runs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dry_run_test.sh ${CMAKE_BINARY_DIR}/granflow
+    ${CMAKE_SOURCE_DIR}/parameter_files/dem_split_bottom_dry.prm
+    ${CMAKE_CURRENT_BINARY_DIR}/dry_run_work)
+set_tests_properties(dem_dry_parameter_file_runs PROPERTIES LABELS dem TIMEOUT 300)

@@ -356,6 +356,9 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
   ConditionalOStream pcout(std::cout, rank == 0 && !parameters.output.quiet);
   const bool         full_mode = parameters.mode == SolverParameters::Mode::full;
+  if (parameters.rheology.is_nonlocal())
+    throw InputError("Parameter 'Rheology/Model' = nonlocal needs the nonlocal fluidity solver; "
+                     "this local-rheology solver takes 'constant', 'mu(I)' or 'generalized'.");
   if (full_mode && parameters.rheology.volume_fraction_model ==
                        rheology::RheologyParameters::VolumeFractionModel::closure)
     throw InputError("Parameter 'Rheology/Volume fraction/Model' = closure is available in "

@@ -274,6 +274,56 @@ class Report:
             self.lines += [f"![comparison {label}](figures/comparison_{label}.png)", "",
                            f"*Made by:* `{cmd}`", ""]
 
+    def dem_fast(self, calibration_dir, run_dir):
+        """Continuum solve of the fast DEM calibration cell (R_i = 30 mm, H = 30 mm, 0.2 rev/s)
+        against the DEM band of that run; torques as magnitudes (full-cell equivalents)."""
+        c = os.path.join(self.work, "fast_cell_continuum")
+        cmd_c = self.run(["solve", "parameter_files/split_bottom_dry.prm",
+                          "--set", "Geometry/Inner radius=0.030",
+                          "--set", "Geometry/Filling height=0.030",
+                          "--set", "Operating conditions/Rotation frequency=0.2",
+                          "--set", f"Output/Directory={c}"], os.path.join(c, "summary.json"))
+        d = os.path.join(self.work, "compare_fast_cell")
+        cal = os.path.relpath(os.path.abspath(calibration_dir), ROOT)
+        cmd = self.run(["compare", "--continuum", c, "--dem", cal, "--out", d],
+                       os.path.join(d, "comparison.json"))
+        s = json.load(open(os.path.join(ROOT, d, "comparison.json")))
+        su = json.load(open(os.path.join(ROOT, c, "summary.json")))
+        torque_dem = float("nan")
+        if run_dir:
+            rows = read_csv(os.path.join(run_dir, "torque.csv"))
+            t_end = rows[-1]["shear_time"]
+            late = [abs(r["torque_rotating_full_cell"]) for r in rows
+                    if r["shear_time"] >= 0.5 * t_end]
+            torque_dem = sum(late) / len(late)
+        rows = read_csv(os.path.join(ROOT, d, "comparison.csv"))
+        self.out("## Continuum vs DEM (dry, the fast calibration cell)", "",
+                 "The DEM calibration cell (R_i = 30 mm, R_s = 85 mm, R_o = 110 mm, H = 30 mm, "
+                 "0.2 rev/s, 15 deg wedge, thesis material; `parameter_files/"
+                 "dem_split_bottom_calibration_fast.prm`, then `cg_fast.prm`, `calibrate_fast.prm`) "
+                 "and the continuum solve of the same cell with the thesis coefficients.", "",
+                 f"- heights in common: {s['n_common_heights']}",
+                 f"- max |dR_c| = {s['max_abs_dR_c_m'] * 1e3:.2f} mm, "
+                 f"RMS |dR_c| = {s['rms_dR_c_m'] * 1e3:.2f} mm",
+                 f"- mean relative width error |W_c - W_DEM| / W_DEM = "
+                 f"{s['mean_relative_width_error']:.3f}",
+                 f"- torque (full cell, magnitude): continuum {abs(su['torque_rotating_Nm']):.4f} N m, "
+                 f"DEM {torque_dem:.4f} N m (mean over the second half of the shear), ratio "
+                 f"{abs(su['torque_rotating_Nm']) / torque_dem:.2f}", "",
+                 "| z [mm] | R_c continuum [mm] | R_c DEM [mm] | W continuum [mm] | W DEM [mm] |",
+                 "| --- | --- | --- | --- | --- |")
+        for k in range(0, len(rows), max(1, len(rows) // 6)):
+            r = rows[k]
+            self.out(f"| {r['z'] * 1e3:.1f} | {r['R_c_continuum'] * 1e3:.2f} | "
+                     f"{r['R_c_dem'] * 1e3:.2f} | {r['W_continuum'] * 1e3:.2f} | "
+                     f"{r['W_dem'] * 1e3:.2f} |")
+        self.out("")
+        png = os.path.join(ROOT, d, "comparison.png")
+        if os.path.exists(png):
+            shutil.copyfile(png, os.path.join(self.figures, "comparison_fast_cell.png"))
+            self.lines += ["![comparison fast cell](figures/comparison_fast_cell.png)", "",
+                           f"*Made by:* `{cmd_c}` ; `{cmd}`", ""]
+
     def write(self):
         text = ["# Validation", "",
                 "Built by `scripts/make_validation_report.py` from the runs it lists; numbers come "
@@ -296,6 +346,9 @@ def main():
     parser.add_argument("--levels", type=int, default=4)
     parser.add_argument("--dem-dry", help="granflow calibrate output directory of a dry DEM run")
     parser.add_argument("--dem-wet", help="granflow calibrate output directory of a wet DEM run")
+    parser.add_argument("--dem-fast", help="granflow calibrate output directory of the fast "
+                        "calibration DEM run (calibrate_fast.prm)")
+    parser.add_argument("--dem-fast-run", help="its granflow dem output directory (torque.csv)")
     parser.add_argument("--reuse", action="store_true", help="reuse existing run outputs")
     parser.add_argument("--skip", default="", help="comma-separated sections to skip")
     args = parser.parse_args()
@@ -307,6 +360,8 @@ def main():
                           ("cohesion", report.cohesion)):
         if name not in skip:
             section()
+    if args.dem_fast:
+        report.dem_fast(args.dem_fast, args.dem_fast_run)
     if args.dem_dry:
         report.dem("dry", args.dem_dry, "dry")
     if args.dem_wet:

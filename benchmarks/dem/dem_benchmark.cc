@@ -2,11 +2,12 @@
 // 11,000 spheres of the thesis material in a box periodic in x and y on a rough bottom whose
 // half y >= L_y/2 moves slowly in x (a linear split-bottom shear). The bed is settled, written
 // as a LAMMPS data file + input script with the same contact law, dt and skin, then timed in
-// granflow on 1 and 2 threads.
+// granflow on 1 and 2 threads, dry and with liquid bridges and migration.
 //   dem_benchmark OUTDIR [STEPS]
 #include "dem_calibration/dem/simulation.h"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -16,10 +17,10 @@ using namespace granflow::dem;
 int main(int argc, char **argv)
 {
   if (argc < 2)
-    {
-      std::fprintf(stderr, "usage: %s OUTDIR [STEPS]\n", argv[0]);
-      return 2;
-    }
+  {
+    std::fprintf(stderr, "usage: %s OUTDIR [STEPS]\n", argv[0]);
+    return 2;
+  }
   const std::string out   = argv[1];
   const long        steps = argc > 2 ? std::atol(argv[2]) : 2000;
   DemParameters     p;
@@ -53,23 +54,24 @@ int main(int argc, char **argv)
          << "0 " << p.box_x << " xlo xhi\n0 " << p.box_y << " ylo yhi\n"
          << zlo - 0.005 << " " << zhi + 0.02 << " zlo zhi\n\nAtoms # sphere\n\n";
     for (std::size_t i = 0; i < settle.size(); ++i)
-      {
-        const int type = !(settle.flags[i] & particle_flags::fixed) ? 1 :
-                         (settle.flags[i] & particle_flags::rotating) ? 3 : 2;
-        const V3 &x = settle.position[i];
-        data << i + 1 << " " << type << " " << 2 * settle.radius[i] << " " << p.density << " "
-             << x.x << " " << x.y << " " << x.z << "\n";
-      }
+    {
+      const int type = !(settle.flags[i] & particle_flags::fixed)     ? 1
+                       : (settle.flags[i] & particle_flags::rotating) ? 3
+                                                                      : 2;
+      const V3 &x    = settle.position[i];
+      data << i + 1 << " " << type << " " << 2 * settle.radius[i] << " " << p.density << " " << x.x
+           << " " << x.y << " " << x.z << "\n";
+    }
     data << "\nVelocities\n\n";
     for (std::size_t i = 0; i < settle.size(); ++i)
-      {
-        const V3 &v = settle.velocity[i], &w = settle.angular_velocity[i];
-        data << i + 1 << " " << v.x << " " << v.y << " " << v.z << " " << w.x << " " << w.y
-             << " " << w.z << "\n";
-      }
+    {
+      const V3 &v = settle.velocity[i], &w = settle.angular_velocity[i];
+      data << i + 1 << " " << v.x << " " << v.y << " " << v.z << " " << w.x << " " << w.y << " "
+           << w.z << "\n";
+    }
     // LAMMPS damps with m_eff * gamma_n; granflow with a constant gamma_o (kg/s): use the
     // mean-particle m_eff for gamma_n = gamma_o / m_eff.
-    const double mean_mass = p.density * M_PI / 6 * std::pow(p.mean_diameter(), 3);
+    const double  mean_mass = p.density * M_PI / 6 * std::pow(p.mean_diameter(), 3);
     std::ofstream in(out + "/bench.in");
     in.precision(17);
     in << "units si\natom_style sphere\nboundary p p f\nnewton off\ncomm_modify vel yes\n"
@@ -88,17 +90,54 @@ int main(int argc, char **argv)
   }
 
   for (const unsigned int threads : {1u, 2u})
-    {
-      Engine e(threads);
-      state.seekg(0);
-      e.load(state);
-      const auto start = std::chrono::steady_clock::now();
-      e.run(steps);
-      const double wall =
+  {
+    Engine e(threads);
+    state.seekg(0);
+    e.load(state);
+    const auto start = std::chrono::steady_clock::now();
+    e.run(steps);
+    const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::printf("granflow threads=%u atoms=%zu steps=%ld wall=%.3f s particle_steps_per_s=%.4g\n",
-                  threads, e.size(), steps, wall, double(e.size()) * steps / wall);
-      std::fflush(stdout);
-    }
+    std::printf("granflow threads=%u atoms=%zu steps=%ld wall=%.3f s particle_steps_per_s=%.4g\n",
+                threads,
+                e.size(),
+                steps,
+                wall,
+                double(e.size()) * steps / wall);
+    std::fflush(stdout);
+  }
+
+  // The same bed with Willett bridges and liquid migration on (Table 5.1: sigma = 0.01 N/m,
+  // theta = 20 deg, V_f0 = 50 nl, beta = 0.03), every pair within its rupture distance wet at
+  // the start (initial condition B, the costly end: each pair carries a bridge).
+  for (const unsigned int threads : {1u, 2u})
+  {
+    Engine e(threads);
+    state.seekg(0);
+    e.load(state);
+    e.contact.adhesion          = AdhesionModel::willett;
+    e.contact.surface_tension   = 0.01;
+    e.contact.contact_angle     = 20 * M_PI / 180;
+    e.contact.liquid_migration  = true;
+    e.contact.max_bridge_volume = 0.03 * std::pow(0.5 * p.mean_diameter(), 3);
+    e.build_lists(); // the interaction range grows by the rupture distance
+    const std::size_t bridges = e.set_bridges(50e-12 * e.n_free());
+    const auto        start   = std::chrono::steady_clock::now();
+    e.run(steps);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto events = e.liquid_events();
+    std::printf("granflow-wet threads=%u atoms=%zu bridges=%zu formations=%llu ruptures=%llu "
+                "steps=%ld wall=%.3f s particle_steps_per_s=%.4g\n",
+                threads,
+                e.size(),
+                bridges,
+                (unsigned long long)events.formations,
+                (unsigned long long)events.ruptures,
+                steps,
+                wall,
+                double(e.size()) * steps / wall);
+    std::fflush(stdout);
+  }
   return 0;
 }

@@ -1,0 +1,25 @@
+# Nonlocal granular fluidity: planar shear against the analytic two-zone solution, mesh
+# convergence of the split-bottom band width, the ready parameter file.
+add_executable(nonlocal_solve nonlocal_solve.cc)
+target_link_libraries(nonlocal_solve granflow_nonlocal)
+deal_ii_setup_target(nonlocal_solve)
+
+add_executable(nonlocal_test nonlocal_test.cc)
+target_link_libraries(nonlocal_test granflow_nonlocal GTest::gtest)
+target_compile_definitions(nonlocal_test PRIVATE
+  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  GRANFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+deal_ii_setup_target(nonlocal_test)
+gtest_discover_tests(nonlocal_test PROPERTIES LABELS nonlocal)
+
+# The ready parameter file converges and reports a band (driver of the library function).
+granflow_add_cli_test(NAME nonlocal_prm_solve EXIT_CODE 0 LABEL nonlocal
+  MATCH "nonlocal converged in [0-9]+ Newton steps"
+  COMMAND $<TARGET_FILE:nonlocal_solve> ${CMAKE_SOURCE_DIR}/parameter_files/split_bottom_nonlocal.prm
+          --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/prm"
+          --set "Output/Write HDF5=false")
+granflow_add_cli_test(NAME nonlocal_bad_fluidity_floor EXIT_CODE 2 LABEL nonlocal
+  MATCH "Nonlocal solver/Fluidity floor"
+  COMMAND $<TARGET_FILE:nonlocal_solve> ${CMAKE_SOURCE_DIR}/parameter_files/split_bottom_nonlocal.prm
+          --set "Nonlocal solver/Fluidity floor=0"
+          --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/bad")

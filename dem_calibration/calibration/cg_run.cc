@@ -342,7 +342,12 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   auto                           consume   = [&](const dem::Snapshot &s)
   {
     ++result.snapshots_read;
-    if (s.shear_time < parameters.start_time || s.shear_time > parameters.end_time)
+    // A snapshot written at a nominal time k * interval carries the time of its step, which
+    // the summed time steps leave a few microseconds off (e.g. 2.4999988 s for 2.5 s): widen
+    // the window by 1e-5 s, far below any snapshot interval, so such a snapshot at an edge
+    // of the window is not lost.
+    constexpr double edge = 1e-5;
+    if (s.shear_time < parameters.start_time - edge || s.shear_time > parameters.end_time + edge)
       return;
     if (!cg)
     {

@@ -803,7 +803,15 @@ std::string DemRun::run(const bool show_progress)
       if (snapshot_every > 0 && into % snapshot_every == 0 && into > 0)
         write_snapshot();
       if (into >= end_steps)
+      {
+        // the intervals are rounded to whole steps, so End time need not fall on a snapshot
+        // step (0.1 s at dt = 7.4 us is 13,558 steps, 5 s is 677,886, the last snapshot came
+        // at 4.9 s): keep the final state unless a snapshot was written less than half an
+        // interval ago (a near duplicate would weigh double in time averages)
+        if (snapshot_every > 0 && 2 * (into % snapshot_every) >= snapshot_every)
+          write_snapshot();
         phase = 2;
+      }
     }
     if (checkpoint_every > 0 && now % checkpoint_every == 0 && phase != 2)
       write_checkpoint();

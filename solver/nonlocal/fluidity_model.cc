@@ -58,13 +58,19 @@ FluidityPoint FluidityModel::evaluate(const double gdot, const double g, const d
   x.p_eff = std::max(p, fl.pressure);
   // Smooth max(g, g_min): (g + sqrt(g^2 + 4 g_min^2)) / 2, equal to g_min at g = 0.
   const double root = std::sqrt(g * g + 4.0 * fl.fluidity * fl.fluidity);
-  x.g_eff           = 0.5 * (g + root);
-  x.dgeff_dg        = 0.5 * (1.0 + g / root);
-  x.gdot_reg        = std::sqrt(gdot * gdot + fl.strain_rate * fl.strain_rate);
-  x.eta             = x.p_eff / (2.0 * x.g_eff); // s = 2 eta D with gdot = g mu: tau = mu p
-  x.mu              = x.gdot_reg / x.g_eff;      // flow rule gdot = g mu
-  x.dmu_dg          = -x.mu * x.dgeff_dg / x.g_eff;
-  x.dmu_dgdot2      = 0.5 / (x.gdot_reg * x.g_eff); // d gdot_reg / d (gdot^2) = 1/(2 gdot_reg)
+  // (for g < 0 in the cancellation-free form 2 g_min^2 / (root - g))
+  x.g_eff    = g >= 0.0 ? 0.5 * (g + root) : 2.0 * fl.fluidity * fl.fluidity / (root - g);
+  x.dgeff_dg = 0.5 * (1.0 + g / root);
+  // Flow rule gdot = g mu, i.e. mu = gdot / g, with |.| smoothed: gdot_reg = sqrt(gdot^2 +
+  // (mu_min g)^2 + gdot_0^2), so mu >= mu_min. The kink of |G| at G = 0 would otherwise sit
+  // in the creeping static zone (where gdot ~ g mu is tiny) and stall Newton.
+  const double mm = fl.minimum_friction * x.g_eff;
+  x.gdot_reg      = std::sqrt(gdot * gdot + mm * mm + fl.strain_rate * fl.strain_rate);
+  x.eta           = x.p_eff / (2.0 * x.g_eff); // s = 2 eta D with gdot = g mu: tau = mu p
+  x.mu            = x.gdot_reg / x.g_eff;
+  // d mu / d g_eff = (mm^2 / g_eff - gdot_reg^2 / g_eff) / (gdot_reg g_eff)
+  x.dmu_dg = (mm * mm - x.gdot_reg * x.gdot_reg) / (x.gdot_reg * x.g_eff * x.g_eff) * x.dgeff_dg;
+  x.dmu_dgdot2 = 0.5 / (x.gdot_reg * x.g_eff); // d gdot_reg / d (gdot^2) = 1/(2 gdot_reg)
 
   const LocalPart lp = local_part(x.p_eff);
   x.mu_s             = lp.mu_s;

@@ -13,10 +13,11 @@ namespace granflow::solver::nonlocal
  */
 struct FluidityFloors
 {
-  double fluidity    = 1e-9;  ///< g_min [1/s]: flow rule uses smooth max(g, g_min)
-  double friction    = 1e-5;  ///< delta_0 [-]: |mu - mu_s| -> sqrt((mu - mu_s)^2 + delta_0^2)
-  double strain_rate = 1e-12; ///< gdot_0 [1/s]: gdot -> sqrt(gdot^2 + gdot_0^2) in mu
-  double pressure    = 1e-2;  ///< p_min [Pa]: p -> max(p, p_min)
+  double fluidity         = 1e-9;  ///< g_min [1/s]: flow rule uses smooth max(g, g_min)
+  double friction         = 1e-5;  ///< delta_0 [-]: |mu - mu_s| -> sqrt((mu - mu_s)^2 + delta_0^2)
+  double strain_rate      = 1e-12; ///< gdot_0 [1/s]: gdot -> sqrt(gdot^2 + gdot_0^2) in mu
+  double pressure         = 1e-2;  ///< p_min [Pa]: p -> max(p, p_min)
+  double minimum_friction = 1e-3;  ///< mu_min [-]: mu = sqrt((gdot/g)^2 + mu_min^2 + ...)
 };
 
 

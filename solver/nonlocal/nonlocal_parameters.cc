@@ -125,6 +125,18 @@ void NonlocalSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "n: the iteration solves for A 2^n, A 2^(n-1), ..., A, each stage from "
                       "the previous one: a long cooperativity length smooths the fluidity, so "
                       "the first stage is nearly Newtonian. 0 = directly A.");
+    prm.declare_entry("Minimum friction",
+                      str(d.minimum_friction),
+                      Double(0, 1),
+                      "mu_min [-] in mu = sqrt((gdot/g)^2 + mu_min^2): smooths the flow rule at "
+                      "gdot = 0 (the creeping static zone, where mu < mu_s anyway). Keep it far "
+                      "below mu_s.");
+    prm.declare_entry("Lumped reaction",
+                      str(d.lumped_reaction),
+                      Bool(),
+                      "Integrate the reaction term (g - g_loc)/xi^2 of the fluidity equation at "
+                      "the cell vertices (mass lumping): keeps the Q_1 fluidity positive where "
+                      "it decays steeply into the static zone.");
     prm.declare_entry("Line search",
                       str(d.line_search),
                       Bool(),
@@ -165,6 +177,8 @@ void NonlocalSolverParameters::parse_parameters(const dealii::ParameterHandler &
   pseudo_time_damping  = prm.get_double(path, "Pseudo time damping");
   exact_jacobian_below = prm.get_double(path, "Exact Jacobian below");
   amplitude_stages     = prm.get_integer(path, "Amplitude continuation stages");
+  lumped_reaction      = prm.get_bool(path, "Lumped reaction");
+  minimum_friction     = prm.get_double(path, "Minimum friction");
   line_search          = prm.get_bool(path, "Line search");
   min_step_length      = prm.get_double(path, "Minimum step length");
   validate();

@@ -30,8 +30,11 @@ struct NonlocalSolverParameters
   unsigned int amplitude_stages     = 5;     ///< continuation A 2^k, k = stages..0
   double       pseudo_time_damping  = 1e-1;  ///< initial theta of the pseudo-time g-block term
   double       exact_jacobian_below = 1e-3;  ///< residual below which d xi/d mu enters the matrix
-  bool         line_search          = true;
-  double       min_step_length      = 1e-3;
+  bool         lumped_reaction      = false;
+  double       minimum_friction =
+      1e-3; ///< mu_min of the smoothed flow rule [-]  ///< fluidity reaction term at the vertices
+  bool   line_search     = true;
+  double min_step_length = 1e-3;
 
   /** @brief Declare `subsection Nonlocal solver` (entered and left here). */
   static void declare_parameters(dealii::ParameterHandler &prm);

@@ -180,10 +180,11 @@ FluidityFloors fluidity_floors(const rheology::RheologyParameters &rheology,
                                const NonlocalSolverParameters     &nonlocal)
 {
   FluidityFloors floors;
-  floors.fluidity    = nonlocal.fluidity_floor;
-  floors.friction    = nonlocal.friction_floor;
-  floors.strain_rate = nonlocal.strain_rate_floor;
-  floors.pressure    = rheology.regularization.pressure_floor;
+  floors.fluidity         = nonlocal.fluidity_floor;
+  floors.friction         = nonlocal.friction_floor;
+  floors.strain_rate      = nonlocal.strain_rate_floor;
+  floors.minimum_friction = nonlocal.minimum_friction;
+  floors.pressure         = rheology.regularization.pressure_floor;
   return floors;
 }
 

@@ -189,82 +189,118 @@ void NonlocalSolver::assemble(const LA::MPI::Vector &point,
     *scale = 0.0;
 
   const bool                       axisymmetric = geom == Geometry::axisymmetric;
-  const QGauss<2>                  quadrature(fe.degree + 1);
-  FEValues<2>                      fv(map,
-                 fe,
-                 quadrature,
-                 update_values | update_gradients | update_quadrature_points | update_JxW_values);
-  const unsigned int               n  = fe.n_dofs_per_cell();
-  const unsigned int               nq = quadrature.size();
+  const unsigned int               n            = fe.n_dofs_per_cell();
   const FEValuesExtractors::Scalar u_ex(0), g_ex(1);
+  const UpdateFlags                flags =
+      update_values | update_gradients | update_quadrature_points | update_JxW_values;
+  // Momentum and diffusion with Gauss points; the reaction term of the fluidity equation at
+  // the vertices (lumped, Gauss-Lobatto) when asked: then the Q_1 fluidity block is an
+  // M-matrix on the graded rectangles and the discrete g stays positive where it decays
+  // steeply into the static zone (consistent Q_1 undershoots there).
+  const bool             lumped = prm.lumped_reaction;
+  const QGauss<2>        gauss(fe.degree + 1);
+  const QGaussLobatto<2> lobatto(2);
+  FEValues<2>            fv_gauss(map, fe, gauss, flags);
+  FEValues<2>            fv_lobatto(map, fe, lobatto, flags);
 
   FullMatrix<double>                   cell_matrix(n, n);
   Vector<double>                       cell_residual(n), cell_rhs(n), cell_scale(n);
   std::vector<types::global_dof_index> indices(n);
-  std::vector<double>                  u_q(nq), g_q(nq);
-  std::vector<Tensor<1, 2>>            du_q(nq), dg_q(nq);
+  std::vector<double>                  u_q, g_q;
+  std::vector<Tensor<1, 2>>            du_q, dg_q;
   std::vector<Tensor<1, 2>>            G_i(n), grad_g(n);
   std::vector<double>                  phi_g(n);
 
   const bool   coupled             = linearization == Linearization::newton;
   const double Ad                  = fluidity.amplitude() * fluidity.material().particle_diameter;
   const double damping_coefficient = damping / (Ad * Ad);
+
+  // Add the terms of one quadrature rule: bulk = momentum + diffusion, reaction = F w.
+  auto add_terms = [&](FEValues<2> &fv, const bool bulk, const bool reaction)
+  {
+    const unsigned int nq = fv.n_quadrature_points;
+    u_q.resize(nq);
+    g_q.resize(nq);
+    du_q.resize(nq);
+    dg_q.resize(nq);
+    fv[u_ex].get_function_values(point, u_q);
+    fv[u_ex].get_function_gradients(point, du_q);
+    fv[g_ex].get_function_values(point, g_q);
+    fv[g_ex].get_function_gradients(point, dg_q);
+    for (unsigned int q = 0; q < nq; ++q)
+    {
+      const Point<2> &x  = fv.quadrature_point(q);
+      const double    r  = axisymmetric ? x[0] : 1.0;
+      const double    rw = r * fv.JxW(q);
+      Tensor<1, 2>    G  = du_q[q];
+      if (axisymmetric)
+        G[0] -= u_q[q] / r;                         // du/dr - u/r
+      const double        gdot    = 0.5 * G.norm(); // Eq. 2.4
+      const double        g       = g_q[q];
+      const FluidityPoint fp      = fluidity.evaluate(gdot, g, pressure_function(x));
+      const double        deta_dg = -fp.eta * fp.dgeff_dg / fp.g_eff;
+      // Far from the solution the dependence of xi on mu is left out of the matrix (xi
+      // lagged): with it the fluidity block is indefinite where g exceeds g_loc near
+      // mu = mu_s; without it the block is positive (1/xi^2 (1 + mu dg_loc/dmu / g)).
+      const double dF_dmu = exact_jacobian ? fp.dF_dmu : fp.dF_dmu_loc;
+      const double a_gu   = dF_dmu * fp.dmu_dgdot2 * 0.5;
+      // Pseudo-transient damping (matrix only): theta / (A d)^2 on the g-block.
+      const double a_gg = fp.dF_dg + dF_dmu * fp.dmu_dg + damping_coefficient;
+
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        const double phi_u = fv[u_ex].value(i, q);
+        G_i[i]             = fv[u_ex].gradient(i, q);
+        if (axisymmetric)
+          G_i[i][0] -= phi_u / r;
+        phi_g[i]  = fv[g_ex].value(i, q);
+        grad_g[i] = fv[g_ex].gradient(i, q);
+      }
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        const double GGi = G * G_i[i];
+        if (bulk)
+          cell_residual(i) += (fp.eta * GGi + dg_q[q] * grad_g[i]) * rw;
+        if (reaction)
+        {
+          cell_residual(i) += fp.reaction * phi_g[i] * rw;
+          cell_scale(i) += (std::abs(g) + fp.g_loc) * fp.dF_dg * std::abs(phi_g[i]) * rw;
+        }
+        if (!assemble_matrix)
+          continue;
+        for (unsigned int j = 0; j < n; ++j)
+        {
+          double a = 0.0;
+          if (bulk)
+          {
+            a += fp.eta * (G_i[j] * G_i[i]) + grad_g[j] * grad_g[i];
+            if (coupled)
+              a += deta_dg * phi_g[j] * GGi;
+          }
+          if (reaction)
+          {
+            a += a_gg * phi_g[j] * phi_g[i];
+            if (coupled)
+              a += a_gu * (G * G_i[j]) * phi_g[i];
+          }
+          cell_matrix(i, j) += a * rw;
+        }
+      }
+    }
+  };
+
   for (const auto &cell : dofs.active_cell_iterators())
     if (cell->is_locally_owned())
     {
-      fv.reinit(cell);
-      fv[u_ex].get_function_values(point, u_q);
-      fv[u_ex].get_function_gradients(point, du_q);
-      fv[g_ex].get_function_values(point, g_q);
-      fv[g_ex].get_function_gradients(point, dg_q);
       cell_matrix   = 0.0;
       cell_residual = 0.0;
       cell_scale    = 0.0;
-      for (unsigned int q = 0; q < nq; ++q)
+      fv_gauss.reinit(cell);
+      add_terms(fv_gauss, true, !lumped);
+      if (lumped)
       {
-        const Point<2> &x  = fv.quadrature_point(q);
-        const double    r  = axisymmetric ? x[0] : 1.0;
-        const double    rw = r * fv.JxW(q);
-        Tensor<1, 2>    G  = du_q[q];
-        if (axisymmetric)
-          G[0] -= u_q[q] / r;                         // du/dr - u/r
-        const double        gdot    = 0.5 * G.norm(); // Eq. 2.4
-        const double        g       = g_q[q];
-        const FluidityPoint fp      = fluidity.evaluate(gdot, g, pressure_function(x));
-        const double        deta_dg = -fp.eta * fp.dgeff_dg / fp.g_eff;
-        // Far from the solution the dependence of xi on mu is left out of the matrix (xi
-        // lagged): with it the fluidity block is indefinite where g exceeds g_loc near
-        // mu = mu_s; without it the block is positive (1/xi^2 (1 + mu dg_loc/dmu / g)).
-        const double dF_dmu = exact_jacobian ? fp.dF_dmu : fp.dF_dmu_loc;
-        const double a_gu   = dF_dmu * fp.dmu_dgdot2 * 0.5;
-        // Pseudo-transient damping (matrix only): theta / (A d)^2 on the g-block.
-        const double a_gg = fp.dF_dg + dF_dmu * fp.dmu_dg + damping_coefficient;
-
-        for (unsigned int i = 0; i < n; ++i)
-        {
-          const double phi_u = fv[u_ex].value(i, q);
-          G_i[i]             = fv[u_ex].gradient(i, q);
-          if (axisymmetric)
-            G_i[i][0] -= phi_u / r;
-          phi_g[i]  = fv[g_ex].value(i, q);
-          grad_g[i] = fv[g_ex].gradient(i, q);
-        }
-        for (unsigned int i = 0; i < n; ++i)
-        {
-          const double GGi = G * G_i[i];
-          cell_residual(i) += (fp.eta * GGi + dg_q[q] * grad_g[i] + fp.reaction * phi_g[i]) * rw;
-          cell_scale(i) += (std::abs(g) + fp.g_loc) * fp.dF_dg * std::abs(phi_g[i]) * rw;
-          if (!assemble_matrix)
-            continue;
-          for (unsigned int j = 0; j < n; ++j)
-          {
-            double a =
-                fp.eta * (G_i[j] * G_i[i]) + grad_g[j] * grad_g[i] + a_gg * phi_g[j] * phi_g[i];
-            if (coupled)
-              a += deta_dg * phi_g[j] * GGi + a_gu * (G * G_i[j]) * phi_g[i];
-            cell_matrix(i, j) += a * rw;
-          }
-        }
+        fv_lobatto.reinit(cell);
+        add_terms(fv_lobatto, false, true);
       }
       cell->get_dof_indices(indices);
       for (unsigned int i = 0; i < n; ++i)

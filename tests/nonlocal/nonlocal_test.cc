@@ -100,8 +100,10 @@ struct TwoZoneShear
 TEST(FluidityModel, LocalLimitAndGeneralizedStaticFriction)
 {
   // g_loc is the inverse of the linearized local law: g_loc(mu_s + b I) = gdot / mu.
-  const auto          rh = glass_beads(2.2e-3);
-  const FluidityModel m(rh, FluidityFloors{});
+  const auto     rh = glass_beads(2.2e-3);
+  FluidityFloors exact;
+  exact.minimum_friction = 0.0;
+  const FluidityModel m(rh, exact);
   const double        p = 200.0, I = 1e-3;
   const double        gdot = I * std::sqrt(p / 2000.0) / 2.2e-3;
   const double        b    = (0.6435 - 0.3819) / 0.278;
@@ -256,4 +258,46 @@ TEST(NonlocalSplitBottom, JacobianAgainstFiniteDifferences)
   const auto e = solver.jacobian_check(1e-5);
   EXPECT_LT(e.first, 1e-5);
   EXPECT_LT(e.second, 1e-5);
+}
+
+TEST(NonlocalSplitBottom, BandWidthMeshConvergence)
+{
+  // Three uniformly refined meshes: W (surface and mid-height) within 5 % of the finest.
+  ParameterInput input;
+  input.parameter_file =
+      std::string(GRANFLOW_SOURCE_DIR) + "/parameter_files/split_bottom_nonlocal.prm";
+  dealii::ParameterHandler prm;
+  declare_nonlocal_solve_parameters(prm);
+  read_parameters(prm, input);
+  granflow::solver::SolverParameters p;
+  p.parse_parameters(prm);
+  p.output.write_fields = false;
+  p.output.quiet        = true;
+  std::vector<double> w_surface, w_mid, rc_surface, torque;
+  for (unsigned int level = 0; level < 3; ++level)
+  {
+    p.mesh.global_refinements = level;
+    p.output.directory = std::string(GRANFLOW_TEST_OUTPUT_DIR) + "/refine_" + std::to_string(level);
+    const auto r       = solve_split_bottom_nonlocal(p, prm, input, MPI_COMM_WORLD);
+    ASSERT_TRUE(r.statistics.converged);
+    ASSERT_TRUE(r.bands.back().fit_ok);
+    w_surface.push_back(r.bands.back().W);
+    rc_surface.push_back(r.bands.back().R_c);
+    w_mid.push_back(granflow::solver::interpolate_band(r.bands, 0.5 * p.geometry.filling_height).W);
+    torque.push_back(r.torques.rotating);
+    EXPECT_LT(r.torques.relative_imbalance(), 1e-6);
+    std::cout << "level " << level << ": " << r.n_dofs << " DoFs, W(H) " << w_surface.back()
+              << " m, W(H/2) " << w_mid.back() << " m, R_c(H) " << rc_surface.back()
+              << " m, torque " << torque.back() << " N m" << std::endl;
+  }
+  for (unsigned int level = 0; level < 2; ++level)
+  {
+    EXPECT_NEAR(w_surface[level], w_surface[2], 0.05 * w_surface[2]);
+    EXPECT_NEAR(w_mid[level], w_mid[2], 0.05 * w_mid[2]);
+    EXPECT_NEAR(rc_surface[level], rc_surface[2], 0.05 * (w_surface[2]));
+  }
+  // A band of the nonlocal model: wide (many grains) and inside the cell above the split.
+  EXPECT_GT(w_surface[2], 3.0 * p.rheology.material.particle_diameter);
+  EXPECT_GT(rc_surface[2], p.geometry.inner_radius);
+  EXPECT_LT(rc_surface[2], p.geometry.split_radius);
 }

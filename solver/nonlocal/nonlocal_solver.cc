@@ -359,14 +359,23 @@ void NonlocalSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b)
 {
   x = 0.0;
   SolverControl control(1, 0.0);
+  try
+  {
 #ifdef GRANFLOW_LA_PETSC
-  PETScWrappers::SparseDirectMUMPS direct(control, mpi_communicator);
-  direct.solve(system_matrix, x, b);
+    PETScWrappers::SparseDirectMUMPS direct(control, mpi_communicator);
+    direct.solve(system_matrix, x, b);
 #else
-  TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Klu");
-  TrilinosWrappers::SolverDirect                 direct(control, data);
-  direct.solve(system_matrix, x, b);
+    TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Klu");
+    TrilinosWrappers::SolverDirect                 direct(control, data);
+    direct.solve(system_matrix, x, b);
 #endif
+  }
+  catch (const dealii::ExceptionBase &e)
+  {
+    throw ComputationError("the nonlocal solver's sparse direct solve failed (singular Newton "
+                           "matrix); try more 'Nonlocal solver/Amplitude continuation stages', "
+                           "a larger 'Pseudo time damping' or 'Staggered iterations' = 0.");
+  }
   if (!std::isfinite(x.l2_norm()))
     throw ComputationError("the nonlocal solver's linear solve returned a non-finite update; try "
                            "a larger 'Nonlocal solver/Fluidity floor' or 'Friction floor'.");

@@ -23,3 +23,14 @@ granflow_add_cli_test(NAME nonlocal_bad_fluidity_floor EXIT_CODE 2 LABEL nonloca
   COMMAND $<TARGET_FILE:nonlocal_solve> ${CMAKE_SOURCE_DIR}/parameter_files/split_bottom_nonlocal.prm
           --set "Nonlocal solver/Fluidity floor=0"
           --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/bad")
+
+# Two MPI ranks (distributed mesh, gathered direct solve): same run as nonlocal_prm_solve.
+find_program(GRANFLOW_NONLOCAL_MPIEXEC NAMES mpirun mpiexec)
+if(GRANFLOW_NONLOCAL_MPIEXEC)
+  add_test(NAME nonlocal_prm_solve_two_ranks
+    COMMAND ${GRANFLOW_NONLOCAL_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+            $<TARGET_FILE:nonlocal_solve> ${CMAKE_SOURCE_DIR}/parameter_files/split_bottom_nonlocal.prm
+            --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/prm_two_ranks"
+            --set "Output/Quiet=true")
+  set_tests_properties(nonlocal_prm_solve_two_ranks PROPERTIES LABELS nonlocal TIMEOUT 120)
+endif()

@@ -56,6 +56,10 @@ void add_compare_command(CLI::App &app);
 /** @brief Continuum commands: solve, refine, ... (solver_commands.cc). */
 void add_solver_commands(CLI::App &app);
 
+/** @brief Everything `granflow solve` reads (solver_commands.cc; with the nonlocal solver when
+ *  it is built). */
+void declare_solve_parameters(dealii::ParameterHandler &prm);
+
 /** @brief `granflow sweep` (sweep_command.cc; needs the solver). */
 void add_sweep_command(CLI::App &app);
 

@@ -3,12 +3,27 @@
 
 #include "solver/solver_parameters.h"
 #include "solver/split_bottom_run.h"
+#ifdef GRANFLOW_WITH_NONLOCAL
+#include "solver/nonlocal/nonlocal_run.h"
+#endif
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 namespace granflow::app
 {
+void declare_solve_parameters(dealii::ParameterHandler &prm)
+{
+#ifdef GRANFLOW_WITH_NONLOCAL
+  // adds `subsection Nonlocal solver` for Rheology/Model = nonlocal
+  solver::nonlocal::declare_nonlocal_solve_parameters(prm);
+#else
+  solver::SolverParameters::declare_parameters(prm);
+#endif
+}
+
+
+
 void add_solver_commands(CLI::App &app)
 {
   {
@@ -21,10 +36,18 @@ void add_solver_commands(CLI::App &app)
         [options]()
         {
           dealii::ParameterHandler prm;
-          if (!prepare_parameters(*options, prm, solver::SolverParameters::declare_parameters))
+          if (!prepare_parameters(*options, prm, declare_solve_parameters))
             return;
           solver::SolverParameters parameters;
           parameters.parse_parameters(prm);
+#ifdef GRANFLOW_WITH_NONLOCAL
+          if (parameters.rheology.is_nonlocal())
+          {
+            solver::nonlocal::solve_split_bottom_nonlocal(
+                parameters, prm, options->input, MPI_COMM_WORLD);
+            return;
+          }
+#endif
           solver::solve_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
         });
   }

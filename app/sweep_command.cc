@@ -94,7 +94,7 @@ void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
   if (options.print_parameters)
   {
     dealii::ParameterHandler prm;
-    prepare_parameters(options, prm, solver::SolverParameters::declare_parameters);
+    prepare_parameters(options, prm, declare_solve_parameters);
     return;
   }
   if (sweep.values.empty())
@@ -105,7 +105,7 @@ void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
   for (const auto &value : sweep.values)
   {
     dealii::ParameterHandler prm;
-    solver::SolverParameters::declare_parameters(prm);
+    declare_solve_parameters(prm);
     read_parameters(prm, options.input);
     apply_override(prm, sweep.parameter + "=" + value);
     solver::SolverParameters p;

@@ -37,6 +37,12 @@ if(GRANFLOW_WITH_SOLVER)
   endif()
   if(TARGET granflow_nonlocal AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/nonlocal/CMakeLists.txt)
     add_subdirectory(nonlocal)
+    # `granflow solve` dispatches Rheology/Model = nonlocal to the fluidity solver.
+    granflow_add_cli_test(NAME solve_dispatches_nonlocal EXIT_CODE 0 LABEL nonlocal
+      MATCH "granflow solve: nonlocal converged"
+      COMMAND ${CMAKE_BINARY_DIR}/granflow solve
+              ${CMAKE_SOURCE_DIR}/parameter_files/split_bottom_nonlocal.prm
+              --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/solve_nonlocal")
   endif()
 endif()
 if(GRANFLOW_WITH_DEM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dem/CMakeLists.txt)

@@ -2,14 +2,6 @@
 # templates live in few translation units (the swirl solver, the run driver).
 option(GRANFLOW_USE_PETSC "Use PETSc instead of Trilinos for the solver's linear algebra" OFF)
 
-# The erf-profile fit is shared with the DEM calibration and belongs to granflow_core; add it
-# there unless core/CMakeLists.txt lists it already.
-get_target_property(_granflow_core_sources granflow_core SOURCES)
-if(NOT "${_granflow_core_sources}" MATCHES "erf_profile_fit")
-  target_sources(granflow_core PRIVATE ${CMAKE_SOURCE_DIR}/core/erf_profile_fit.cc)
-  target_link_libraries(granflow_core GSL::gsl)
-endif()
-
 add_library(granflow_solver STATIC
   solver_parameters.cc
   split_bottom_mesh.cc

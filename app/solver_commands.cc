@@ -1,6 +1,7 @@
 // Continuum commands: `granflow solve` and `granflow refine` (thin: the work is in solver/).
 #include "app/commands.h"
 
+#include "solver/planar_run.h"
 #include "solver/solver_parameters.h"
 #include "solver/split_bottom_run.h"
 #ifdef GRANFLOW_WITH_NONLOCAL
@@ -29,8 +30,9 @@ void add_solver_commands(CLI::App &app)
   {
     CLI::App *sub = app.add_subcommand(
         "solve",
-        "Continuum flow in the split-bottom cell (steady axisymmetric, generalized "
-        "rheology); writes summary.json, shear_band.csv, convergence.csv, fields.");
+        "Continuum flow in the split-bottom cell (steady; axisymmetric ring or, with Cell = "
+        "planar, the linear cell of Ch. 6; generalized rheology); writes summary.json, "
+        "shear_band.csv, convergence.csv, fields.");
     auto options = add_parameter_options(*sub, true);
     sub->callback(
         [options]()
@@ -40,6 +42,12 @@ void add_solver_commands(CLI::App &app)
             return;
           solver::SolverParameters parameters;
           parameters.parse_parameters(prm);
+          // Cell = planar: the linear split-bottom cell of Ch. 6 (solver/planar_run.h).
+          if (parameters.cell == solver::SolverParameters::Cell::planar)
+          {
+            solver::solve_planar_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
+            return;
+          }
 #ifdef GRANFLOW_WITH_NONLOCAL
           if (parameters.rheology.is_nonlocal())
           {

@@ -8,7 +8,9 @@ add_library(granflow_solver STATIC
   swirl_solver.cc
   full_solver.cc
   shear_band.cc
-  split_bottom_run.cc)
+  split_bottom_run.cc
+  planar_cell.cc
+  planar_run.cc)
 target_include_directories(granflow_solver PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granflow_solver granflow_rheology granflow_core GSL::gsl
   nlohmann_json::nlohmann_json)

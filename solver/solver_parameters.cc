@@ -360,6 +360,14 @@ void OutputParameters::parse_parameters(dealii::ParameterHandler &prm)
 void SolverParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
   const SolverParameters d;
+  prm.declare_entry("Cell",
+                    "ring",
+                    Selection("ring|planar"),
+                    "Split-bottom cell: 'ring' (axisymmetric ring cell of subsection Geometry, "
+                    "driven by Operating conditions/Rotation frequency) or 'planar' (linear cell "
+                    "of thesis Ch. 6, Fig. 6.1, subsection Planar cell: out-of-plane velocity "
+                    "v_y(x, z), periodic in y; swirl mode only; Mesh/Radial cells and Radial "
+                    "grading then apply to x).");
   prm.declare_entry("Mode",
                     "swirl",
                     Selection("swirl|full"),
@@ -382,6 +390,7 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler &prm)
   }
   prm.leave_subsection();
   CellGeometry::declare_parameters(prm);
+  PlanarCellGeometry::declare_parameters(prm);
   MeshParameters::declare_parameters(prm);
   NonlinearSolverParameters::declare_parameters(prm);
   LinearSolverParameters::declare_parameters(prm);
@@ -393,6 +402,7 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler &prm)
 
 void SolverParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
+  cell           = prm.get("Cell") == "planar" ? Cell::planar : Cell::ring;
   mode           = prm.get("Mode") == "full" ? Mode::full : Mode::swirl;
   pressure_model = prm.get("Rheology pressure") == "mechanical" ? PressureModel::mechanical
                                                                 : PressureModel::lithostatic;
@@ -402,6 +412,7 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm)
   if (!(rotation_frequency > 0.0))
     out_of_range("Operating conditions/Rotation frequency", rotation_frequency, "it must be > 0");
   geometry.parse_parameters(prm);
+  planar.parse_parameters(prm);
   mesh.parse_parameters(prm);
   nonlinear.parse_parameters(prm);
   linear.parse_parameters(prm);
@@ -411,6 +422,9 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm)
   if (mode == Mode::swirl && pressure_model == PressureModel::mechanical)
     throw InputError("Parameter 'Rheology pressure' = mechanical needs 'Mode' = full (swirl "
                      "mode has no dynamic pressure).");
+  if (cell == Cell::planar && mode == Mode::full)
+    throw InputError("Parameter 'Mode' = full is not available with 'Cell' = planar: the planar "
+                     "cell solves the out-of-plane velocity v_y(x, z) only; use 'Mode' = swirl.");
   if (mode == Mode::full && mesh.velocity_degree < 2)
     out_of_range("Mesh/Velocity degree",
                  mesh.velocity_degree,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "rheology/rheology_parameters.h"
+#include "solver/planar_cell.h"
 
 #include <string>
 
@@ -113,6 +114,13 @@ struct OutputParameters
  */
 struct SolverParameters
 {
+  /** @brief Which split-bottom cell is solved. */
+  enum class Cell
+  {
+    ring,  ///< axisymmetric ring cell (subsection Geometry), u_theta(r, z)
+    planar ///< linear cell of Ch. 6 (subsection Planar cell), v_y(x, z), periodic y
+  };
+
   /** @brief Which unknowns are solved for. */
   enum class Mode
   {
@@ -126,10 +134,12 @@ struct SolverParameters
     mechanical   ///< lithostatic + p_dyn (full mode only)
   };
 
+  Cell                         cell               = Cell::ring;
   Mode                         mode               = Mode::swirl;
   PressureModel                pressure_model     = PressureModel::lithostatic;
   double                       rotation_frequency = 0.01; ///< f [rev/s]
   CellGeometry                 geometry;
+  PlanarCellGeometry           planar;
   MeshParameters               mesh;
   NonlinearSolverParameters    nonlinear;
   LinearSolverParameters       linear;

@@ -3,7 +3,9 @@
 #include "core/input_error.h"
 #include "core/run_directory.h"
 #include "solver/full_solver.h"
+#include "solver/planar_run.h"
 #include "solver/split_bottom_mesh.h"
+#include "solver/staged_viscosity.h"
 #include "solver/swirl_solver.h"
 
 #include <deal.II/base/timer.h>
@@ -27,47 +29,6 @@ using namespace dealii;
 
 namespace
 {
-/**
- * @brief The rheology's shear viscosity with the strain-rate floor of each continuation stage
- * (one ShearViscosity per floor, built on first use).
- */
-class StagedViscosity
-{
-public:
-  explicit StagedViscosity(const rheology::RheologyParameters &rheology)
-      : parameters(rheology)
-  {
-  }
-
-  const rheology::ShearViscosity &at(const double floor)
-  {
-    if (last != nullptr && floor == last_floor)
-      return *last;
-    auto it = cache.find(floor);
-    if (it == cache.end())
-    {
-      rheology::Regularization reg = parameters.regularization;
-      reg.strain_rate_floor        = floor;
-      it                           = cache
-               .emplace(floor,
-                        rheology::ShearViscosity(
-                            parameters.material, parameters.create_friction_law(), reg))
-               .first;
-    }
-    last       = &it->second;
-    last_floor = floor;
-    return *last;
-  }
-
-private:
-  rheology::RheologyParameters               parameters;
-  std::map<double, rheology::ShearViscosity> cache;
-  const rheology::ShearViscosity            *last       = nullptr;
-  double                                     last_floor = -1.0;
-};
-
-
-
 /**
  * @brief Lithostatic pressure p(z) = g rho_p int_z^H phi dz' on a fine table in z (exact for a
  * constant phi, a laterally averaged phi(z) for the closure).
@@ -352,6 +313,8 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
                                const ParameterInput   &input,
                                const MPI_Comm          comm)
 {
+  if (parameters.cell == SolverParameters::Cell::planar)
+    return solve_planar_split_bottom(parameters, prm, input, comm);
   Timer              timer;
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
   ConditionalOStream pcout(std::cout, rank == 0 && !parameters.output.quiet);

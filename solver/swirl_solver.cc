@@ -63,6 +63,41 @@ SwirlSolver::SwirlSolver(MPI_Comm                         communicator,
 
 
 
+SwirlSolver::SwirlSolver(MPI_Comm                         communicator,
+                         const CoordinateSystem           coordinates_,
+                         MeshGenerator                    generator,
+                         const MeshParameters            &mesh,
+                         const NonlinearSolverParameters &nonlinear_,
+                         const LinearSolverParameters    &linear_,
+                         const bool                       quiet)
+    : SwirlSolver(communicator, CellGeometry(), mesh, nonlinear_, linear_, quiet)
+{
+  coordinates    = coordinates_;
+  mesh_generator = std::move(generator);
+  AssertThrow(mesh_generator, ExcMessage("SwirlSolver: no mesh generator given."));
+}
+
+
+
+double SwirlSolver::volume_weight(const Point<2> &x) const
+{
+  return coordinates == CoordinateSystem::axisymmetric ? x[0] : 1.0;
+}
+
+
+
+Tensor<1, 2>
+SwirlSolver::shear_vector(const Point<2> &x, const double u, const Tensor<1, 2> &grad) const
+{
+  // Swirl: (du/dr - u/r, du/dz) (Eq. A.3); planar v_y(x, z): grad v_y.
+  Tensor<1, 2> g = grad;
+  if (coordinates == CoordinateSystem::axisymmetric)
+    g[0] -= u / x[0];
+  return g;
+}
+
+
+
 void SwirlSolver::set_boundary_velocity(std::function<double(const Point<2> &)> velocity,
                                         const std::set<types::boundary_id>     &ids)
 {
@@ -106,7 +141,10 @@ void SwirlSolver::set_body_force(std::function<double(const Point<2> &)> force)
 void SwirlSolver::make_mesh()
 {
   tria.clear();
-  make_split_bottom_mesh(tria, geometry, mesh_parameters);
+  if (mesh_generator)
+    mesh_generator(tria);
+  else
+    make_split_bottom_mesh(tria, geometry, mesh_parameters);
   setup();
 }
 
@@ -159,8 +197,8 @@ void SwirlSolver::setup()
   VectorTools::interpolate_boundary_values(map, dofs, zero_map, zero_constraints);
   zero_constraints.close();
 
-  // Boundary DoFs and their torque weights r_i (a DoF on both kinds of boundary, the split
-  // vertex, counts half for each).
+  // Boundary DoFs and their torque weights r_i (1 for the planar forces; a DoF on both kinds of
+  // boundary, the split vertex, counts half for each).
   dirichlet_dofs      = DoFTools::extract_boundary_dofs(dofs, ComponentMask(), dirichlet_ids);
   const IndexSet rot  = DoFTools::extract_boundary_dofs(dofs, ComponentMask(), rotating_ids);
   const IndexSet stat = DoFTools::extract_boundary_dofs(dofs, ComponentMask(), stationary_ids);
@@ -173,7 +211,7 @@ void SwirlSolver::setup()
     const bool in_rot = rot.is_element(i), in_stat = stat.is_element(i);
     if (!in_rot && !in_stat)
       continue;
-    const double r = support.at(i)[0];
+    const double r = volume_weight(support.at(i));
     const double w = (in_rot && in_stat) ? 0.5 : 1.0;
     if (in_rot)
       rotating_weights[i] = w * r;
@@ -235,13 +273,10 @@ void SwirlSolver::assemble(const LA::MPI::Vector &u,
       for (unsigned int q = 0; q < nq; ++q)
       {
         const Point<2> &x  = fe_values.quadrature_point(q);
-        const double    r  = x[0];
-        const double    rw = r * fe_values.JxW(q);
-        // g(u) = (du/dr - u/r, du/dz); gdot = |g| / 2 (Eq. 2.4 for pure swirl).
-        Tensor<1, 2> g;
-        g[0]              = grad_q[q][0] - u_q[q] / r;
-        g[1]              = grad_q[q][1];
-        const double gdot = 0.5 * g.norm();
+        const double    rw = volume_weight(x) * fe_values.JxW(q);
+        // gdot = |g| / 2 (Eq. 2.4 for pure swirl and for planar v_y(x, z)).
+        const Tensor<1, 2> g    = shear_vector(x, u_q[q], grad_q[q]);
+        const double       gdot = 0.5 * g.norm();
 
         ViscosityValue v;
         if (linearization == Linearization::newtonian)
@@ -260,12 +295,7 @@ void SwirlSolver::assemble(const LA::MPI::Vector &u,
         const double f = body_force ? body_force(x) : 0.0;
 
         for (unsigned int i = 0; i < n; ++i)
-        {
-          const double        phi  = fe_values.shape_value(i, q);
-          const Tensor<1, 2> &grad = fe_values.shape_grad(i, q);
-          g_phi[i][0]              = grad[0] - phi / r;
-          g_phi[i][1]              = grad[1];
-        }
+          g_phi[i] = shear_vector(x, fe_values.shape_value(i, q), fe_values.shape_grad(i, q));
         for (unsigned int i = 0; i < n; ++i)
         {
           cell_residual(i) += (v.eta * (g * g_phi[i]) - f * fe_values.shape_value(i, q)) * rw;
@@ -527,10 +557,12 @@ Torques SwirlSolver::torques() const
     t.rotating += full[i] * w;
   for (const auto &[i, w] : stationary_weights)
     t.stationary += full[i] * w;
-  t.rotating   = 2.0 * M_PI * Utilities::MPI::sum(t.rotating, mpi_communicator);
-  t.stationary = 2.0 * M_PI * Utilities::MPI::sum(t.stationary, mpi_communicator);
+  // Full 2 pi cell; planar: per unit length in y.
+  const double cell_factor = coordinates == CoordinateSystem::axisymmetric ? 2.0 * M_PI : 1.0;
+  t.rotating               = cell_factor * Utilities::MPI::sum(t.rotating, mpi_communicator);
+  t.stationary             = cell_factor * Utilities::MPI::sum(t.stationary, mpi_communicator);
 
-  // Face integral 2 pi int r^2 (s . n) dl, s = eta_s g(u).
+  // Face integral 2 pi int r^2 (s . n) dl, s = eta_s g(u) (planar: int s . n dl).
   const QGauss<1>           face_quadrature(fe.degree + 1);
   FEFaceValues<2>           fv(map,
                      fe,
@@ -554,15 +586,14 @@ Torques SwirlSolver::torques() const
           double sum = 0.0;
           for (unsigned int q = 0; q < u_q.size(); ++q)
           {
-            const Point<2> &x = fv.quadrature_point(q);
-            Tensor<1, 2>    g;
-            g[0] = grad_q[q][0] - u_q[q] / x[0];
-            g[1] = grad_q[q][1];
-            const double eta =
+            const Point<2>    &x = fv.quadrature_point(q);
+            const Tensor<1, 2> g = shear_vector(x, u_q[q], grad_q[q]);
+            const double       eta =
                 viscosity(0.5 * g.norm(), pressure_function(x[1]), x, final_floor).eta;
-            sum += x[0] * x[0] * eta * (g * fv.normal_vector(q)) * fv.JxW(q);
+            const double arm = volume_weight(x) * volume_weight(x);
+            sum += arm * eta * (g * fv.normal_vector(q)) * fv.JxW(q);
           }
-          (is_rot ? t.rotating_flux : t.static_flux) += 2.0 * M_PI * sum;
+          (is_rot ? t.rotating_flux : t.static_flux) += cell_factor * sum;
         }
   t.rotating_flux = Utilities::MPI::sum(t.rotating_flux, mpi_communicator);
   t.static_flux   = Utilities::MPI::sum(t.static_flux, mpi_communicator);
@@ -573,19 +604,27 @@ Torques SwirlSolver::torques() const
 
 double SwirlSolver::l2_error(const Function<2> &exact) const
 {
+  return l2_error(exact, {});
+}
+
+
+
+double SwirlSolver::l2_error(const Function<2>                           &exact,
+                             const std::function<bool(const Point<2> &)> &region) const
+{
   const QGauss<2> quadrature(fe.degree + 2);
   FEValues<2> fv(map, fe, quadrature, update_values | update_quadrature_points | update_JxW_values);
   std::vector<double> u_q(quadrature.size());
   double              sum = 0.0;
   for (const auto &cell : dofs.active_cell_iterators())
-    if (cell->is_locally_owned())
+    if (cell->is_locally_owned() && (!region || region(cell->center())))
     {
       fv.reinit(cell);
       fv.get_function_values(present_solution, u_q);
       for (unsigned int q = 0; q < u_q.size(); ++q)
       {
         const double e = u_q[q] - exact.value(fv.quadrature_point(q));
-        sum += e * e * fv.quadrature_point(q)[0] * fv.JxW(q);
+        sum += e * e * volume_weight(fv.quadrature_point(q)) * fv.JxW(q);
       }
     }
   return std::sqrt(Utilities::MPI::sum(sum, mpi_communicator));
@@ -621,7 +660,7 @@ void SwirlSolver::for_each_quadrature_point(const QuadraturePointVisitor &visit)
       for (unsigned int q = 0; q < u_q.size(); ++q)
       {
         const Point<2> &x    = fv.quadrature_point(q);
-        const double    gdot = 0.5 * std::hypot(grad_q[q][0] - u_q[q] / x[0], grad_q[q][1]);
+        const double    gdot = 0.5 * shear_vector(x, u_q[q], grad_q[q]).norm();
         visit(x, u_q[q], gdot, fv.JxW(q));
       }
     }

@@ -33,13 +33,41 @@ namespace granflow::solver
  * symmetric; where shear thinning would make it indefinite the derivative term is damped
  * (Fraters et al. 2019), so CG + AMG applies. Boundaries without a prescribed u_theta are
  * traction free.
+ *
+ * The Cartesian variant is the planar analogue (linear split-bottom cell, thesis Fig. 6.1): the
+ * out-of-plane velocity v_y(x, z) of a cell periodic in y, div(eta_s grad v_y) = f, i.e. the same
+ * weak form with g(u) = grad u and weight 1; gdot = |grad v_y| / 2. "Torques" are then the
+ * forces per unit length in y [N/m] on the prescribed boundaries.
  */
 class SwirlSolver
 {
 public:
+  /** @brief Points of the half plane: (r, z) with the r weight, or planar (x, z). */
+  enum class CoordinateSystem
+  {
+    axisymmetric, ///< u_theta(r, z), integrals r-weighted, hoop term -u/r
+    cartesian     ///< v_y(x, z), periodic in y, plain integrals
+  };
+
+  /** @brief Fills an empty triangulation with the mesh of the cell (boundary ids set). */
+  using MeshGenerator = std::function<void(dealii::Triangulation<2> &)>;
+
+
   /** @brief A solver on @p communicator; call make_mesh() (or use triangulation()) and solve(). */
   SwirlSolver(MPI_Comm                         communicator,
               const CellGeometry              &geometry,
+              const MeshParameters            &mesh,
+              const NonlinearSolverParameters &nonlinear,
+              const LinearSolverParameters    &linear,
+              bool                             quiet);
+
+  /**
+   * @brief A solver in @p coordinates whose mesh comes from @p mesh_generator (the Cartesian
+   * cell, or a ring cell meshed elsewhere); Mesh/Velocity degree from @p mesh.
+   */
+  SwirlSolver(MPI_Comm                         communicator,
+              CoordinateSystem                 coordinates,
+              MeshGenerator                    mesh_generator,
               const MeshParameters            &mesh,
               const NonlinearSolverParameters &nonlinear,
               const LinearSolverParameters    &linear,
@@ -83,10 +111,23 @@ public:
   /** @brief The statistics of the last solve() (also of one that failed). */
   const SolveStatistics &solve_history() const { return last_stats; }
 
-  /** @brief Torques on the rotating and static boundaries of the present solution. */
+  /**
+   * @brief Torques on the rotating and static boundaries of the present solution [N m]; in
+   * Cartesian coordinates the forces per unit length in y on them [N/m].
+   */
   Torques torques() const;
 
-  /** @brief L2 norm of u_theta - @p exact (r-weighted: the axisymmetric volume / 2 pi). */
+  /** @brief Which coordinates the solver works in. */
+  CoordinateSystem coordinate_system() const { return coordinates; }
+
+  /**
+   * @brief L2 norm of u_theta - @p exact (r-weighted: the axisymmetric volume / 2 pi; plain
+   * in Cartesian coordinates), over the cells whose centre satisfies @p region (all if empty).
+   */
+  double l2_error(const dealii::Function<2>                           &exact,
+                  const std::function<bool(const dealii::Point<2> &)> &region) const;
+
+  /** @brief L2 norm of u_theta - @p exact over the whole cell (see above). */
   double l2_error(const dealii::Function<2> &exact) const;
 
   /**
@@ -144,7 +185,16 @@ private:
   /** @brief Solve system_matrix x = b; returns iterations. */
   unsigned int solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b, double forcing);
 
+  /** @brief Volume weight of the half plane at @p x: r (axisymmetric) or 1. */
+  double volume_weight(const dealii::Point<2> &x) const;
+
+  /** @brief g(u) of the weak form: (du/dr - u/r, du/dz), or grad u (Cartesian). */
+  dealii::Tensor<1, 2>
+  shear_vector(const dealii::Point<2> &x, double u, const dealii::Tensor<1, 2> &grad) const;
+
   MPI_Comm                                        mpi_communicator;
+  CoordinateSystem                                coordinates = CoordinateSystem::axisymmetric;
+  MeshGenerator                                   mesh_generator;
   CellGeometry                                    geometry;
   MeshParameters                                  mesh_parameters;
   NonlinearSolverParameters                       nonlinear;

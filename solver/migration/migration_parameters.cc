@@ -130,14 +130,16 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
         "straight line from (R_s, 0) to (Top centre, H) (ring). constant: gdot = Constant shear "
         "rate everywhere (Eq. 6.1 is then plain diffusion). shear band file: the erf-consistent "
         "Gaussian from R_c, W, B per height of a shear_band.csv written by `granflow solve` "
-        "(ring). "
+        "(ring: jump 2 pi f r 2B with f = Rotation frequency; planar, Cell = planar solve: R_c "
+        "is the band centre x_c, jump v 2B with v = Velocity jump). "
         "solve: run `granflow solve` on Flow parameter file first (outputs in <Directory>/flow), "
         "then as 'shear band file'.");
     prm.declare_entry("Velocity jump",
                       str(d.velocity_jump),
                       Double(0),
                       "Planar cell: relative velocity v [m/s] of the two halves (Table 6.1: "
-                      "0.036 sqrt(d g)).");
+                      "0.036 sqrt(d g)); also for Source = shear band file (the jump across the "
+                      "band is v 2B). Source = solve takes it from the flow.");
     prm.declare_entry("Rotation frequency",
                       str(d.rotation_frequency),
                       Double(0),
@@ -174,8 +176,10 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
         "Flow parameter file",
         "",
         dealii::Patterns::Anything(),
-        "Source = solve: parameter file of `granflow solve` (ring cell); its Geometry "
-        "and Rotation frequency replace the Cell entries here.");
+        "Source = solve: parameter file of `granflow solve`. Its cell must match Cell/Geometry "
+        "(Cell = ring or planar there); its Geometry and Rotation frequency (ring) or Planar "
+        "cell Width, Height and Wall velocity (planar) replace the Cell entries and Velocity "
+        "jump here.");
   }
   prm.leave_subsection();
 
@@ -405,15 +409,15 @@ void MigrationParameters::validate() const
     require_positive("Shear band/Constant shear rate", constant_shear_rate);
   if (source == ShearRateSource::shear_band_file || source == ShearRateSource::solve)
   {
-    if (geometry != Geometry::ring)
-      throw InputError("Parameter 'Shear band/Source' = " + to_string(source) +
-                       " needs 'Cell/Geometry' = ring: the continuum flow solver computes the ring "
-                       "cell; use Source = prescribed for the planar cell.");
+    // Both cells: a planar shear_band.csv holds x_c in its R_c column and B of v_y / v.
     if (source == ShearRateSource::shear_band_file && shear_band_file.empty())
-      throw InputError("Parameter 'Shear band/Shear band file' is empty but Source = shear band "
-                       "file: give the path of a shear_band.csv.");
+      throw InputError("Parameter 'Shear band/Shear band file' is empty but 'Shear band/Source' = "
+                       "shear band file: give the path of a shear_band.csv.");
     if (source == ShearRateSource::solve && flow_parameter_file.empty())
-      throw InputError("Parameter 'Shear band/Flow parameter file' is empty but Source = solve.");
+      throw InputError("Parameter 'Shear band/Flow parameter file' is empty but 'Shear "
+                       "band/Source' = solve.");
+    if (source == ShearRateSource::shear_band_file && geometry == Geometry::planar)
+      require_positive("Shear band/Velocity jump", velocity_jump);
   }
   // Eq. 6.5 transforms the 1D Eq. 6.3; in x-z the drift part alone is not well posed with
   // this scheme (d D/dz near the bottom compresses the liquid without bound).

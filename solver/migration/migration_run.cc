@@ -43,7 +43,8 @@ std::string number(const double v, const int digits = 4)
 
 
 // Run `granflow solve` on the flow parameter file (outputs in <directory>/flow) and return its
-// shear band rows; the ring geometry and the rotation frequency of the flow replace ours.
+// shear band rows; the cell (ring: radii, height, rotation frequency; planar: width, height,
+// wall velocity) of the flow replaces ours.
 std::vector<BandSlice> solve_flow(MigrationParameters &p, double &frequency)
 {
   dealii::ParameterHandler flow_prm;
@@ -55,13 +56,27 @@ std::vector<BandSlice> solve_flow(MigrationParameters &p, double &frequency)
                                  (std::filesystem::path(p.directory) / "flow").string());
   read_parameters(flow_prm, flow_input);
   flow.parse_parameters(flow_prm);
+  const bool planar = flow.cell == solver::SolverParameters::Cell::planar;
+  if (planar != (p.geometry == Geometry::planar))
+    throw InputError("Parameter 'Cell/Geometry' = " + to_string(p.geometry) +
+                     " does not match the flow parameter file '" + p.flow_parameter_file +
+                     "' (Cell = " + (planar ? "planar" : "ring") + "); use the same cell in both.");
   const auto report = solver::solve_split_bottom(flow, flow_prm, flow_input, MPI_COMM_WORLD);
 
-  p.inner_radius = flow.geometry.inner_radius;
-  p.outer_radius = flow.geometry.outer_radius;
-  p.split_radius = flow.geometry.split_radius;
-  p.height       = flow.geometry.filling_height;
-  frequency      = flow.rotation_frequency;
+  if (planar)
+  {
+    p.width         = flow.planar.width;
+    p.height        = flow.planar.height;
+    p.velocity_jump = flow.planar.wall_velocity;
+  }
+  else
+  {
+    p.inner_radius = flow.geometry.inner_radius;
+    p.outer_radius = flow.geometry.outer_radius;
+    p.split_radius = flow.geometry.split_radius;
+    p.height       = flow.geometry.filling_height;
+  }
+  frequency = flow.rotation_frequency;
   std::vector<BandSlice> rows;
   for (const auto &b : report.bands)
     if (b.fit_ok && b.W > 0 && std::isfinite(b.R_c))

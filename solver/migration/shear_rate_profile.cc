@@ -98,8 +98,9 @@ double ShearRateProfile::velocity_jump(const double x, const double z) const
 {
   if (constant)
     return std::numeric_limits<double>::quiet_NaN();
-  if (tabulated)
-    return two_pi * frequency * x * 2.0 * band(z).B;
+  if (tabulated) // ring: omega = u_theta / (2 pi f r); planar: v_y / v (planar_run.h)
+    return (p.geometry == Geometry::planar ? p.velocity_jump : two_pi * frequency * x) * 2.0 *
+           band(z).B;
   if (p.geometry == Geometry::planar)
     return p.velocity_jump;
   return two_pi * p.rotation_frequency * x;

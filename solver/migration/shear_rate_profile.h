@@ -32,7 +32,9 @@ struct BandSlice
  * - band rows (shear_band.csv): omega = A + B erf((r - R_c)/W) gives
  *   r d(u_theta/r)/dr = 2 pi f r 2B/(W sqrt(pi)) exp(-((r - R_c)/W)^2): the Gaussian with jump
  *   2 pi f r 2B; R_c, W, B are interpolated linearly in z (held constant below the lowest and
- *   above the highest row; W never below Minimum width).
+ *   above the highest row; W never below Minimum width);
+ * - planar band rows (a `granflow solve` with Cell = planar): v_y / v = A + B erf((x - x_c)/W),
+ *   R_c column = x_c, so gdot = v 2B/(W sqrt(pi)) exp(-((x - x_c)/W)^2), v = Velocity jump.
  */
 class ShearRateProfile
 {

@@ -94,6 +94,41 @@ std::string shear_bands_csv(const std::vector<ShearBandRow> &rows)
 
 
 
+std::string omega_profiles_csv(const DoFHandler<2>       &dof_handler,
+                               const Mapping<2>          &mapping,
+                               const LA::MPI::Vector     &u_theta,
+                               const CellGeometry        &geometry,
+                               const std::vector<double> &heights,
+                               const unsigned int         n_radial)
+{
+  AssertThrow(n_radial >= 2, ExcMessage("omega_profiles_csv: need at least two radii."));
+  const double R_i = geometry.inner_radius, R_o = geometry.outer_radius,
+               H = geometry.filling_height;
+  // As extract_shear_bands(): a hair inside the domain so every point has an owning cell.
+  const double          eps = 1e-9 * (R_o - R_i);
+  std::vector<Point<2>> points;
+  points.reserve(n_radial * heights.size());
+  for (const double z : heights)
+    for (unsigned int j = 0; j < n_radial; ++j)
+      points.emplace_back(R_i + eps + (R_o - R_i - 2 * eps) * j / (n_radial - 1.0),
+                          std::clamp(z, eps, H - eps));
+
+  Utilities::MPI::RemotePointEvaluation<2> cache;
+  const auto values = VectorTools::point_values<1>(mapping, dof_handler, u_theta, points, cache);
+  if (!cache.all_points_found())
+    throw ComputationError("omega profiles: some sample points lie outside the mesh.");
+
+  std::ostringstream out;
+  out << "# omega = u_theta / r [rad/s] at heights z [m] and radii r [m]\n"
+      << "z,r,omega\n"
+      << std::setprecision(10);
+  for (std::size_t m = 0; m < points.size(); ++m)
+    out << heights[m / n_radial] << ',' << points[m][0] << ',' << values[m] / points[m][0] << '\n';
+  return out.str();
+}
+
+
+
 ShearBandRow interpolate_band(const std::vector<ShearBandRow> &rows, const double z)
 {
   if (rows.empty())

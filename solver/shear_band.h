@@ -60,6 +60,21 @@ std::string shear_bands_csv(const std::vector<ShearBandRow> &rows);
 
 
 
+/**
+ * @brief omega(r) = u_theta / r [rad/s] on @p n_radial uniform radii in [R_i, R_o] at each of
+ * @p heights (clamped a hair inside [0, H], so z = 0 samples the bottom boundary values) as CSV
+ * with the header `z,r,omega` (comment line with the units first). The rotating outer bottom
+ * gives omega = 2 pi f there. Collective like extract_shear_bands().
+ */
+std::string omega_profiles_csv(const dealii::DoFHandler<2> &dof_handler,
+                               const dealii::Mapping<2>    &mapping,
+                               const LA::MPI::Vector       &u_theta,
+                               const CellGeometry          &geometry,
+                               const std::vector<double>   &heights,
+                               unsigned int                 n_radial);
+
+
+
 /** @brief R_c and W at height @p z, linearly interpolated between rows. */
 ShearBandRow interpolate_band(const std::vector<ShearBandRow> &rows, double z);
 } // namespace granflow::solver

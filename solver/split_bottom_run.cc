@@ -197,7 +197,8 @@ void remove_old_results(const RunDirectory &dir, const MPI_Comm comm)
     {
       const std::string name = entry.path().filename().string();
       if (name == "summary.json" || name == "shear_band.csv" || name == "convergence.csv" ||
-          name == "failed_convergence.csv" || name.rfind("solution", 0) == 0)
+          name == "omega_profiles.csv" || name == "failed_convergence.csv" ||
+          name.rfind("solution", 0) == 0)
         std::filesystem::remove(entry.path());
     }
   MPI_Barrier(comm);
@@ -479,6 +480,13 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
                                      parameters.output.radial_samples,
                                      p_lith,
                                      final_viscosity);
+  // omega(r) at the rotating bottom (z = 0), H/4, H/2 and the free surface, for granflow compare.
+  const std::string omega_profiles = omega_profiles_csv(band_dofs,
+                                                        mapping,
+                                                        band_field,
+                                                        geo,
+                                                        {0.0, 0.25 * H, 0.5 * H, H},
+                                                        parameters.output.radial_samples);
   if (parameters.output.write_fields)
   {
     const RheologyFields fields(final_viscosity, rh, *pressure, f);
@@ -494,6 +502,7 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   {
     dir.write("convergence.csv", convergence_csv(report.statistics));
     dir.write("shear_band.csv", shear_bands_csv(report.bands));
+    dir.write("omega_profiles.csv", omega_profiles);
     const auto     mid     = interpolate_band(report.bands, 0.5 * H);
     const auto    &surface = report.bands.back();
     const auto    &st      = report.statistics;

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Install everything granflow needs on a fresh Debian 12 machine (run as root).
 # Idempotent: when every package is present it only checks and says so.
+#   scripts/install_dependencies.sh [--benchmarks]
+# --benchmarks also installs LAMMPS (Debian package lammps) for benchmarks/dem/run_benchmark.sh;
+# the build, the tests and CI do not need it.
 set -euo pipefail
 
 packages=(
@@ -15,6 +18,12 @@ packages=(
   # plots
   python3 python3-matplotlib python3-numpy
 )
+if [ "${1:-}" = --benchmarks ]; then
+  packages+=(lammps)
+elif [ $# -gt 0 ]; then
+  echo "install_dependencies: unknown option '$1' (allowed: --benchmarks)" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${packages[@]}"; do

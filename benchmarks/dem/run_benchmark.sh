@@ -9,10 +9,9 @@ build=${1:-build}
 steps=${2:-2000}
 work=$(mktemp -d)
 if ! command -v lmp > /dev/null; then
-  echo "installing LAMMPS (Debian package lammps) ..."
-  sudo_cmd=""
-  [ "$(id -u)" -ne 0 ] && sudo_cmd=sudo
-  $sudo_cmd apt-get install -y lammps > /dev/null
+  echo "run_benchmark: LAMMPS (lmp) not found; install it with" >&2
+  echo "  scripts/install_dependencies.sh --benchmarks   (Debian package lammps)" >&2
+  exit 1
 fi
 "$build/dem_benchmark" "$work" "$steps" | tee "$work/granflow.txt"
 cd "$work"

@@ -20,3 +20,7 @@ add_executable(dem_benchmark ${CMAKE_SOURCE_DIR}/benchmarks/dem/dem_benchmark.cc
 target_link_libraries(dem_benchmark granflow_dem)
 deal_ii_setup_target(dem_benchmark)
 set_target_properties(dem_benchmark PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_executable(dem_scaling ${CMAKE_SOURCE_DIR}/benchmarks/dem/dem_scaling.cc)
+target_link_libraries(dem_scaling granflow_dem)
+deal_ii_setup_target(dem_scaling)
+set_target_properties(dem_scaling PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

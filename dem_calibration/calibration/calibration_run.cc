@@ -412,6 +412,13 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
   RunDirectory dir(par.output_directory);
   dir.record_parameters(input, prm);
   dir.write("dem_shear_band.csv", dem_shear_band_csv(result.bands));
+  dir.write(
+      "dem_omega_profiles.csv",
+      dem_omega_profiles_csv(band->table,
+                             result.bands,
+                             H,
+                             band->summary.at("geometry").at("rotation_frequency").get<double>(),
+                             par.fits.selection.min_volume_fraction));
   dir.write("calibrated_rheology.prm", calibrated_rheology_prm(result.rheology, result.material));
 
   std::ostringstream data;

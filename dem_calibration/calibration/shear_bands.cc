@@ -87,6 +87,43 @@ std::string dem_shear_band_csv(const std::vector<DemBandRow> &rows)
 
 
 
+std::string dem_omega_profiles_csv(const CGTable                 &t,
+                                   const std::vector<DemBandRow> &bands,
+                                   const double                   H,
+                                   const double                   f,
+                                   const double                   min_phi)
+{
+  std::vector<double> heights;
+  if (!bands.empty())
+  {
+    auto nearest = [&](const double z)
+    {
+      return std::min_element(bands.begin(),
+                              bands.end(),
+                              [z](const DemBandRow &a, const DemBandRow &b)
+                              { return std::abs(a.z - z) < std::abs(b.z - z); })
+          ->z;
+    };
+    heights = {nearest(0.25 * H), nearest(0.5 * H), bands.back().z};
+  }
+  const auto        &r = t["r"], &z = t["z"], &omega = t["omega"], &phi = t["phi"];
+  std::ostringstream out;
+  out << "# omega = u_theta / r [rad/s] at heights z [m] and radii r [m] (coarse-grained DEM)\n"
+      << "z,r,omega\n"
+      << std::setprecision(10);
+  for (std::size_t h = 0; h < heights.size(); ++h)
+  {
+    if (h > 0 && heights[h] == heights[h - 1])
+      continue;
+    for (std::size_t k = 0; k < t.rows; ++k)
+      if (z[k] == heights[h] && phi[k] >= min_phi && std::isfinite(omega[k]))
+        out << z[k] << ',' << r[k] << ',' << 2.0 * M_PI * f * omega[k] << '\n';
+  }
+  return out.str();
+}
+
+
+
 FitReport fit_width_profile(const std::vector<DemBandRow> &rows,
                             const double                   H,
                             const double                   z_min,

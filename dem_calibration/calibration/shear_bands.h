@@ -30,6 +30,19 @@ std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &table,
 std::string dem_shear_band_csv(const std::vector<DemBandRow> &rows);
 
 /**
+ * @brief omega(r) = u_theta / r [rad/s] of the coarse-grained table (its omega column is
+ * u_theta / (2 pi r f)) at three grid heights: those of the band rows nearest to H/4 and H/2,
+ * and the highest band row (the surface band); all radii of those heights with phi >=
+ * @p min_volume_fraction. CSV with the header `z,r,omega` as the solver's omega_profiles.csv.
+ * Empty table body when @p bands is empty.
+ */
+std::string dem_omega_profiles_csv(const CGTable                 &table,
+                                   const std::vector<DemBandRow> &bands,
+                                   double                         H,
+                                   double                         rotation_frequency,
+                                   double                         min_volume_fraction);
+
+/**
  * @brief Fit W(z) = W_top [1 - (1 - z/H)^2]^beta (Eq. 2.34) to the rows with z_min <= z <= z_max.
  */
 FitReport fit_width_profile(const std::vector<DemBandRow> &rows,

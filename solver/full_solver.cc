@@ -21,6 +21,7 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -567,12 +568,17 @@ double FullSolver::residual_ratio(const LA::MPI::BlockVector &rhs,
 
 unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
                                       const LA::MPI::BlockVector &b,
-                                      const double                forcing)
+                                      const double                forcing,
+                                      const double                absolute_tolerance)
 {
   x = 0.0;
-  // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence.
+  // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence; never
+  // below what the Newton criterion can see (on fine meshes the relative tolerance of the last
+  // step asks for a residual below round-off and FGMRES stagnates).
   const double tolerance =
-      std::max(std::max(linear.relative_tolerance, std::min(1e-3, forcing)) * b.l2_norm(), 1e-300);
+      std::max({std::max(linear.relative_tolerance, std::min(1e-3, forcing)) * b.l2_norm(),
+                absolute_tolerance,
+                1e-300});
   SolverControl control(linear.max_iterations, tolerance);
 
   LA::MPI::PreconditionAMG                 amg;
@@ -709,7 +715,11 @@ void FullSolver::solve_stages(const bool warm_start, SolveStatistics &stats)
       }
       if (it == n_picard + nonlinear.max_iterations || !std::isfinite(ratio))
         break;
-      const unsigned int its = solve_linear(newton_update, system_rhs, ratio);
+      // The step only has to bring the residual below the stage criterion: ask for a tenth of
+      // it in units of the boundary reactions (ratio = ||R|| / ||reactions||).
+      const double       reactions = ratio > 0.0 ? system_rhs.l2_norm() / ratio : 0.0;
+      const unsigned int its =
+          solve_linear(newton_update, system_rhs, ratio, 0.1 * tolerance * reactions);
       stats.total_linear_iterations += its;
       const double norm0 = system_rhs.l2_norm();
       double       alpha = 1.0;

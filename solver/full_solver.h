@@ -106,7 +106,10 @@ private:
                   LA::MPI::BlockVector       &rhs,
                   LA::MPI::BlockVector       &full) const;
   double residual_ratio(const LA::MPI::BlockVector &rhs, const LA::MPI::BlockVector &full) const;
-  unsigned int solve_linear(LA::MPI::BlockVector &x, const LA::MPI::BlockVector &b, double forcing);
+  unsigned int solve_linear(LA::MPI::BlockVector       &x,
+                            const LA::MPI::BlockVector &b,
+                            double                      forcing,
+                            double                      absolute_tolerance = 0.0);
   void         solve_stages(bool warm_start, SolveStatistics &stats);
 
   MPI_Comm                                        mpi_communicator;

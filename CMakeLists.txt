@@ -34,6 +34,16 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
 
+# Reliability checks (scripts/run_sanitizers.sh): build granflow's own targets with sanitizers,
+# e.g. -DGRANFLOW_SANITIZERS="address;undefined". Empty (the default): none.
+set(GRANFLOW_SANITIZERS "" CACHE STRING "Sanitizers for granflow targets, e.g. address;undefined")
+if(GRANFLOW_SANITIZERS)
+  list(JOIN GRANFLOW_SANITIZERS "," _granflow_sanitize)
+  add_compile_options(-fsanitize=${_granflow_sanitize} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${_granflow_sanitize})
+endif()
+
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(GSL REQUIRED)
 find_package(Threads REQUIRED)

@@ -328,7 +328,10 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     throw InputError("Parameter 'Rheology/Volume fraction/Model' = closure is available in "
                      "swirl mode only; use 'Mode = swirl' or a constant volume fraction.");
 
-  const RunDirectory dir(parameters.output.directory);
+  const RunDirectory output(parameters.output.directory);
+  // Everything goes to a hidden folder first and replaces the previous results only when this
+  // run is done (or has failed): a run killed on the way leaves the old results intact.
+  const RunDirectory dir = begin_staged_results(output, comm);
   remove_old_results(dir, comm);
   if (rank == 0)
     dir.record_parameters(input, prm);
@@ -461,6 +464,7 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     if (rank == 0)
       dir.write("failed_convergence.csv",
                 convergence_csv(full_mode ? full->solve_history() : swirl->solve_history()));
+    commit_staged_results(output, dir, comm);
     throw;
   }
 
@@ -545,6 +549,7 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");
   }
+  commit_staged_results(output, dir, comm);
   pcout << "granflow solve: converged in " << report.statistics.newton_iterations
         << " Newton steps, torque " << report.torques.rotating << " N m (imbalance "
         << report.torques.relative_imbalance()

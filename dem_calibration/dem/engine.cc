@@ -203,7 +203,7 @@ std::vector<std::size_t> Engine::freeze_outside(const V3 &low, const V3 &high)
                                                x.x <= high.x && x.y <= high.y && x.z <= high.z))
       continue;
     flags[i] |= particle_flags::fixed;
-    flags[i] &= ~particle_flags::rotating;
+    flags[i] &= ~(particle_flags::rotating | particle_flags::counter_moving);
     inverse_mass[i] = inverse_inertia[i] = 0;
     velocity[i] = angular_velocity[i] = {};
     reference[i]                      = x;
@@ -941,9 +941,11 @@ void Engine::run(const std::uint64_t n_run)
       wall_time += dt;
     const double angle = wall_motion.angular_velocity * wall_time;
     const double ca = std::cos(angle), sa = std::sin(angle);
-    const V3     wall_shift = wall_time * wall_motion.velocity;
-    const double omega      = walls_moving ? wall_motion.angular_velocity : 0.0;
-    const V3     vwall      = walls_moving ? wall_motion.velocity : V3{};
+    const V3     wall_shift    = wall_time * wall_motion.velocity;
+    const double omega         = walls_moving ? wall_motion.angular_velocity : 0.0;
+    const V3     vwall         = walls_moving ? wall_motion.velocity : V3{};
+    const V3     counter_shift = wall_time * wall_motion.counter_velocity;
+    const V3     vcounter      = walls_moving ? wall_motion.counter_velocity : V3{};
     // First half kick and drift; kinematic walls.
     parallel(
         [&](unsigned int t)
@@ -966,7 +968,13 @@ void Engine::run(const std::uint64_t n_run)
               velocity[i]         = V3{-omega * position[i].y, omega * position[i].x, 0} + vwall;
               angular_velocity[i] = V3{0, 0, omega};
             }
-            else if (f & particle_flags::rotating)
+            else if ((f & particle_flags::counter_moving) && walls_moving)
+            {
+              position[i]         = reference[i] + counter_shift;
+              velocity[i]         = vcounter;
+              angular_velocity[i] = {};
+            }
+            else if (f & (particle_flags::rotating | particle_flags::counter_moving))
             {
               velocity[i]         = {};
               angular_velocity[i] = {};
@@ -1230,7 +1238,7 @@ constexpr std::uint64_t checkpoint_magic = 0x6772616e666c6f77ULL; // "granflow"
 void Engine::save(std::ostream &out) const
 {
   put(out, checkpoint_magic);
-  put(out, std::uint32_t(1));
+  put(out, std::uint32_t(2)); // 2: WallMotion has counter_velocity
   put(out, contact);
   put(out, periodicity.kind);
   put(out, periodicity.angle);
@@ -1291,7 +1299,7 @@ void Engine::load(std::istream &in)
   std::uint32_t version = 0;
   get(in, magic);
   get(in, version);
-  if (magic != checkpoint_magic || version != 1)
+  if (magic != checkpoint_magic || version != 2)
     throw InputError("not a granflow DEM checkpoint (or a different version)");
   get(in, contact);
   get(in, periodicity.kind);

@@ -155,6 +155,9 @@ struct WallMotion
   double angular_velocity = 0;
   /** @brief Translational velocity of moving wall particles (m/s). */
   V3 velocity;
+  /** @brief Velocity of the counter-moving wall particles (flag counter_moving, m/s): they are
+   * at x_ref + counter_velocity * time (the second half of the planar split bottom). */
+  V3 counter_velocity;
 };
 
 /** @brief Counters of one time step or accumulated (liquid events). */

@@ -173,9 +173,12 @@ void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Geometry");
   prm.declare_entry("Type",
                     "split bottom",
-                    Selection("split bottom|periodic box"),
-                    "split bottom: ring cell wedge (Sec. 2.2.1); periodic box: linear "
-                    "split-bottom box periodic in x and y, bottom half y >= L_y/2 moving in x.");
+                    Selection("split bottom|planar split bottom|periodic box"),
+                    "split bottom: ring cell wedge (Sec. 2.2.1); planar split bottom: the "
+                    "linear cell of Fig. 6.1 / Table 6.1, -L_x/2 < x < L_x/2 between rough "
+                    "side walls, periodic in y (length L_y), bottom split at x = 0, the halves "
+                    "x > 0 and x < 0 (bottom and side wall) moving at +v_y/2 and -v_y/2 in y; "
+                    "periodic box: box periodic in x and y, bottom half y >= L_y/2 moving in x.");
   prm.declare_entry("Inner radius", "0.0147", Double(0), "R_i (m).");
   prm.declare_entry("Split radius", "0.085", Double(0), "R_s (m).");
   prm.declare_entry("Outer radius", "0.110", Double(0), "R_o (m).");
@@ -186,8 +189,20 @@ void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
                     Double(0),
                     "f (rev/s) of the outer wall and the outer bottom r > R_s.");
   prm.declare_entry("Gravity", "9.81", Double(0), "g (m/s^2), along -z.");
-  prm.declare_entry("Box length x", "0.02", Double(0), "L_x (m), periodic box.");
-  prm.declare_entry("Box length y", "0.02", Double(0), "L_y (m), periodic box.");
+  prm.declare_entry("Box length x",
+                    "0.02",
+                    Double(0),
+                    "L_x (m), periodic box; planar split bottom: the width between the side "
+                    "walls (Table 6.1: 30 d).");
+  prm.declare_entry("Box length y",
+                    "0.02",
+                    Double(0),
+                    "L_y (m), periodic length; planar split bottom: Table 6.1: 8 d.");
+  prm.declare_entry("Split velocity",
+                    "0.005339663",
+                    Double(0),
+                    "v_y (m/s), planar split bottom: relative speed of the two halves, which "
+                    "move at +-v_y/2 (Table 6.1: 0.036 sqrt(d g)).");
   prm.declare_entry("Box wall velocity",
                     "0.01",
                     Double(),
@@ -274,6 +289,7 @@ void DemParameters::parse_parameters(dealii::ParameterHandler &prm)
   box_x              = prm.get_double("Box length x");
   box_y              = prm.get_double("Box length y");
   box_wall_velocity  = prm.get_double("Box wall velocity");
+  split_velocity     = prm.get_double("Split velocity");
   prm.leave_subsection();
   prm.enter_subsection("Preparation");
   relaxation_ratio     = prm.get_double("Relaxation energy ratio");
@@ -328,6 +344,18 @@ void DemParameters::check() const
                         " m (two particle diameters + interaction gap)");
     }
   }
+  else if (geometry == "planar split bottom")
+  {
+    const double reach = 2 * max_diameter + skin + contact.max_interaction_gap();
+    if (box_y < 2 * reach)
+      range_error("Geometry/Box length y",
+                  box_y,
+                  "the periodic length must exceed " + std::to_string(2 * reach) + " m");
+    if (box_x < 4 * max_diameter)
+      range_error("Geometry/Box length x",
+                  box_x,
+                  "the width must exceed 4 d_max = " + std::to_string(4 * max_diameter) + " m");
+  }
   else
   {
     const double reach = 2 * max_diameter + skin + contact.max_interaction_gap();
@@ -365,6 +393,8 @@ CellGeometry DemParameters::cell_geometry() const
     g.rotation_frequency                             = 0;
     g.box_x                                          = box_x;
     g.box_y                                          = box_y;
+    if (geometry == "planar split bottom")
+      g.split_velocity = split_velocity;
   }
   return g;
 }
@@ -465,6 +495,66 @@ void build_system(Engine &e, const DemParameters &p)
         }
     }
     std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+    for (const V3 &x : sites)
+      e.add_particle(x, random_radius(), 0, {jitter(rng), jitter(rng), 0});
+  }
+  else if (p.geometry == "planar split bottom")
+  {
+    // Fig. 6.1: two 'L' shapes (bottom half + side wall) sliding past each other in y.
+    e.periodicity.kind     = Periodicity::Kind::box;
+    e.periodicity.length   = {{0, p.box_y, 0}};
+    e.periodicity.periodic = {{false, true, false}};
+    e.periodicity.setup();
+    e.wall_motion.velocity         = {0, 0.5 * p.split_velocity, 0};
+    e.wall_motion.counter_velocity = {0, -0.5 * p.split_velocity, 0};
+    const double half              = 0.5 * p.box_x;
+    auto         half_flag         = [](const double x)
+    {
+      return std::uint8_t(particle_flags::fixed |
+                          (x > 0 ? particle_flags::rotating : particle_flags::counter_moving));
+    };
+    const double      volume = p.box_x * p.box_y * p.fill_height;
+    const std::size_t n =
+        p.n_particles > 0 ? p.n_particles : std::size_t(p.solid_fraction * volume / mean_volume);
+    // loose lattice of the free particles between the side walls, filled from the bottom
+    const int    mx = std::max(1, int(std::floor((p.box_x - 2.02 * rmax) / spacing)) + 1);
+    const int    my = std::max(1, int(p.box_y / spacing));
+    const double dx = mx > 1 ? (p.box_x - 2.02 * rmax) / (mx - 1) : 0;
+    std::uniform_real_distribution<double> jitter(-0.01, 0.01);
+    std::vector<V3>                        sites;
+    double                                 z = rmax * 1.01;
+    for (; sites.size() < n; z += spacing)
+      for (int j = 0; j < my && sites.size() < n; ++j)
+        for (int i = 0; i < mx && sites.size() < n; ++i)
+          sites.push_back({-half + 1.01 * rmax + i * dx, (j + 0.5) * p.box_y / my, z});
+    // as for the ring: the side walls reach twice the loose lattice, so no splashing bead escapes
+    const double top = 2 * z + 3 * p.max_diameter;
+    // rough bottom: columns along x (spacing 'row', symmetric about the split, none at x = 0),
+    // each with ny particles spaced L_y/ny (periodic), alternate columns shifted by half
+    const int ny = std::max(1, int(std::round(p.box_y / s)));
+    const int kx = int(std::ceil((half + rmax) / row));
+    for (int k = -kx; k < kx; ++k)
+    {
+      const double x = (k + 0.5) * row;
+      for (int j = 0; j < ny; ++j)
+      {
+        const double y  = (j + 0.5 * ((k + kx) % 2) + 0.25) * p.box_y / ny;
+        const double rw = random_radius();
+        e.add_particle({x, y, -rw}, rw, half_flag(x));
+      }
+    }
+    // rough side walls (surfaces at x = -+L_x/2), hexagonal in y-z
+    for (const double side : {-1.0, 1.0})
+    {
+      int l = 0;
+      for (double zw = 0.5 * row; zw < top; zw += row, ++l)
+        for (int j = 0; j < ny; ++j)
+        {
+          const double rw = random_radius();
+          const double y  = (j + 0.5 * (l % 2) + 0.25) * p.box_y / ny;
+          e.add_particle({side * (half + rw), y, zw}, rw, half_flag(side));
+        }
+    }
     for (const V3 &x : sites)
       e.add_particle(x, random_radius(), 0, {jitter(rng), jitter(rng), 0});
   }

@@ -57,6 +57,7 @@ struct DemParameters
   double      rotation_frequency = 0.01;
   double      gravity            = 9.81;
   double      box_x = 0.02, box_y = 0.02, box_wall_velocity = 0.01;
+  double      split_velocity = 0.005339663; ///< v_y of the planar split bottom (Table 6.1)
 
   // preparation
   double relaxation_ratio     = 1e-3;

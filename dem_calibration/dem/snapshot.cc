@@ -236,6 +236,7 @@ void write_snapshot_hdf5(const std::string &path, const Snapshot &s)
     write_attribute(file, "box_x", H5T_NATIVE_DOUBLE, &g.box_x);
     write_attribute(file, "box_y", H5T_NATIVE_DOUBLE, &g.box_y);
     write_attribute(file, "box_z", H5T_NATIVE_DOUBLE, &g.box_z);
+    write_attribute(file, "split_velocity", H5T_NATIVE_DOUBLE, &g.split_velocity);
 
     {
       Handle p(H5Gcreate2(file, "particles", H5P_DEFAULT, group_properties, H5P_DEFAULT), H5Gclose);
@@ -314,6 +315,10 @@ Snapshot read_snapshot_hdf5(const std::string &path)
   g.box_x              = read_double_attribute(file, "box_x", path);
   g.box_y              = read_double_attribute(file, "box_y", path);
   g.box_z              = read_double_attribute(file, "box_z", path);
+  // absent in snapshots written before the planar split-bottom cell existed
+  g.split_velocity = H5Aexists(file, "split_velocity") > 0
+                         ? read_double_attribute(file, "split_velocity", path)
+                         : 0.0;
 
   if (H5Lexists(file, "particles", H5P_DEFAULT) <= 0 ||
       H5Lexists(file, "contacts", H5P_DEFAULT) <= 0)

@@ -17,6 +17,9 @@ namespace particle_flags
 constexpr std::uint8_t fixed = 1;
 /** @brief A wall particle on the rotating part (outer wall, outer bottom r > R_s). */
 constexpr std::uint8_t rotating = 2;
+/** @brief A wall particle on the counter-moving part of the planar split-bottom cell (the half
+ * x < 0 with its side wall), translated at WallMotion::counter_velocity. */
+constexpr std::uint8_t counter_moving = 4;
 } // namespace particle_flags
 
 /**
@@ -27,6 +30,9 @@ constexpr std::uint8_t rotating = 2;
  * (rev/s) about the z axis, the rest is static. Only the wedge 0 <= theta < wedge_angle is
  * simulated, with angular periodic boundaries (360 deg = the full cell). For
  * `type == "periodic box"`: 0 <= x < box_x, 0 <= y < box_y periodic, walls at the bottom and top.
+ * For `type == "planar split bottom"` (Fig. 6.1): -box_x/2 < x < box_x/2 between rough side
+ * walls, 0 <= y < box_y periodic, bottom split at x = 0; the half x > 0 (bottom and wall) moves
+ * at +split_velocity/2 in y, the half x < 0 at -split_velocity/2.
  */
 struct CellGeometry
 {
@@ -52,6 +58,8 @@ struct CellGeometry
   double mean_diameter = 2.2e-3;
   /** @brief Box lengths (m) for "periodic box" (zero otherwise). */
   double box_x = 0, box_y = 0, box_z = 0;
+  /** @brief Relative speed v_y of the two halves of the "planar split bottom" cell (m/s). */
+  double split_velocity = 0;
 };
 
 /**

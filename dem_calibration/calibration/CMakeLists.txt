@@ -10,6 +10,7 @@ add_library(granflow_calibration STATIC
   least_squares.cc
   rheology_fits.cc
   shear_bands.cc
+  liquid_front.cc
   calibration_run.cc)
 target_include_directories(granflow_calibration PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granflow_calibration granflow_dem granflow_rheology granflow_core GSL::gsl

@@ -1,7 +1,9 @@
 #include "dem_calibration/calibration/cg_run.h"
 
+#include "core/erf_profile_fit.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
+#include "dem_calibration/calibration/liquid_front.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
@@ -12,7 +14,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace granflow::calibration
@@ -143,8 +147,12 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry("Cutoff", number(d.cutoff_widths), Double(0), "Gaussian cut-off [widths].");
     prm.declare_entry("Radial nodes", "47", Integer(2), "Grid nodes in r (thesis: 47).");
     prm.declare_entry("Vertical nodes", "47", Integer(2), "Grid nodes in z (thesis: 47).");
-    prm.declare_entry("r min", "0", Double(0), "Grid r range [m]; r max <= r min: [R_i, R_o].");
-    prm.declare_entry("r max", "0", Double(0), "See 'r min' [m].");
+    prm.declare_entry("r min",
+                      "0",
+                      Double(),
+                      "Grid r range [m]; r max <= r min: [R_i, R_o]. Planar split-bottom "
+                      "snapshots: the x range (default [-L_x/2, L_x/2]).");
+    prm.declare_entry("r max", "0", Double(), "See 'r min' [m].");
     prm.declare_entry("z min", "0", Double(), "Grid z range [m]; z max <= z min: [0, H].");
     prm.declare_entry("z max", "0", Double(), "See 'z min' [m].");
     prm.declare_entry("Line integral points per width",
@@ -181,6 +189,31 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "true",
                       Bool(),
                       "Also write cg_fields.vtk (legacy VTK, readable by ParaView).");
+  }
+  prm.leave_subsection();
+
+  prm.enter_subsection("Liquid front");
+  {
+    prm.declare_entry("Time series window",
+                      "0",
+                      Double(0),
+                      "Planar cell: averages over consecutive windows of this length [s] (Sec. "
+                      "6.3: 0.28 s) from 'Input/Start time', written as liquid_series.csv (Q = "
+                      "films + bridges per volume at every node and window) and, at the 'Front "
+                      "heights', liquid_front.csv (Eq. 6.2, the columns of granflow migrate). 0: "
+                      "off.");
+    prm.declare_entry("Front heights",
+                      "",
+                      List(Double()),
+                      "Heights z [m] of liquid_front.csv (Q interpolated linearly between grid "
+                      "rows).");
+    prm.declare_entry("Band centre", "0", Double(), "x [m] of the band centre in Eq. 6.2.");
+    prm.declare_entry("Front reference",
+                      "initial field",
+                      Selection("initial field|initial mean"),
+                      "Q_0 of Eq. 6.2: 'initial field' uses Q(x, z) of the first window "
+                      "(structure next to the walls is then no front), 'initial mean' its mean "
+                      "over x at the height.");
   }
   prm.leave_subsection();
 }
@@ -253,6 +286,17 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
   }
   prm.leave_subsection();
 
+  prm.enter_subsection("Liquid front");
+  {
+    series_window = prm.get_double("Time series window");
+    front_heights.clear();
+    for (const auto &z : split_list(prm.get("Front heights")))
+      front_heights.push_back(std::stod(z));
+    band_centre     = prm.get_double("Band centre");
+    front_reference = prm.get("Front reference");
+  }
+  prm.leave_subsection();
+
   auto positive = [](const double v, const std::string &entry)
   {
     if (!(v > 0.0))
@@ -299,6 +343,15 @@ CGSettings CGRunParameters::settings(const dem::CellGeometry &g) const
   if (g.type == "periodic box")
     throw InputError("coarse-graining of 'periodic box' snapshots is not supported: the toroidal "
                      "average needs the split-bottom cell.");
+  if (g.type == "planar split bottom")
+  {
+    // average over the periodic y onto the x-z plane; default grid: wall to wall
+    s.planar         = true;
+    s.planar_length  = g.box_y;
+    s.split_velocity = g.split_velocity;
+    s.grid.r_min     = r_max > r_min ? r_min : -0.5 * g.box_x;
+    s.grid.r_max     = r_max > r_min ? r_max : 0.5 * g.box_x;
+  }
   s.wedge_angle                = g.wedge_angle * M_PI / 180.0;
   s.rotation_frequency         = g.rotation_frequency;
   s.line_points_per_width      = line_points_per_width;
@@ -332,6 +385,202 @@ std::vector<std::string> expand_file_patterns(const std::vector<std::string> &pa
 
 
 
+WindowFields window_fields(const CGFields &f, const double time)
+{
+  WindowFields w;
+  w.time              = time;
+  w.n_snapshots       = f.n_snapshots;
+  w.grid              = f.grid;
+  const std::size_t n = f.nodes.size();
+  w.films.resize(n);
+  w.bridges.resize(n);
+  w.volume_fraction.resize(n);
+  w.omega.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    w.films[k]           = f.nodes[k].liquid_films;
+    w.bridges[k]         = f.nodes[k].liquid_bridges;
+    w.volume_fraction[k] = f.nodes[k].volume_fraction;
+    w.omega[k]           = f.nodes[k].omega;
+  }
+  return w;
+}
+
+
+
+std::string liquid_series_csv(const std::vector<WindowFields> &windows)
+{
+  std::ostringstream out;
+  out << "# liquid content per time window (planar average over y): t = mean shear time of the "
+         "window [s], x, z [m],\n# Q = liquid_films + liquid_bridges [m^3 liquid / m^3], phi "
+         "[-], omega = u_y / v_y [-]\n"
+      << "t,x,z,Q,liquid_films,liquid_bridges,phi,omega,snapshots\n"
+      << std::setprecision(10);
+  for (const WindowFields &w : windows)
+    for (unsigned int kz = 0; kz < w.grid.n_z; ++kz)
+      for (unsigned int kx = 0; kx < w.grid.n_r; ++kx)
+      {
+        const std::size_t k = static_cast<std::size_t>(kz) * w.grid.n_r + kx;
+        out << w.time << ',' << w.grid.r(kx) << ',' << w.grid.z(kz) << ','
+            << w.films[k] + w.bridges[k] << ',' << w.films[k] << ',' << w.bridges[k] << ','
+            << w.volume_fraction[k] << ',';
+        if (std::isfinite(w.omega[k]))
+          out << w.omega[k];
+        else
+          out << "nan";
+        out << ',' << w.n_snapshots << '\n';
+      }
+  return out.str();
+}
+
+
+
+namespace
+{
+// Q (films + bridges) along x at height z, linear between the grid rows around z.
+std::vector<double> liquid_row(const WindowFields &w, const double z)
+{
+  const Grid         &g  = w.grid;
+  const double        t  = std::clamp((z - g.z_min) / g.dz(), 0.0, double(g.n_z - 1));
+  const auto          k0 = std::min(static_cast<unsigned int>(t), g.n_z - 2);
+  const double        a  = t - k0;
+  std::vector<double> q(g.n_r);
+  for (unsigned int i = 0; i < g.n_r; ++i)
+  {
+    const std::size_t lo = static_cast<std::size_t>(k0) * g.n_r + i, hi = lo + g.n_r;
+    q[i] = (1 - a) * (w.films[lo] + w.bridges[lo]) + a * (w.films[hi] + w.bridges[hi]);
+  }
+  return q;
+}
+
+
+
+// The erf fit of omega(x) of grid row kz (nodes with phi > 0.3); false if it fails.
+bool band_fit(const CGFields &f, const unsigned int kz, ErfProfileFit &fit)
+{
+  std::vector<double> x, omega;
+  for (unsigned int kx = 0; kx < f.grid.n_r; ++kx)
+  {
+    const CGNode &n = f.at(kx, kz);
+    if (n.valid && n.volume_fraction > 0.3 && std::isfinite(n.omega))
+    {
+      x.push_back(n.r);
+      omega.push_back(n.omega);
+    }
+  }
+  if (x.size() < 5)
+    return false;
+  try
+  {
+    fit = fit_erf_profile(x, omega);
+  }
+  catch (const std::exception &)
+  {
+    return false;
+  }
+  return fit.converged && fit.W > 0 && fit.W < x.back() - x.front();
+}
+} // namespace
+
+
+
+std::string planar_band_csv(const CGFields &f)
+{
+  std::ostringstream out;
+  out << "# erf fit omega = A + B erf((x - R_c)/W) of the time-averaged u_y / v_y per grid "
+         "row (Eq. 2.28 in x; halves at -+1/2, so B = 1/2); R_c (band centre x), W [m]; readable "
+         "as Shear band file of granflow migrate\n"
+      << "z,R_c,W,A,B,fit_rms\n"
+      << std::setprecision(10);
+  for (unsigned int kz = 0; kz < f.grid.n_z; ++kz)
+  {
+    ErfProfileFit fit;
+    if (band_fit(f, kz, fit))
+      out << f.grid.z(kz) << ',' << fit.R_c << ',' << fit.W << ',' << fit.A << ',' << fit.B << ','
+          << fit.rms << '\n';
+  }
+  return out.str();
+}
+
+
+
+std::string liquid_front_csv(const std::vector<WindowFields> &windows,
+                             const CGFields                  &averaged,
+                             const std::vector<double>       &heights,
+                             const double                     centre,
+                             const bool                       reference_field)
+{
+  std::ostringstream out;
+  out << "# Eq. 6.2 on the coarse-grained DEM liquid content per time window; x_c, x_peak as "
+         "distances from band_centre [m]; W of the time-averaged velocity profile (erf fit, "
+         "interpolated to z); Q_0 = "
+      << (reference_field ? "Q(x, z) of the first window" : "mean Q of the first window at z")
+      << " (column Q_0: its mean)\n"
+      << "t,z,band_centre,W,x_c_left,x_c_right,x_peak_left,x_peak_right,Q_max,Q_min,Q_0\n"
+      << std::setprecision(10);
+  auto put = [&](const double v)
+  {
+    if (std::isfinite(v))
+      out << v;
+    else
+      out << "nan";
+  };
+  // W(z) of the time average, linear between the rows with a fit
+  std::vector<double> zw, ww;
+  for (unsigned int kz = 0; kz < averaged.grid.n_z; ++kz)
+  {
+    ErfProfileFit fit;
+    if (band_fit(averaged, kz, fit))
+    {
+      zw.push_back(averaged.grid.z(kz));
+      ww.push_back(fit.W);
+    }
+  }
+  auto width_at = [&](const double z)
+  {
+    if (zw.empty())
+      return std::numeric_limits<double>::quiet_NaN();
+    if (z <= zw.front())
+      return ww.front();
+    if (z >= zw.back())
+      return ww.back();
+    const std::size_t j = std::upper_bound(zw.begin(), zw.end(), z) - zw.begin();
+    return ww[j - 1] + (z - zw[j - 1]) / (zw[j] - zw[j - 1]) * (ww[j] - ww[j - 1]);
+  };
+  const Grid         &g = windows.front().grid;
+  std::vector<double> x(g.n_r);
+  for (unsigned int i = 0; i < g.n_r; ++i)
+    x[i] = g.r(i);
+  for (const double z : heights)
+  {
+    const std::vector<double> initial = liquid_row(windows.front(), z);
+    double                    Q_0     = 0.0;
+    for (const double q : initial)
+      Q_0 += q / initial.size();
+    const double W = width_at(z);
+    for (const WindowFields &w : windows)
+    {
+      std::vector<double> q = liquid_row(w, z);
+      if (reference_field) // Q - Q_0(x) + mean Q_0 against the mean: Qt = max(Q - Q_0(x), 0)
+        for (std::size_t i = 0; i < q.size(); ++i)
+          q[i] += Q_0 - initial[i];
+      const LiquidFrontRow r = liquid_front_eq62(x, q, centre, Q_0);
+      out << w.time << ',' << z << ',' << centre << ',';
+      put(W);
+      for (const double v : {r.left.centroid, r.right.centroid, r.left.peak, r.right.peak})
+        out << ',', put(v);
+      out << ',';
+      put(r.Q_max);
+      out << ',';
+      put(r.Q_min);
+      out << ',' << Q_0 << '\n';
+    }
+  }
+  return out.str();
+}
+
+
+
 CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
                                 const ParameterInput           &input,
                                 const dealii::ParameterHandler &prm)
@@ -339,7 +588,19 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   CGRunResult                    result;
   std::unique_ptr<CoarseGrainer> cg;
   std::size_t                    in_window = 0;
-  auto                           consume   = [&](const dem::Snapshot &s)
+  // liquid content per time window (planar cell): the current window and the finished ones
+  std::unique_ptr<CoarseGrainer> window_cg;
+  long                           window_index = -1;
+  double                         window_time  = 0.0;
+  std::vector<WindowFields>      windows;
+  auto                           close_window = [&]
+  {
+    if (!window_cg)
+      return;
+    windows.push_back(window_fields(window_cg->fields(), window_time / window_cg->n_snapshots()));
+    window_cg.reset();
+  };
+  auto consume = [&](const dem::Snapshot &s)
   {
     ++result.snapshots_read;
     // A snapshot written at a nominal time k * interval carries the time of its step, which
@@ -356,6 +617,26 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
     }
     cg->add(s);
     ++in_window;
+    if (parameters.series_window > 0.0)
+    {
+      if (!cg->fields_are_planar())
+        throw InputError("Parameter 'Liquid front/Time series window' > 0 needs planar "
+                         "split-bottom snapshots (geometry '" +
+                         s.geometry.type + "').");
+      const long k = static_cast<long>(
+          std::floor((s.shear_time - parameters.start_time + edge) / parameters.series_window));
+      if (k != window_index)
+      {
+        close_window();
+        window_index               = k;
+        window_time                = 0.0;
+        CGSettings liquid          = parameters.settings(s.geometry);
+        liquid.skip_contact_stress = true; // the windows need liquid and velocity only
+        window_cg                  = std::make_unique<CoarseGrainer>(liquid);
+      }
+      window_cg->add(s);
+      window_time += s.shear_time;
+    }
     if (in_window % 50 == 0)
       std::cout << "cg: " << in_window << " snapshots averaged (t = " << s.shear_time << " s)"
                 << std::endl;
@@ -390,6 +671,7 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
                      ", " + number(parameters.end_time) +
                      "] s ('Input/Start time', 'Input/End "
                      "time').");
+  close_window();
   result.fields = cg->fields();
 
   RunDirectory dir(parameters.output_directory);
@@ -397,6 +679,21 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   dir.write("cg_fields.csv", cg_fields_csv(result.fields));
   if (parameters.write_vtk)
     dir.write("cg_fields.vtk", cg_fields_vtk(result.fields));
+  if (result.fields.planar)
+    dir.write("planar_band.csv", planar_band_csv(result.fields));
+  if (!windows.empty())
+  {
+    dir.write("liquid_series.csv", liquid_series_csv(windows));
+    if (!parameters.front_heights.empty())
+      dir.write("liquid_front.csv",
+                liquid_front_csv(windows,
+                                 result.fields,
+                                 parameters.front_heights,
+                                 parameters.band_centre,
+                                 parameters.front_reference == "initial field"));
+    std::cout << "cg: " << windows.size() << " time windows of " << parameters.series_window
+              << " s; wrote " << dir.file("liquid_series.csv") << std::endl;
+  }
 
   const CGSettings s = parameters.settings(result.geometry);
   const auto      &g = result.geometry;

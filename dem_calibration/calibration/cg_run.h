@@ -49,6 +49,19 @@ struct CGRunParameters
   std::string output_directory = "cg_output";
   bool        write_vtk        = true;
 
+  /** @name Liquid content over time (planar cell, Sec. 6.3) */
+  ///@{
+  /** @brief Length of the consecutive time windows of liquid_series.csv (s); 0: none. */
+  double series_window = 0;
+  /** @brief Heights of liquid_front.csv (m). */
+  std::vector<double> front_heights;
+  /** @brief Band centre x (m) for Eq. 6.2. */
+  double band_centre = 0;
+  /** @brief Q_0 of Eq. 6.2: "initial field" (Q(x, z) of the first window, so wall layering is no
+   * front) or "initial mean" (its mean over x at the height). */
+  std::string front_reference = "initial field";
+  ///@}
+
   /** @brief Declare every entry (sections Input, Geometry, Coarse graining, Material, Output). */
   static void declare_parameters(dealii::ParameterHandler &prm);
   /** @brief Read them; cross-checks throw granflow::InputError naming the entry. */
@@ -65,6 +78,32 @@ struct CGRunResult
   dem::CellGeometry geometry;
   std::size_t       snapshots_read = 0;
 };
+
+/** @brief The liquid fields of one time window of a planar run (node order of Grid). */
+struct WindowFields
+{
+  double              time        = 0; ///< mean shear time of the window's snapshots (s)
+  std::size_t         n_snapshots = 0;
+  Grid                grid;
+  std::vector<double> films, bridges, volume_fraction, omega;
+};
+/** @brief The liquid fields of @p fields, at time @p time. */
+WindowFields window_fields(const CGFields &fields, double time);
+/** @brief liquid_series.csv: `t,x,z,Q,liquid_films,liquid_bridges,phi,omega,snapshots`. */
+std::string liquid_series_csv(const std::vector<WindowFields> &windows);
+/** @brief planar_band.csv: `z,R_c,W,A,B,fit_rms` (R_c: the band centre x), the erf fit of u_y / v_y
+ * (x) per row. */
+std::string planar_band_csv(const CGFields &averaged);
+/**
+ * @brief liquid_front.csv with the columns of `granflow migrate` (plus Q_0): Eq. 6.2 at each
+ * height for each window; Q_0 from the first window (its field if @p reference_field, else its
+ * mean over x at the height); W from the erf fit of the time average @p averaged.
+ */
+std::string liquid_front_csv(const std::vector<WindowFields> &windows,
+                             const CGFields                  &averaged,
+                             const std::vector<double>       &heights,
+                             double                           band_centre,
+                             bool                             reference_field);
 
 /**
  * @brief Coarse-grain the snapshots selected by @p parameters (those with shear time in

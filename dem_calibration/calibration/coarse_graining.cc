@@ -55,10 +55,14 @@ CoarseGrainer::CoarseGrainer(const CGSettings &s)
     , kernel(s.kernel, s.width, s.cutoff_widths)
 {
   const Grid &g = settings.grid;
-  if (g.n_r < 2 || g.n_z < 2 || !(g.r_max > g.r_min) || !(g.z_max > g.z_min) || g.r_min < 0)
+  if (g.n_r < 2 || g.n_z < 2 || !(g.r_max > g.r_min) || !(g.z_max > g.z_min) ||
+      (g.r_min < 0 && !settings.planar))
     throw InputError("coarse-graining grid: need at least 2 x 2 nodes, r_max > r_min >= 0 and "
                      "z_max > z_min.");
-  if (!(settings.wedge_angle > 0.0) || settings.wedge_angle > 2.0 * M_PI + 1e-12)
+  if (settings.planar && !(settings.planar_length > 0.0))
+    throw InputError("coarse-graining: planar averaging needs the periodic length L_y > 0.");
+  if (!settings.planar &&
+      (!(settings.wedge_angle > 0.0) || settings.wedge_angle > 2.0 * M_PI + 1e-12))
     throw InputError("coarse-graining: the wedge angle must be in (0, 360] degrees.");
   if (!(settings.line_points_per_width > 0.0))
     throw InputError("coarse-graining: the line-integral points per width must be > 0.");
@@ -139,14 +143,16 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
       }
   }
 
-  double snapshot_mass = 0.0;
+  const bool planar        = settings.planar;
+  double     snapshot_mass = 0.0;
   for (std::size_t p = 0; p < n; ++p)
   {
     if (!is_material(p))
       continue;
-    const Vec3  &x     = snap.position[p];
-    const double r     = std::hypot(x[0], x[1]);
-    const double theta = std::atan2(x[1], x[0]);
+    const Vec3 &x = snap.position[p];
+    // planar: the x-z plane, Cartesian components (theta = 0 leaves vectors unrotated)
+    const double r     = planar ? x[0] : std::hypot(x[0], x[1]);
+    const double theta = planar ? 0.0 : std::atan2(x[1], x[0]);
     const double m     = snap.mass[p];
     const Vec3   v     = cylindrical_vector(snap.velocity[p], theta);
     const double vol   = 4.0 / 3.0 * M_PI * std::pow(snap.radius[p], 3);
@@ -198,9 +204,13 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
     if (snap.wet[c] && snap.bridge_volume[c] > 0.0 && (mat_i || mat_j))
     {
       const double vb = snap.bridge_volume[c];
-      deposit(std::hypot(cp[0], cp[1]), cp[2], [&](Sums &s, double psi) { s.bridges += vb * psi; });
+      deposit(planar ? cp[0] : std::hypot(cp[0], cp[1]),
+              cp[2],
+              [&](Sums &s, double psi) { s.bridges += vb * psi; });
     }
 
+    if (settings.skip_contact_stress)
+      continue;
     // Segment from a to e carrying -F (x) (e - a): the force F acts on the particle at e.
     Vec3 a, e, F;
     if (mat_i && mat_j)
@@ -219,10 +229,10 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
     {
       const double t = (q + 0.5) / n_q;
       const Vec3   x{{a[0] + t * l[0], a[1] + t * l[1], a[2] + t * l[2]}};
-      SymTensor    T = cylindrical_dyad(F, l, std::atan2(x[1], x[0]));
+      SymTensor    T = cylindrical_dyad(F, l, planar ? 0.0 : std::atan2(x[1], x[0]));
       for (double &v : T)
         v *= -1.0 / n_q;
-      deposit(std::hypot(x[0], x[1]),
+      deposit(planar ? x[0] : std::hypot(x[0], x[1]),
               x[2],
               [&](Sums &s, double psi)
               {
@@ -249,6 +259,7 @@ CGFields CoarseGrainer::fields() const
   out.time_begin  = first_time;
   out.time_end    = last_time;
   out.total_mass  = snapshots ? mass_sum / snapshots : 0.0;
+  out.planar      = settings.planar;
   out.nodes.resize(sums.size());
   const Grid               &g   = settings.grid;
   const double              n   = snapshots ? static_cast<double>(snapshots) : 1.0;
@@ -263,8 +274,11 @@ CGFields CoarseGrainer::fields() const
       node.r                 = g.r(kr);
       node.z                 = g.z(kz);
       const double R         = node.r;
-      // Volume factor of the toroidal average: the kernel is normalised in (r, z) only.
-      const double vf = R > 0.0 ? 1.0 / (settings.wedge_angle * R * n) : 0.0;
+      // Volume factor of the toroidal average: the kernel is normalised in (r, z) only;
+      // planar: the average over the periodic length L_y.
+      const double vf = settings.planar ? 1.0 / (settings.planar_length * n)
+                        : R > 0.0       ? 1.0 / (settings.wedge_angle * R * n)
+                                        : 0.0;
       const double M  = s.mass;
 
       node.number_density  = s.number * vf;
@@ -274,7 +288,7 @@ CGFields CoarseGrainer::fields() const
       node.liquid_bridges  = s.bridges * vf;
       for (int k = 0; k < 6; ++k)
         node.contact_stress[k] = s.contact[k] * vf;
-      node.valid = M > 0.0 && R > 0.0;
+      node.valid = M > 0.0 && (R > 0.0 || settings.planar);
       if (!node.valid)
       {
         node.velocity = {{nan, nan, nan}};
@@ -297,9 +311,12 @@ CGFields CoarseGrainer::fields() const
           dV[2 * a + 1] = (s.momentum_gradient[2 * a + 1] - V[a] * s.mass_gradient[1]) / M;
         }
         node.velocity = V;
-        node.omega    = settings.rotation_frequency > 0.0
-                            ? V[1] / (2.0 * M_PI * R * settings.rotation_frequency)
-                            : 0.0;
+        if (settings.planar)
+          node.omega = settings.split_velocity > 0.0 ? V[1] / settings.split_velocity : 0.0;
+        else
+          node.omega = settings.rotation_frequency > 0.0
+                           ? V[1] / (2.0 * M_PI * R * settings.rotation_frequency)
+                           : 0.0;
         // Kinetic stress -sum m v' v' psi = -(sum m v v psi - rho V V), tension positive.
         const SymTensor vv{
             {V[0] * V[0], V[1] * V[1], V[2] * V[2], V[0] * V[1], V[0] * V[2], V[1] * V[2]}};
@@ -308,12 +325,12 @@ CGFields CoarseGrainer::fields() const
         for (int k = 0; k < 6; ++k)
           node.stress[k] = node.kinetic_stress[k] + node.contact_stress[k];
 
-        // Axisymmetric strain rate (d/dtheta = 0).
+        // Axisymmetric strain rate (d/dtheta = 0); planar: Cartesian with d/dy = 0.
         SymTensor &D            = node.strain_rate;
         D[component::rr]        = dV[0];
-        D[component::tt]        = V[0] / R;
+        D[component::tt]        = settings.planar ? 0.0 : V[0] / R;
         D[component::zz]        = dV[5];
-        D[component::rt]        = 0.5 * (dV[2] - V[1] / R);
+        D[component::rt]        = 0.5 * (dV[2] - (settings.planar ? 0.0 : V[1] / R));
         D[component::rz]        = 0.5 * (dV[1] + dV[4]);
         D[component::tz]        = 0.5 * dV[3];
         node.gdot               = std::sqrt(0.5 * double_contraction(D, D)); // Eq. 2.4
@@ -346,8 +363,27 @@ CGFields CoarseGrainer::fields() const
 
 
 
-std::vector<std::string> cg_field_names()
+std::vector<std::string> cg_field_names(const bool planar)
 {
+  if (planar)
+  {
+    // the same columns with Cartesian names: r -> x, theta -> y
+    std::vector<std::string> names = cg_field_names(false);
+    for (std::string &n : names)
+    {
+      const bool tensor = n.rfind("sigma", 0) == 0 || n.rfind("D_", 0) == 0;
+      if (n == "r")
+        n = "x";
+      else if (n == "u_r")
+        n = "u_x";
+      else if (n == "u_theta")
+        n = "u_y";
+      else if (tensor)
+        for (std::size_t k = n.size() - 2; k < n.size(); ++k)
+          n[k] = n[k] == 'r' ? 'x' : n[k] == 't' ? 'y' : n[k];
+    }
+    return names;
+  }
   return {"r",
           "z",
           "number_density",
@@ -439,6 +475,19 @@ const char *units_comment =
     "#   I, p_star, pg_star, Bo [-]; liquid_films, liquid_bridges [m^3 liquid / m^3]; "
     "contact_number, wet_contact_number [per particle];\n"
     "#   valid = 1 where particles contributed. Undefined values are written as nan.\n";
+
+const char *planar_units_comment =
+    "# granflow coarse-grained fields (planar average over the periodic y, time average); one "
+    "row per x-z node.\n"
+    "# units: x, z [m]; number_density [1/m^3]; rho [kg/m^3]; phi [-]; u_* [m/s]; omega = "
+    "u_y / v_y [-];\n"
+    "#   sigma_* (total), sigmak_* (kinetic), sigmac_* (contact) [Pa], tension positive, "
+    "Cartesian components xx, yy, zz, xy, xz, yz;\n"
+    "#   p = -tr(sigma)/3, tau = sqrt(s:s/2) [Pa]; mu = tau/p [-]; D_* [1/s]; gdot = "
+    "sqrt(D:D/2) [1/s];\n"
+    "#   I, p_star, pg_star, Bo [-]; liquid_films, liquid_bridges [m^3 liquid / m^3]; "
+    "contact_number, wet_contact_number [per particle];\n"
+    "#   valid = 1 where particles contributed. Undefined values are written as nan.\n";
 } // namespace
 
 
@@ -446,10 +495,10 @@ const char *units_comment =
 std::string cg_fields_csv(const CGFields &fields)
 {
   std::ostringstream out;
-  out << units_comment;
+  out << (fields.planar ? planar_units_comment : units_comment);
   out << "# snapshots: " << fields.n_snapshots << ", time window [" << fields.time_begin << ", "
       << fields.time_end << "] s\n";
-  const auto names = cg_field_names();
+  const auto names = cg_field_names(fields.planar);
   for (std::size_t k = 0; k < names.size(); ++k)
     out << (k ? "," : "") << names[k];
   out << '\n' << std::setprecision(10);
@@ -483,7 +532,7 @@ std::string cg_fields_vtk(const CGFields &fields)
       << std::setprecision(10) << "ORIGIN " << g.r_min << ' ' << g.z_min << " 0\n"
       << "SPACING " << g.dr() << ' ' << g.dz() << " 1\n"
       << "POINT_DATA " << g.size() << '\n';
-  const auto                       names = cg_field_names();
+  const auto                       names = cg_field_names(fields.planar);
   std::vector<std::vector<double>> values;
   values.reserve(fields.nodes.size());
   for (const CGNode &n : fields.nodes)

@@ -64,6 +64,17 @@ struct CGSettings
   bool include_fixed_particles = false;
   /** @brief Material for I, p*, p_g*, Bo (d, rho_p, k, g, sigma, theta). */
   rheology::Material material;
+  /** @brief Planar averaging (planar split-bottom cell, Fig. 6.1): the grid is the x-z plane
+   * (Grid::r is x, may be negative), fields are averaged over the periodic y with the volume
+   * factor 1/L_y, components are Cartesian (r -> x, theta -> y). */
+  bool planar = false;
+  /** @brief Periodic length L_y (m) of the planar average. */
+  double planar_length = 0;
+  /** @brief Only mass, momentum and liquid: skip the contact stress (the branch line integrals,
+   * most of the cost), e.g. for the many short windows of a liquid time series. */
+  bool skip_contact_stress = false;
+  /** @brief Relative wall speed v_y (m/s) of the planar cell for omega = u_y / v_y; 0: 0. */
+  double split_velocity = 0;
 };
 
 /** @brief The coarse-grained, time-averaged continuum fields at one grid node (SI). */
@@ -107,6 +118,8 @@ struct CGFields
   double time_begin = 0, time_end = 0;
   /** @brief Total particle mass in the snapshots, averaged (kg). */
   double total_mass = 0;
+  /** @brief Planar (x-z, averaged over y) rather than toroidal fields. */
+  bool planar = false;
 
   /** @brief Node at (k_r, k_z). */
   const CGNode &at(unsigned int k_r, unsigned int k_z) const { return nodes[k_z * grid.n_r + k_r]; }
@@ -140,6 +153,8 @@ public:
 
   /** @brief Number of snapshots added. */
   std::size_t n_snapshots() const { return snapshots; }
+  /** @brief Whether this is a planar (x-z) average. */
+  bool fields_are_planar() const { return settings.planar; }
 
   /** @brief The averaged fields (derived quantities evaluated from the averaged sums). */
   CGFields fields() const;
@@ -175,6 +190,7 @@ std::string cg_fields_csv(const CGFields &fields);
  */
 std::string cg_fields_vtk(const CGFields &fields);
 
-/** @brief Names of the columns of cg_fields.csv, in order. */
-std::vector<std::string> cg_field_names();
+/** @brief Names of the columns of cg_fields.csv, in order; @p planar: Cartesian names (x, u_x,
+ * u_y, sigma_xx, ..., omega = u_y / v_y). */
+std::vector<std::string> cg_field_names(bool planar = false);
 } // namespace granflow::calibration

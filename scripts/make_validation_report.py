@@ -6,7 +6,11 @@ made it. Runs go to --work (default output/validation); existing results are reu
 --reuse. DEM comparisons are included when DEM calibration directories are given.
 
     /usr/bin/python3 scripts/make_validation_report.py [--granflow build/granflow]
-        [--dem-dry DIR] [--dem-wet DIR] [--levels 4] [--reuse]
+        [--solver-test build/tests/solver/solver_test] [--levels 4] [--reuse] [--skip A,B]
+        [--dem-fast DIR --dem-fast-run DIR] [--dem-fast-wet DIR --dem-fast-wet-run DIR]
+
+Sections (names for --skip): verification, default, refinement, filling_height, nonlocal,
+rotation_rate, cohesion; the DEM comparisons follow when their directories are given.
 """
 import argparse
 import csv
@@ -51,6 +55,9 @@ class Report:
         os.makedirs(os.path.join(ROOT, self.work), exist_ok=True)
         os.makedirs(self.figures, exist_ok=True)
         self.lines = []
+        self.dem_summaries = {}
+        self.verification_orders = {}
+        self.nonlocal_numbers = {}
 
     def run(self, argv, output_marker):
         """Run granflow unless --reuse and output_marker exists; return the shell command."""
@@ -73,6 +80,57 @@ class Report:
         self.lines += list(text)
 
     # -- sections -------------------------------------------------------------------------------
+    def verification(self):
+        """Couette and manufactured-solution convergence: the solver tests record their errors
+        (tests/solver/solver_test.cc, write_convergence) in $GRANFLOW_CONVERGENCE_DIR."""
+        d = os.path.join(self.work, "verification")
+        tests = ("SwirlSolver.CouetteConvergesWithThirdOrder:"
+                 "SwirlSolver.ManufacturedVariableViscosityConverges:"
+                 "FullSolver.ManufacturedSolutionConverges")
+        binary = os.path.relpath(os.path.abspath(self.args.solver_test), ROOT)
+        command = f"GRANFLOW_CONVERGENCE_DIR={d} {binary} --gtest_filter={tests}"
+        marker = os.path.join(ROOT, d, "convergence_mms_full.csv")
+        if not (self.args.reuse and os.path.exists(marker)):
+            print("running:", command, flush=True)
+            subprocess.run([self.args.solver_test, f"--gtest_filter={tests}"], cwd=ROOT,
+                           check=True, stdout=subprocess.DEVNULL,
+                           env=dict(os.environ, GRANFLOW_CONVERGENCE_DIR=os.path.join(ROOT, d)))
+        # (file, title, ((column, label, reference order, what the reference is), ...))
+        studies = (("couette", "Couette flow (swirl, Q2, constant viscosity)",
+                    (("velocity_L2", "u_theta L2", 3, "3 (Q2)"),
+                     ("torque", "torque (relative)", 3, ">= 3 (asserted)"))),
+                   ("mms_swirl", "manufactured swirl (Q2, eta = 1 + r + z)",
+                    (("velocity_L2", "u_theta L2", 3, "3 (Q2)"),)),
+                   ("mms_full", "manufactured full mode (Taylor-Hood Q2-Q1, inertia, eta = 1 + r z)",
+                    (("velocity_L2", "velocity L2", 3, "3 (Q2)"),
+                     ("pressure_L2", "pressure L2", 2, "2 (Q1)"))))
+        self.out("## Verification: Couette flow and manufactured solutions", "",
+                 "Uniform meshes of the dimensionless cell [1, 2] x [0, 1] (h = radial cell size); "
+                 "errors against the exact solutions, observed order log2(e_{h}/e_{h/2}) of the "
+                 "finest pair. The tests assert velocity orders >= 2.8 (Q2), pressure >= 1.8 (Q1), "
+                 "torque >= 3.", "",
+                 "| case | quantity | h coarsest | error coarsest | h finest | error finest | "
+                 "observed order (finest pair) | reference |",
+                 "| --- | --- | --- | --- | --- | --- | --- | --- |")
+        fig, ax = plt.subplots(1, 3, figsize=(13, 4))
+        for a, (name, title, quantities) in zip(ax, studies):
+            rows = read_csv(os.path.join(ROOT, d, f"convergence_{name}.csv"))
+            h = [r["h"] for r in rows]
+            for key, label, expected, reference in quantities:
+                e = [r[f"{key}_error"] for r in rows]
+                rate = rows[-1][f"{key}_order"]
+                self.verification_orders[f"{name}_{key}"] = rate
+                self.out(f"| {title} | {label} | {h[0]:.4g} | {e[0]:.3e} | {h[-1]:.4g} | "
+                         f"{e[-1]:.3e} | {rate:.2f} | {reference} |")
+                a.loglog(h, e, "o-", label=f"{label}: order {rate:.2f}")
+                a.loglog(h, [e[-1] * (x / h[-1]) ** expected for x in h], "k:", lw=0.8)
+            a.set_title(title, fontsize=9)
+            a.set_xlabel("h")
+            a.set_ylabel("error")
+            a.legend(fontsize=8)
+        self.out("", "Dotted lines: the reference slopes.", "")
+        self.figure(fig, "verification.png", command)
+
     def default_case(self):
         d = os.path.join(self.work, "dry")
         cmd = self.run(["solve", "parameter_files/split_bottom_dry.prm", "--set",
@@ -274,16 +332,23 @@ class Report:
             self.lines += [f"![comparison {label}](figures/comparison_{label}.png)", "",
                            f"*Made by:* `{cmd}`", ""]
 
-    def dem_fast(self, calibration_dir, run_dir):
+    def dem_fast(self, calibration_dir, run_dir, wet=False):
         """Continuum solve of the fast DEM calibration cell (R_i = 30 mm, H = 30 mm, 0.2 rev/s)
-        against the DEM band of that run; torques as magnitudes (full-cell equivalents)."""
-        c = os.path.join(self.work, "fast_cell_continuum")
-        cmd_c = self.run(["solve", "parameter_files/split_bottom_dry.prm",
-                          "--set", "Geometry/Inner radius=0.030",
-                          "--set", "Geometry/Filling height=0.030",
-                          "--set", "Operating conditions/Rotation frequency=0.2",
-                          "--set", f"Output/Directory={c}"], os.path.join(c, "summary.json"))
-        d = os.path.join(self.work, "compare_fast_cell")
+        against the DEM band of that run (dry, or wet with sigma = 0.2 N/m liquid bridges);
+        torques as magnitudes (full-cell equivalents). Returns the comparison summary."""
+        label = "wet" if wet else "dry"
+        tag = "fast_cell_wet" if wet else "fast_cell"
+        c = os.path.join(self.work, f"{tag}_continuum")
+        prm = "parameter_files/split_bottom_wet.prm" if wet else "parameter_files/split_bottom_dry.prm"
+        sets = ["Geometry/Inner radius=0.030", "Geometry/Filling height=0.030",
+                "Operating conditions/Rotation frequency=0.2"]
+        if wet:
+            sets.append(f"Rheology/Material/Surface tension={self.args.wet_surface_tension:g}")
+        argv = ["solve", prm]
+        for entry in sets + [f"Output/Directory={c}"]:
+            argv += ["--set", entry]
+        cmd_c = self.run(argv, os.path.join(c, "summary.json"))
+        d = os.path.join(self.work, f"compare_{tag}")
         cal = os.path.relpath(os.path.abspath(calibration_dir), ROOT)
         cmd = self.run(["compare", "--continuum", c, "--dem", cal, "--out", d],
                        os.path.join(d, "comparison.json"))
@@ -296,19 +361,29 @@ class Report:
             late = [abs(r["torque_rotating_full_cell"]) for r in rows
                     if r["shear_time"] >= 0.5 * t_end]
             torque_dem = sum(late) / len(late)
+            s["torque_dem_Nm"] = torque_dem
+            s["dem_shear_time_s"] = t_end
+        s["torque_continuum_Nm"] = abs(su["torque_rotating_Nm"])
+        dem_run = ("dem_split_bottom_calibration_fast_wet.prm` (Willett bridges, V_b = 75 nl, "
+                   f"sigma = {self.args.wet_surface_tension:g} N/m, theta = 20 deg), then "
+                   "`cg_fast_wet.prm`, `calibrate_fast_wet.prm`" if wet else
+                   "dem_split_bottom_calibration_fast.prm`, then `cg_fast.prm`, `calibrate_fast.prm`")
+        continuum = (f"`split_bottom_wet.prm` with sigma = {self.args.wet_surface_tension:g} N/m "
+                     "(the generalized law with f_c, Eq. 2.21)" if wet else
+                     "`split_bottom_dry.prm` (thesis coefficients)")
         rows = read_csv(os.path.join(ROOT, d, "comparison.csv"))
-        self.out("## Continuum vs DEM (dry, the fast calibration cell)", "",
+        self.out(f"## Continuum vs DEM ({label}, the fast calibration cell)", "",
                  "The DEM calibration cell (R_i = 30 mm, R_s = 85 mm, R_o = 110 mm, H = 30 mm, "
-                 "0.2 rev/s, 15 deg wedge, thesis material; `parameter_files/"
-                 "dem_split_bottom_calibration_fast.prm`, then `cg_fast.prm`, `calibrate_fast.prm`) "
-                 "and the continuum solve of the same cell with the thesis coefficients.", "",
+                 "0.2 rev/s, 15 deg wedge, thesis material; `parameter_files/" + dem_run + ") "
+                 "and the continuum solve of the same cell with " + continuum + ".", "",
                  f"- heights in common: {s['n_common_heights']}",
                  f"- max |dR_c| = {s['max_abs_dR_c_m'] * 1e3:.2f} mm, "
                  f"RMS |dR_c| = {s['rms_dR_c_m'] * 1e3:.2f} mm",
                  f"- mean relative width error |W_c - W_DEM| / W_DEM = "
                  f"{s['mean_relative_width_error']:.3f}",
                  f"- torque (full cell, magnitude): continuum {abs(su['torque_rotating_Nm']):.4f} N m, "
-                 f"DEM {torque_dem:.4f} N m (mean over the second half of the shear), ratio "
+                 f"DEM {torque_dem:.4f} N m (mean over the second half of the "
+                 f"{s.get('dem_shear_time_s', float('nan')):.1f} s of shear), ratio "
                  f"{abs(su['torque_rotating_Nm']) / torque_dem:.2f}", "",
                  "| z [mm] | R_c continuum [mm] | R_c DEM [mm] | W continuum [mm] | W DEM [mm] |",
                  "| --- | --- | --- | --- | --- |")
@@ -320,15 +395,93 @@ class Report:
         self.out("")
         png = os.path.join(ROOT, d, "comparison.png")
         if os.path.exists(png):
-            shutil.copyfile(png, os.path.join(self.figures, "comparison_fast_cell.png"))
-            self.lines += ["![comparison fast cell](figures/comparison_fast_cell.png)", "",
+            name = f"comparison_{tag}.png"
+            shutil.copyfile(png, os.path.join(self.figures, name))
+            self.lines += [f"![comparison {label} fast cell](figures/{name})", "",
+                           "Panels: band centre R_c(z), width W(z) (DEM error bars: standard errors "
+                           "of the erf fits), omega(r) at three heights (continuum: H/4, H/2, H; "
+                           "DEM: the band rows nearest H/4, H/2 and the highest band row).", "",
                            f"*Made by:* `{cmd_c}` ; `{cmd}`", ""]
+        self.dem_summaries[label] = s
+        return s
+
+    def dem_dry_vs_wet(self):
+        """What cohesion does in each model: the shift of the fast-cell band from dry to wet."""
+        if not {"dry", "wet"} <= set(self.dem_summaries):
+            return
+        c = {k: read_csv(os.path.join(ROOT, self.work, f"compare_{t}", "comparison.csv"))
+             for k, t in (("dry", "fast_cell"), ("wet", "fast_cell_wet"))}
+        self.out("## Dry to wet in the fast cell", "",
+                 "Mean over the heights in common of each comparison (wet minus dry):", "",
+                 "| source | mean R_c dry [mm] | mean R_c wet [mm] | shift [mm] | mean W dry [mm] | "
+                 "mean W wet [mm] | change [mm] |", "| --- | --- | --- | --- | --- | --- | --- |")
+        for src in ("continuum", "dem"):
+            m = {k: (sum(r[f"R_c_{src}"] for r in v) / len(v) * 1e3,
+                     sum(r[f"W_{src}"] for r in v) / len(v) * 1e3) for k, v in c.items()}
+            self.out(f"| {'continuum' if src == 'continuum' else 'DEM'} | {m['dry'][0]:.2f} | "
+                     f"{m['wet'][0]:.2f} | {m['wet'][0] - m['dry'][0]:+.2f} | {m['dry'][1]:.2f} | "
+                     f"{m['wet'][1]:.2f} | {m['wet'][1] - m['dry'][1]:+.2f} |")
+        self.out("")
+
+    def nonlocal_sweep(self):
+        """The NGF filling-height sweep of docs/nonlocal.md, made by scripts/plot_nonlocal_sweep.py
+        (its table docs/figures/nonlocal_sweep.csv and figure); the report only reads them."""
+        table = os.path.join(ROOT, "docs", "figures", "nonlocal_sweep.csv")
+        d = os.path.join(self.work, "nonlocal_sweep")
+        granflow = "granflow"
+        cmd = f"/usr/bin/python3 scripts/plot_nonlocal_sweep.py --run {granflow} --work {d}"
+        if not (self.args.reuse and os.path.exists(table)):
+            print("running:", cmd, flush=True)
+            subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "scripts", "plot_nonlocal_sweep.py"),
+                            "--run", self.args.granflow, "--work", os.path.join(ROOT, d)],
+                           cwd=ROOT, check=True, stdout=subprocess.DEVNULL)
+        sys.path.insert(0, os.path.join(ROOT, "scripts"))
+        import plot_nonlocal_sweep as nls  # noqa: E402  (power law and Table 7.1 of the sweep)
+        rows = read_csv(table)
+        pick = {m: sorted((r["H_mm"], r) for r in rows if r["model"] == m and r["d_mm"] == 2.2)
+                for m in ("ngf", "local")}
+        n = {m: nls.power_law([(h, r["W_surface_mm"]) for h, r in v])[0] for m, v in pick.items()}
+        self.nonlocal_numbers = {"exponent_ngf": n["ngf"], "exponent_local": n["local"]}
+        self.out("## Nonlocal fluidity: surface width vs filling height", "",
+                 "Nonlocal granular fluidity (NGF, `split_bottom_nonlocal.prm`, glass-bead local "
+                 "part, A = 0.48) and the local generalized law (`split_bottom_dry.prm`) in the "
+                 "thesis cell (d = 2.2 mm, f = 0.01 rev/s); see docs/nonlocal.md.", "",
+                 f"- least-squares power law W ~ H^n over H = {pick['ngf'][0][0]:.0f}.."
+                 f"{pick['ngf'][-1][0]:.0f} mm: **NGF n = {n['ngf']:.2f}**, local generalized law "
+                 f"n = {n['local']:.2f}; experiments (Fenistein & van Hecke) 2/3.", "",
+                 "| H [mm] | W NGF [mm] | R_c NGF [mm] | W local [mm] | R_c local [mm] | "
+                 "R_c 5/2 law [mm] | W Table 7.1 exp. 1 / 2 [mm] |",
+                 "| --- | --- | --- | --- | --- | --- | --- |")
+        exp = {h: (a, b) for h, a, b in nls.TABLE_7_1}
+        local = dict(pick["local"])
+        for h, r in pick["ngf"]:
+            l = local.get(h)
+            e = exp.get(int(h))
+            law = R_S * 1e3 * (1 - (h / (R_S * 1e3)) ** 2.5)
+            self.out(f"| {h:.0f} | {r['W_surface_mm']:.2f} | {r['R_c_surface_mm']:.2f} | "
+                     f"{l['W_surface_mm']:.2f} | {l['R_c_surface_mm']:.2f} | {law:.2f} | "
+                     + (f"{e[0]:.2f} / {e[1]:.2f}" if e else "-") + " |")
+            if h == 40:
+                self.nonlocal_numbers["H40"] = {"ngf": (r["W_surface_mm"], r["R_c_surface_mm"]),
+                                                "local": (l["W_surface_mm"], l["R_c_surface_mm"])}
+        self.out("")
+        self.lines += ["![nonlocal_width_vs_height.png](figures/nonlocal_width_vs_height.png)", "",
+                       f"*Made by:* `{cmd}`", ""]
+
+    def numbers(self):
+        """The headline numbers, also as numbers.json in the run directory."""
+        out = {"dem": self.dem_summaries, "nonlocal": self.nonlocal_numbers,
+               "verification_orders": self.verification_orders}
+        path = os.path.join(ROOT, self.work, "numbers.json")
+        with open(path + ".tmp", "w") as f:
+            json.dump(out, f, indent=2, default=str)
+        os.replace(path + ".tmp", path)
 
     def write(self):
         text = ["# Validation", "",
                 "Built by `scripts/make_validation_report.py` from the runs it lists; numbers come "
-                "from the run outputs. Verification of the discretisation (Couette flow, "
-                "manufactured solutions, Jacobian checks) is asserted by the test suite "
+                "from the run outputs (run directories relative to the repository root; `granflow` "
+                "is the built binary). The convergence orders are also asserted by the test suite "
                 "(`ctest -L solver`).", ""] + self.lines
         path = os.path.join(ROOT, "docs", "validation.md")
         with open(path + ".tmp", "w") as f:
@@ -349,19 +502,33 @@ def main():
     parser.add_argument("--dem-fast", help="granflow calibrate output directory of the fast "
                         "calibration DEM run (calibrate_fast.prm)")
     parser.add_argument("--dem-fast-run", help="its granflow dem output directory (torque.csv)")
+    parser.add_argument("--dem-fast-wet", help="granflow calibrate output directory of the wet "
+                        "fast calibration DEM run (calibrate_fast_wet.prm)")
+    parser.add_argument("--dem-fast-wet-run", help="its granflow dem output directory")
+    parser.add_argument("--wet-surface-tension", type=float, default=0.2,
+                        help="surface tension of the wet DEM run [N/m] (default 0.2)")
+    parser.add_argument("--solver-test", default=os.path.join(ROOT, "build", "tests", "solver",
+                                                              "solver_test"),
+                        help="the solver test binary (records the convergence studies)")
     parser.add_argument("--reuse", action="store_true", help="reuse existing run outputs")
     parser.add_argument("--skip", default="", help="comma-separated sections to skip")
     args = parser.parse_args()
     report = Report(args)
     skip = set(args.skip.split(","))
-    for name, section in (("default", report.default_case), ("refinement", report.refinement),
+    for name, section in (("verification", report.verification),
+                          ("default", report.default_case), ("refinement", report.refinement),
                           ("filling_height", report.filling_height),
+                          ("nonlocal", report.nonlocal_sweep),
                           ("rotation_rate", report.rotation_rate),
                           ("cohesion", report.cohesion)):
         if name not in skip:
             section()
     if args.dem_fast:
         report.dem_fast(args.dem_fast, args.dem_fast_run)
+    if args.dem_fast_wet:
+        report.dem_fast(args.dem_fast_wet, args.dem_fast_wet_run, wet=True)
+    report.dem_dry_vs_wet()
+    report.numbers()
     if args.dem_dry:
         report.dem("dry", args.dem_dry, "dry")
     if args.dem_wet:

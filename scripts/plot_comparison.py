@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Plot a granflow comparison: R_c(z) and W(z) of continuum, DEM and experiment, and omega(r)
-profiles at three heights where the runs wrote them (omega_profiles.csv: z,r,omega).
+profiles at three heights where the runs wrote them (omega_profiles.csv, dem_omega_profiles.csv:
+z,r,omega with omega = u_theta / r in rad/s).
 
 Called by `granflow compare`; reads comparison.csv / comparison.json from --out and writes
 comparison.png there (atomically). Columns are read by name."""
@@ -100,7 +101,7 @@ def main():
                 ax.plot([r * mm for r in rs], om, style, ms=3,
                         label=f"{name} z = {h * mm:.1f} mm")
         ax.set_xlabel("r [mm]")
-        ax.set_ylabel("omega = u_theta / (2 pi r f)")
+        ax.set_ylabel("omega = u_theta / r [rad/s]")
         ax.legend(fontsize=7)
 
     fig.tight_layout()

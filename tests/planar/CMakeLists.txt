@@ -19,7 +19,8 @@ set(O ${CMAKE_CURRENT_BINARY_DIR}/output)
 # The ready planar parameter file runs through `granflow solve` (dispatch on Cell = planar).
 granflow_add_cli_test(NAME planar_cli_solve EXIT_CODE 0 LABEL planar
   MATCH "planar converged in [0-9]+ Newton steps"
-  COMMAND ${G} solve ${P}/split_bottom_planar.prm --set "Output/Directory=${O}/cli_solve")
+  COMMAND ${G} solve ${P}/split_bottom_planar.prm --set "Mesh/Global refinements=0"
+          --set "Output/Directory=${O}/cli_solve")
 granflow_add_cli_test(NAME planar_cli_bad_velocity EXIT_CODE 2 LABEL planar
   MATCH "'Planar cell/Wall velocity' = 0"
   COMMAND ${G} solve ${P}/split_bottom_planar.prm --set "Planar cell/Wall velocity=0"

@@ -10,10 +10,11 @@ add_library(granflow_calibration STATIC
   least_squares.cc
   rheology_fits.cc
   shear_bands.cc
+  nonlocal_width_fit.cc
   liquid_front.cc
   calibration_run.cc)
 target_include_directories(granflow_calibration PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(granflow_calibration granflow_dem granflow_rheology granflow_core GSL::gsl
+target_link_libraries(granflow_calibration granflow_dem granflow_rheology granflow_compare granflow_core GSL::gsl
   nlohmann_json::nlohmann_json)
 target_compile_definitions(granflow_calibration PRIVATE
   GRANFLOW_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/scripts/plot_calibration.py")

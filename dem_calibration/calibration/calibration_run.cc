@@ -211,6 +211,8 @@ void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
   }
   prm.leave_subsection();
 
+  NonlocalFitParameters::declare_parameters(prm);
+
   prm.enter_subsection("Output");
   {
     prm.declare_entry("Directory", "calibration_output", FileName(), "Output directory.");
@@ -266,6 +268,8 @@ void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
   band_z_max = prm.get_double("z max");
   prm.leave_subsection();
 
+  nonlocal_fit.parse_parameters(prm);
+
   prm.enter_subsection("Output");
   output_directory = prm.get("Directory");
   plot             = prm.get_bool("Plot");
@@ -295,7 +299,9 @@ void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
 
 
 
-std::string calibrated_rheology_prm(const CalibrationResult &result, const rheology::Material &m)
+std::string calibrated_rheology_prm(const CalibrationResult  &result,
+                                    const rheology::Material &m,
+                                    const std::string        &nonlocal_block)
 {
   std::ostringstream out;
   out << std::setprecision(10);
@@ -331,8 +337,10 @@ std::string calibrated_rheology_prm(const CalibrationResult &result, const rheol
       << "    # mean solid fraction of the band-centre data\n"
       << "    set Constant volume fraction = "
       << std::min(std::max(result.mean_volume_fraction, 0.0), 1.0) << "\n"
-      << "  end\n"
-      << "end\n";
+      << "  end\n";
+  if (!nonlocal_block.empty())
+    out << "\n" << nonlocal_block;
+  out << "end\n";
   return out.str();
 }
 
@@ -432,6 +440,52 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
            << (q.gdot_ratio > par.fits.selection.centre_fraction ? 1 : 0) << '\n';
   dir.write("calibration_data.csv", data.str());
 
+  // NGF amplitude A from the DEM widths: continuum solves of the band run's cell.
+  if (par.nonlocal_fit.enabled)
+  {
+    DemCell cell;
+    try
+    {
+      const auto &g         = band->summary.at("geometry");
+      cell.H                = H;
+      cell.mean_diameter    = g.at("mean_diameter").get<double>();
+      cell.particle_density = g.at("particle_density").get<double>();
+      cell.gravity          = g.at("gravity").get<double>();
+      cell.kernel_width     = band->summary.value("width_m", 0.0);
+      cell.volume_fraction  = std::min(std::max(result.rheology.mean_volume_fraction, 0.0), 1.0);
+      if (par.nonlocal_fit.cell_from_dem)
+      {
+        cell.R_i                = g.at("R_i").get<double>();
+        cell.R_s                = g.at("R_s").get<double>();
+        cell.R_o                = g.at("R_o").get<double>();
+        cell.rotation_frequency = g.at("rotation_frequency").get<double>();
+      }
+    }
+    catch (const nlohmann::json::exception &e)
+    {
+      throw InputError(std::string("Nonlocal fit: cg_summary.json of the band run lacks the "
+                                   "cell geometry (") +
+                       e.what() +
+                       "); give a continuum file of the same cell and set 'Nonlocal fit/Cell "
+                       "from DEM run' = false.");
+    }
+    std::cout << "calibrate: nonlocal fit of A on " << par.nonlocal_fit.continuum_parameter_file
+              << " (initial A = " << par.nonlocal_fit.initial_A << ", bounds ["
+              << par.nonlocal_fit.A_min << ", " << par.nonlocal_fit.A_max << "])" << std::endl;
+    result.nonlocal_fit     = run_nonlocal_width_fit(par.nonlocal_fit,
+                                                 result.bands,
+                                                 cell,
+                                                 z_lo,
+                                                 z_hi,
+                                                 dir.file("calibrated_rheology.prm"),
+                                                 dir.path());
+    result.has_nonlocal_fit = true;
+    dir.write("nonlocal_width_fit.csv", nonlocal_width_fit_csv(result.nonlocal_fit));
+    dir.write("calibrated_rheology.prm",
+              calibrated_rheology_prm(
+                  result.rheology, result.material, nonlocal_rheology_block(result.nonlocal_fit)));
+  }
+
   nlohmann::json j;
   j["dry_runs"]             = par.dry_runs;
   j["wet_runs"]             = par.wet_runs;
@@ -459,6 +513,8 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
                      {"H", H},
                      {"width_fit", fit_json(result.width_fit)},
                      {"thesis_beta", 0.6}};
+  if (result.has_nonlocal_fit)
+    j["nonlocal_fit"] = nonlocal_fit_json(result.nonlocal_fit, par.nonlocal_fit);
   dir.write("calibration.json", j.dump(2) + "\n");
 
   std::cout << "calibrate: " << dry.size() << " dry and " << wet.size()
@@ -467,6 +523,16 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
     std::cout << "  " << std::left << std::setw(10) << c.name << " = " << std::setw(12) << c.value
               << (c.determined ? " +- " + number(c.error) : " (not determined: thesis value)")
               << "\n";
+  if (result.has_nonlocal_fit)
+  {
+    const auto &f = result.nonlocal_fit.fit;
+    std::cout << "calibrate: nonlocal fit: A = " << f.A << " +- " << f.A_error << " (" << f.n_points
+              << " heights, chi^2/(n-1) = " << f.reduced_chi2 << ", rms " << f.rms * 1e3 << " mm, "
+              << f.n_solves << " solves, " << result.nonlocal_fit.wall_time << " s): " << f.status
+              << "\n";
+    if (!f.converged)
+      std::cerr << "calibrate: warning: the fit of A did not converge: " << f.status << std::endl;
+  }
   std::cout << "calibrate: " << result.bands.size() << " band heights; wrote "
             << dir.file("calibration.json") << std::endl;
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/parameter_input.h"
+#include "dem_calibration/calibration/nonlocal_width_fit.h"
 #include "dem_calibration/calibration/rheology_fits.h"
 #include "dem_calibration/calibration/shear_bands.h"
 #include "rheology/material.h"
@@ -31,8 +32,9 @@ struct CalibrationParameters
   bool                     plot             = true;
   std::string              python           = "/usr/bin/python3";
   std::string              plot_script;
+  NonlocalFitParameters    nonlocal_fit;
 
-  /** @brief Declare sections Input, Selection, Fits, Shear band, Output. */
+  /** @brief Declare sections Input, Selection, Fits, Shear band, Nonlocal fit, Output. */
   static void declare_parameters(dealii::ParameterHandler &prm);
   /** @brief Read them; cross-checks throw granflow::InputError. */
   void parse_parameters(dealii::ParameterHandler &prm);
@@ -46,20 +48,25 @@ struct CalibrationRunResult
   FitReport               width_fit;
   rheology::Material      material;
   std::size_t             n_dry_points = 0, n_wet_points = 0;
+  bool                    has_nonlocal_fit = false;
+  NonlocalWidthFitOutput  nonlocal_fit; ///< the A fit (if Nonlocal fit/Enabled)
 };
 
 /**
  * @brief The `subsection Rheology` block with the calibrated coefficients (comments give the
- * standard errors), parseable by rheology::RheologyParameters.
+ * standard errors), parseable by rheology::RheologyParameters; @p nonlocal_block (from
+ * nonlocal_rheology_block()) goes inside it when not empty.
  */
 std::string calibrated_rheology_prm(const CalibrationResult  &result,
-                                    const rheology::Material &material);
+                                    const rheology::Material &material,
+                                    const std::string        &nonlocal_block = "");
 
 /**
  * @brief Run the calibration: read each run's cg_fields.csv and cg_summary.json, select the
  * critical state, fit, extract the DEM bands and write calibration.json,
  * calibrated_rheology.prm, dem_shear_band.csv, calibration_data.csv (and PNG plots if Python
- * with matplotlib is available).
+ * with matplotlib is available); with Nonlocal fit/Enabled also fit the NGF amplitude A to the
+ * DEM widths (run_nonlocal_width_fit()) and write nonlocal_width_fit.csv.
  */
 CalibrationRunResult run_calibration(const CalibrationParameters    &parameters,
                                      const ParameterInput           &input,

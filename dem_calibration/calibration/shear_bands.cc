@@ -2,9 +2,14 @@
 
 #include "core/erf_profile_fit.h"
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_matrix.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -20,6 +25,34 @@ double interpolate(const std::vector<double> &x, const std::vector<double> &y, d
     if (at <= x[k + 1])
       return y[k] + (at - x[k]) / (x[k + 1] - x[k]) * (y[k + 1] - y[k]);
   return y.back();
+}
+
+
+
+// Standard errors of R_c and W of the erf fit omega = A + B erf((r - R_c)/W) (Eq. 2.28) from the
+// Gauss-Newton covariance s^2 (J^T J)^-1, s^2 = chi^2/(n - 4); NaN if J^T J is singular.
+void erf_fit_errors(const std::vector<double> &r, const ErfProfileFit &fit, DemBandRow &band)
+{
+  const double n   = static_cast<double>(r.size());
+  const double s2  = fit.rms * fit.rms * n / std::max(n - 4.0, 1.0);
+  gsl_matrix  *JtJ = gsl_matrix_calloc(4, 4);
+  for (const double ri : r)
+  {
+    const double x = (ri - fit.R_c) / fit.W, g = 2.0 / std::sqrt(M_PI) * std::exp(-x * x);
+    const double J[4] = {1.0, std::erf(x), -fit.B * g / fit.W, -fit.B * g * x / fit.W};
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        *gsl_matrix_ptr(JtJ, a, b) += J[a] * J[b];
+  }
+  gsl_error_handler_t *old    = gsl_set_error_handler_off();
+  const int            status = gsl_linalg_cholesky_decomp1(JtJ);
+  if (status == GSL_SUCCESS)
+    gsl_linalg_cholesky_invert(JtJ);
+  gsl_set_error_handler(old);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  band.R_c_error   = status == GSL_SUCCESS ? std::sqrt(s2 * gsl_matrix_get(JtJ, 2, 2)) : nan;
+  band.W_error     = status == GSL_SUCCESS ? std::sqrt(s2 * gsl_matrix_get(JtJ, 3, 3)) : nan;
+  gsl_matrix_free(JtJ);
 }
 } // namespace
 
@@ -68,6 +101,7 @@ std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &t,
     b.p        = interpolate(row.r, row.p, fit.R_c);
     b.I_centre = interpolate(row.r, row.I, fit.R_c);
     b.fit_rms  = fit.rms;
+    erf_fit_errors(row.r, fit, b);
     out.push_back(b);
   }
   return out;
@@ -78,10 +112,11 @@ std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &t,
 std::string dem_shear_band_csv(const std::vector<DemBandRow> &rows)
 {
   std::ostringstream out;
-  out << "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms\n" << std::setprecision(10);
+  out << "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error\n" << std::setprecision(10);
   for (const auto &b : rows)
     out << b.z << ',' << b.R_c << ',' << b.W << ',' << b.A << ',' << b.B << ',' << b.gdot_max << ','
-        << b.p << ',' << b.I_centre << ',' << b.fit_rms << '\n';
+        << b.p << ',' << b.I_centre << ',' << b.fit_rms << ',' << b.R_c_error << ',' << b.W_error
+        << '\n';
   return out.str();
 }
 

@@ -12,6 +12,8 @@ namespace granflow::calibration
 struct DemBandRow
 {
   double z = 0, R_c = 0, W = 0, A = 0, B = 0, gdot_max = 0, p = 0, I_centre = 0, fit_rms = 0;
+  /** @brief Standard errors of R_c and W: sqrt(diag((J^T J)^-1) chi^2/(n - 4)) of the erf fit. */
+  double R_c_error = 0, W_error = 0;
 };
 
 /**
@@ -26,7 +28,10 @@ std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &table,
                                                 double         r_max,
                                                 double         min_volume_fraction);
 
-/** @brief CSV with the header `z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms` (as shear_band.csv). */
+/**
+ * @brief CSV with the header `z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error` (the
+ * columns of shear_band.csv plus the standard errors of the erf fit).
+ */
 std::string dem_shear_band_csv(const std::vector<DemBandRow> &rows);
 
 /**

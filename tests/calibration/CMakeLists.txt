@@ -1,5 +1,5 @@
 # Coarse-graining and calibration: unit tests (GoogleTest) and command-line tests.
-add_executable(calibration_test cg_test.cc fit_test.cc import_test.cc)
+add_executable(calibration_test cg_test.cc fit_test.cc import_test.cc nonlocal_fit_test.cc)
 target_include_directories(calibration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(calibration_test PRIVATE
   GRANFLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -55,3 +55,27 @@ add_test(NAME calibration_pipeline
     -DWORK=${B}/pipeline -DWITH_SOLVER=${GRANFLOW_WITH_SOLVER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_test.cmake)
 set_tests_properties(calibration_pipeline PROPERTIES LABELS "calibration;pipeline" TIMEOUT 600)
+
+# Fit of the NGF amplitude A to the band widths (needs the nonlocal solver in granflow solve):
+# recovers A = 0.6 from synthetic widths of an NGF solve; bad input exits 2 naming the entry.
+if(TARGET granflow_nonlocal)
+  add_executable(make_ngf_band_cg make_ngf_band_cg.cc)
+  target_include_directories(make_ngf_band_cg PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_libraries(make_ngf_band_cg granflow_compare granflow_rheology)
+  deal_ii_setup_target(make_ngf_band_cg)
+  add_test(NAME calibration_nonlocal_fit
+    COMMAND ${CMAKE_COMMAND} -DGRANFLOW=${G} -DGENERATOR=$<TARGET_FILE:make_ngf_band_cg>
+      -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DWORK=${B}/nonlocal_fit
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/nonlocal_fit_test.cmake)
+  set_tests_properties(calibration_nonlocal_fit PROPERTIES LABELS "calibration;nonlocal"
+    TIMEOUT 300)
+endif()
+set(NGF_PRM ${D}/calibrate_ngf_synthetic.prm)
+granflow_add_cli_test(NAME calibration_nonlocal_fit_bounds_inverted EXIT_CODE 2 LABEL calibration
+  MATCH "'Nonlocal fit/A max' = 1 is out of range: it must exceed 'Nonlocal fit/A min' = 2"
+  COMMAND ${G} calibrate ${NGF_PRM} --set "Nonlocal fit/A min=2" --set "Nonlocal fit/A max=1"
+          --set "Nonlocal fit/Initial A=1.5"
+          --set "Nonlocal fit/Continuum parameter file=${CMAKE_SOURCE_DIR}/parameter_files/split_bottom_nonlocal.prm")
+granflow_add_cli_test(NAME calibration_nonlocal_fit_missing_file EXIT_CODE 2 LABEL calibration
+  MATCH "'Nonlocal fit/Continuum parameter file' = '${B}/no_such.prm': no such file"
+  COMMAND ${G} calibrate ${NGF_PRM} --set "Nonlocal fit/Continuum parameter file=${B}/no_such.prm")

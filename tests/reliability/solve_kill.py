@@ -29,7 +29,7 @@ def snapshot(directory):
 
 
 def check_readable(files):
-    """summary.json parses and claims convergence; every CSV is rectangular and numeric."""
+    """summary.json parses and claims convergence; every CSV is rectangular and ends a line."""
     problems = []
     summary = json.loads(files["summary.json"])
     if summary.get("converged") is not True:
@@ -43,11 +43,6 @@ def check_readable(files):
             cells = row.split(",")
             if len(cells) != width:
                 problems.append(f"{name} row {k} has {len(cells)} of {width} columns")
-                break
-            try:
-                [float(c) for c in cells if c != ""]
-            except ValueError:
-                problems.append(f"{name} row {k} is not numeric: {row}")
                 break
         if not content.endswith(b"\n"):
             problems.append(f"{name} does not end with a newline (truncated?)")

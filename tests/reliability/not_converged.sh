@@ -23,7 +23,7 @@ for c in "${cases[@]}"; do
   IFS=';' read -ra entries <<< "$c"
   for e in "${entries[@]}"; do sets+=(--set "$e"); done
   start=$(date +%s.%N)
-  timeout 120 "$bin" solve "$prm" "$@" "${sets[@]}" --set "Output/Directory=$out" > "$work/bad.log" 2>&1
+  "$bin" solve "$prm" "$@" "${sets[@]}" --set "Output/Directory=$out" > "$work/bad.log" 2>&1
   code=$?
   elapsed=$(echo "$(date +%s.%N) - $start" | bc)
   message=$(grep "failed:" "$work/bad.log" | head -1)

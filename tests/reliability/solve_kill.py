@@ -104,8 +104,23 @@ def main():
             if code != 0:
                 failures += 1
             continue
-        killed += 1
         now = snapshot(out)
+        if "summary.json" in now and now["summary.json"] != old["summary.json"]:
+            # summary.json is moved in last: the re-run had committed and was only exiting
+            problems = check_readable(now)
+            print(f"{label}: the re-run had committed its results before the kill" +
+                  (f"; FAIL: {problems}" if problems else ""))
+            failures += bool(problems)
+            continue
+        if "summary.json" not in now:
+            # killed while moving the staged files in: no summary.json, every file whole
+            problems = [n for n in now if n.endswith(".csv") and n in old and
+                        not now[n].endswith(b"\n")]
+            print(f"{label}: killed while moving the results in (no summary.json)" +
+                  (f"; FAIL: truncated {problems}" if problems else ", all files whole"))
+            failures += bool(problems)
+            continue
+        killed += 1
         bad = [n for n in old if now.get(n) != old[n]]
         extra = [n for n in now if n not in old]
         try:

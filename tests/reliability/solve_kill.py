@@ -111,6 +111,7 @@ def main():
             print(f"{label}: the re-run had committed its results before the kill" +
                   (f"; FAIL: {problems}" if problems else ""))
             failures += bool(problems)
+            old = now  # the results the next kills must keep
             continue
         if "summary.json" not in now:
             # killed while moving the staged files in: no summary.json, every file whole

@@ -1,4 +1,6 @@
 // Verification and regression tests of the continuum solver (solver/).
+#include "core/atomic_file.h"
+#include "core/csv_table.h"
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
 #include "core/parameter_input.h"
@@ -15,8 +17,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -59,6 +63,40 @@ struct Case
 double order(const double e_coarse, const double e_fine)
 {
   return std::log(e_coarse / e_fine) / std::log(2.0);
+}
+
+
+
+/**
+ * Record a convergence study as <dir>/convergence_<name>.csv (h, error per quantity, observed
+ * order against the previous level) for the validation report; <dir> is
+ * $GRANFLOW_CONVERGENCE_DIR if set, else the test output directory.
+ */
+void write_convergence(const std::string                      &name,
+                       const std::vector<double>              &h,
+                       const std::vector<std::string>         &quantities,
+                       const std::vector<std::vector<double>> &errors)
+{
+  const char       *env = std::getenv("GRANFLOW_CONVERGENCE_DIR");
+  const std::string dir = env && *env ? std::string(env) : output_dir;
+  std::filesystem::create_directories(dir);
+  std::ostringstream out;
+  out << "level,h";
+  for (const auto &q : quantities)
+    out << ',' << q << "_error," << q << "_order";
+  out << '\n' << std::setprecision(10);
+  for (std::size_t k = 0; k < h.size(); ++k)
+  {
+    out << k << ',' << h[k];
+    for (const auto &e : errors)
+    {
+      out << ',' << e[k] << ',';
+      if (k > 0)
+        out << order(e[k - 1], e[k]);
+    }
+    out << '\n';
+  }
+  write_file_atomically(dir + "/convergence_" + name + ".csv", out.str());
 }
 
 
@@ -142,6 +180,10 @@ TEST(SwirlSolver, CouetteConvergesWithThirdOrder)
     EXPECT_LT(t.relative_imbalance(), 1e-9);
   }
   EXPECT_LT(torque_errors.back(), 2e-6);
+  std::vector<double> h;
+  for (unsigned int level = 0; level < errors.size(); ++level)
+    h.push_back((R_o - R_i) / (2u << level));
+  write_convergence("couette", h, {"velocity_L2", "torque"}, {errors, torque_errors});
   for (unsigned int k = 1; k < torque_errors.size(); ++k)
     EXPECT_GE(order(torque_errors[k - 1], torque_errors[k]), 3.0);
   for (unsigned int k = 1; k < errors.size(); ++k)
@@ -182,6 +224,10 @@ TEST(SwirlSolver, ManufacturedVariableViscosityConverges)
     solver->solve();
     errors.push_back(solver->l2_error(exact));
   }
+  std::vector<double> h;
+  for (unsigned int level = 0; level < errors.size(); ++level)
+    h.push_back(1.0 / (2u << level));
+  write_convergence("mms_swirl", h, {"velocity_L2"}, {errors});
   for (unsigned int k = 1; k < errors.size(); ++k)
   {
     std::cout << "MMS Q2: level " << k << " L2 error " << errors[k] << " order "
@@ -371,6 +417,50 @@ TEST(SplitBottom, DryPhysicsSanity)
 
 
 
+// omega_profiles.csv (z,r,omega = u_theta / r in rad/s) at z = 0, H/4, H/2, H: the bottom
+// boundary values are 2 pi f outside the split and 0 inside, the outer wall rotates at all
+// heights, and the erf fit of the H/2 profile gives the band centre of shear_band.csv.
+TEST(SplitBottom, OmegaProfilesFile)
+{
+  Case        c("refinement_study.prm", {"Output/Radial samples=200"}, "omega_profiles");
+  SolveReport r = c.solve();
+  const auto  t = CsvTable::read(output_dir + "/omega_profiles/omega_profiles.csv");
+  ASSERT_EQ(t.columns(), (std::vector<std::string>{"z", "r", "omega"}));
+  const auto z = t.column("z"), rr = t.column("r"), omega = t.column("omega");
+  ASSERT_EQ(t.n_rows(), 4u * 200u);
+  const double        H = 0.040, R_i = 0.0147, R_s = 0.085, R_o = 0.110, d = 2.2e-3;
+  const double        Omega = 2.0 * M_PI * 0.01;
+  std::vector<double> r_mid, omega_mid;
+  for (std::size_t k = 0; k < t.n_rows(); ++k)
+  {
+    ASSERT_GE(rr[k], R_i);
+    ASSERT_LE(rr[k], R_o);
+    if (z[k] == 0.0 && rr[k] > R_s + d) // rotating outer bottom
+    {
+      EXPECT_NEAR(omega[k], Omega, 1e-6 * Omega) << "r = " << rr[k];
+    }
+    if (z[k] == 0.0 && rr[k] < R_s - d) // static inner bottom
+    {
+      EXPECT_NEAR(omega[k], 0.0, 1e-6 * Omega) << "r = " << rr[k];
+    }
+    if (rr[k] > R_o - 1e-6) // rotating outer wall
+    {
+      EXPECT_NEAR(omega[k], Omega, 1e-6 * Omega) << "z = " << z[k];
+    }
+    if (std::abs(z[k] - 0.5 * H) < 1e-12)
+    {
+      r_mid.push_back(rr[k]);
+      omega_mid.push_back(omega[k] / Omega);
+    }
+  }
+  ASSERT_EQ(r_mid.size(), 200u);
+  const ErfProfileFit fit = fit_erf_profile(r_mid, omega_mid);
+  EXPECT_TRUE(fit.converged);
+  EXPECT_NEAR(fit.R_c, interpolate_band(r.bands, 0.5 * H).R_c, 1e-4);
+}
+
+
+
 // Cohesion widens the band (thesis Ch. 2/4): the wet band is not narrower than the dry one.
 TEST(SplitBottom, WetBandNotNarrowerThanDry)
 {
@@ -521,6 +611,10 @@ TEST(FullSolver, ManufacturedSolutionConverges)
     eu.push_back(e[0]);
     ep.push_back(e[1]);
   }
+  std::vector<double> h;
+  for (unsigned int level = 0; level < eu.size(); ++level)
+    h.push_back(1.0 / (2u << level));
+  write_convergence("mms_full", h, {"velocity_L2", "pressure_L2"}, {eu, ep});
   for (unsigned int k = 1; k < eu.size(); ++k)
   {
     std::cout << "full MMS: level " << k << " velocity L2 " << eu[k] << " order "

@@ -512,7 +512,7 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     const auto    &st      = report.statistics;
     nlohmann::json j;
     j["converged"]                         = st.converged;
-    j["mode"]                              = "swirl";
+    j["mode"]                              = full_mode ? "full" : "swirl";
     j["newton_iterations"]                 = st.newton_iterations;
     j["picard_iterations"]                 = st.picard_iterations;
     j["continuation_stages"]               = st.stages;

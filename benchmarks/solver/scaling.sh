@@ -9,7 +9,7 @@
 #
 # Environment:
 #   SCALING_CASES   space-separated "radial:vertical:global_refinements" coarse meshes
-#                   (default below: ~1.3e4, 5e4, 2e5, 4.5e5, 1.1e6 DoFs)
+#                   (default below: ~1.3e4, 5e4, 2e5, 1.1e6 DoFs)
 #   SCALING_OUTPUT  output directory (default BUILD_DIR/benchmark_scaling)
 #   SCALING_REUSE=1 keep runs whose summary.json and memory record exist (rebuild the table only)
 #   SCALING_EXTRA   extra "--set ..." arguments for every run (e.g. "--set Output/Write HDF5=false")
@@ -24,7 +24,7 @@ ranks_list=("$@")
 [ ${#ranks_list[@]} -eq 0 ] && ranks_list=(1 2)
 granflow=$build/granflow
 out=${SCALING_OUTPUT:-$build/benchmark_scaling}
-cases=${SCALING_CASES:-"48:20:0 48:20:1 48:20:2 72:30:2 56:23:3"}
+cases=${SCALING_CASES:-"48:20:0 48:20:1 48:20:2 56:23:3"}
 extra=${SCALING_EXTRA:-}
 mkdir -p "$out"
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1

@@ -87,8 +87,8 @@ class Report:
         tests = ("SwirlSolver.CouetteConvergesWithThirdOrder:"
                  "SwirlSolver.ManufacturedVariableViscosityConverges:"
                  "FullSolver.ManufacturedSolutionConverges")
-        binary = os.path.relpath(os.path.abspath(self.args.solver_test), ROOT)
-        command = f"GRANFLOW_CONVERGENCE_DIR={d} {binary} --gtest_filter={tests}"
+        # The command as run from a build directory named build/ (the default --solver-test).
+        command = f"GRANFLOW_CONVERGENCE_DIR={d} build/tests/solver/solver_test --gtest_filter={tests}"
         marker = os.path.join(ROOT, d, "convergence_mms_full.csv")
         if not (self.args.reuse and os.path.exists(marker)):
             print("running:", command, flush=True)
@@ -372,6 +372,24 @@ class Report:
                      "(the generalized law with f_c, Eq. 2.21)" if wet else
                      "`split_bottom_dry.prm` (thesis coefficients)")
         rows = read_csv(os.path.join(ROOT, d, "comparison.csv"))
+        # Does the DEM shear in a band? omega of the innermost 10 mm against the outer rate.
+        prof = os.path.join(ROOT, cal, "dem_omega_profiles.csv")
+        inner_note = []
+        if os.path.exists(prof):
+            p = read_csv(prof)
+            omega_o = 2 * math.pi * 0.2
+            r_min = min(r["r"] for r in p)
+            z_mid = sorted(set(r["z"] for r in p))[len(set(r["z"] for r in p)) // 2]
+            inner = [r["omega"] for r in p if r["z"] == z_mid and r["r"] < r_min + 0.010]
+            if inner:
+                ratio = sum(inner) / len(inner) / omega_o
+                s["dem_inner_omega_ratio"] = ratio
+                inner_note = [f"- DEM material within 10 mm of the inner wall at z = {z_mid * 1e3:.1f} mm "
+                              f"rotates at {ratio:.2f} of the outer rate 2 pi f"
+                              + (" (no split-bottom band: the inner material co-rotates, so the erf "
+                                 "fit describes a partial step and the band numbers below are not a "
+                                 "like-for-like comparison)" if ratio > 0.2 else " (static inner "
+                                                                                 "region, a split-bottom band)")]
         self.out(f"## Continuum vs DEM ({label}, the fast calibration cell)", "",
                  "The DEM calibration cell (R_i = 30 mm, R_s = 85 mm, R_o = 110 mm, H = 30 mm, "
                  "0.2 rev/s, 15 deg wedge, thesis material; `parameter_files/" + dem_run + ") "
@@ -384,7 +402,7 @@ class Report:
                  f"- torque (full cell, magnitude): continuum {abs(su['torque_rotating_Nm']):.4f} N m, "
                  f"DEM {torque_dem:.4f} N m (mean over the second half of the "
                  f"{s.get('dem_shear_time_s', float('nan')):.1f} s of shear), ratio "
-                 f"{abs(su['torque_rotating_Nm']) / torque_dem:.2f}", "",
+                 f"{abs(su['torque_rotating_Nm']) / torque_dem:.2f}", *inner_note, "",
                  "| z [mm] | R_c continuum [mm] | R_c DEM [mm] | W continuum [mm] | W DEM [mm] |",
                  "| --- | --- | --- | --- | --- |")
         for k in range(0, len(rows), max(1, len(rows) // 6)):

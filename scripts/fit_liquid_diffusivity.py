@@ -183,8 +183,8 @@ def main():
             res.append(np.interp(t, tc[ok], xc[ok]) - x)
         return np.concatenate(res)
 
-    fit = least_squares(residuals, [math.log(args.initial)], method="lm", x_scale=[1.0],
-                        diff_step=[1e-3])
+    fit = least_squares(residuals, np.array([math.log(args.initial)]), method="lm",
+                        diff_step=1e-3)
     if not fit.success:
         fail("least squares did not converge: " + fit.message, 3)
     d_liq = math.exp(fit.x[0])

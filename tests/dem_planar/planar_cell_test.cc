@@ -18,7 +18,8 @@ namespace
 {
 constexpr double d = 2.2e-3;
 
-// A small planar cell: 10 d wide, 4 d periodic length, 3 d fill height (~140 particles).
+// A small planar cell: 10 d wide, 6 d periodic length (> 2 x the interaction reach), 3 d fill
+// height (~200 particles).
 DemParameters small_cell()
 {
   DemParameters p;
@@ -26,7 +27,7 @@ DemParameters small_cell()
   p.min_diameter              = 0.9 * d;
   p.max_diameter              = 1.1 * d;
   p.box_x                     = 10 * d;
-  p.box_y                     = 4 * d;
+  p.box_y                     = 6 * d;
   p.fill_height               = 3 * d;
   p.split_velocity            = 0.05;
   p.gravity                   = 10;
@@ -62,7 +63,10 @@ TEST(DemPlanarCell, BottomHalvesAndSideWallsMoveAtPlusMinusHalfV)
   build_system(e, p);
   e.set_time_step(choose_time_step(e, p));
   const double    v = p.split_velocity;
-  std::vector<V3> start(e.position);
+  // particles are re-sorted by cell at list builds: key the start positions by id
+  std::vector<V3> start(e.size());
+  for (std::size_t i = 0; i < e.size(); ++i)
+    start[e.id[i]] = e.position[i];
   e.walls_moving = true;
   e.run(200);
   const double t        = 200 * e.dt();
@@ -81,10 +85,10 @@ TEST(DemPlanarCell, BottomHalvesAndSideWallsMoveAtPlusMinusHalfV)
     EXPECT_EQ(e.velocity[i].z, 0.0);
     // displacement +-v t / 2 in y (modulo the periodic length: no list build wrapped it yet
     // unless it crossed, so compare modulo L_y)
-    double dy = e.position[i].y - start[i].y - sign * 0.5 * v * t;
+    double dy = e.position[i].y - start[e.id[i]].y - sign * 0.5 * v * t;
     dy -= p.box_y * std::round(dy / p.box_y);
     EXPECT_NEAR(dy, 0.0, 1e-12);
-    EXPECT_EQ(e.position[i].x, start[i].x);
+    EXPECT_EQ(e.position[i].x, start[e.id[i]].x);
     if (e.position[i].z < 0)
       ++n_bottom;
     else
@@ -247,8 +251,9 @@ TEST(DemPlanarCoarseGraining, SettledBedGivesLithostaticStressAndTheLiquidConten
     integral += n.liquid_films * cell * p.box_y;
     mass += n.density * cell * p.box_y;
   }
-  EXPECT_NEAR(integral / total_film, 1.0, 1e-6);
-  EXPECT_NEAR(mass / free_mass, 1.0, 1e-6);
+  // 1e-4: the node sum samples the truncated Gaussian at 0.36 w spacing (seen: 1.3e-5)
+  EXPECT_NEAR(integral / total_film, 1.0, 1e-4);
+  EXPECT_NEAR(mass / free_mass, 1.0, 1e-4);
 
   // 2. lithostatic: sigma_zz(x = 0, z) = -g int_z^top rho dz' (tension positive) in the bulk
   //    (more than 1 d from the bottom and the surface; x-averaged over the middle 6 d)

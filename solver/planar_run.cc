@@ -305,7 +305,10 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
 
   auto solver = make_planar_solver(parameters, comm);
 
-  const RunDirectory dir(parameters.output.directory);
+  const RunDirectory output(parameters.output.directory);
+  // Results go to a hidden folder and replace the previous ones only when this run ends: a run
+  // killed on the way leaves the old results intact.
+  const RunDirectory dir = begin_staged_results(output, comm);
   if (rank == 0)
   {
     for (const auto &entry : std::filesystem::directory_iterator(dir.path()))
@@ -335,6 +338,7 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
   {
     if (rank == 0)
       dir.write("failed_convergence.csv", convergence_csv(solver->solve_history()));
+    commit_staged_results(output, dir, comm);
     throw;
   }
 
@@ -411,6 +415,7 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");
   }
+  commit_staged_results(output, dir, comm);
   pcout << "granflow solve: planar converged in " << report.statistics.newton_iterations
         << " Newton steps, wall force " << report.torques.rotating << " N/m (imbalance "
         << report.torques.relative_imbalance()

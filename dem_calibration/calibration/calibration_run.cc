@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -280,6 +281,12 @@ void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
   if (dry_runs.empty() && wet_runs.empty())
     throw InputError("Parameters 'Input/Dry runs' and 'Input/Wet runs' are both empty: give at "
                      "least one output directory of granflow cg.");
+  for (const auto &[entry, list] :
+       {std::pair{"Dry runs", &dry_runs}, std::pair{"Wet runs", &wet_runs}})
+    for (const auto &dir : *list)
+      if (!std::filesystem::exists(std::filesystem::path(dir) / "cg_fields.csv"))
+        throw InputError("Parameter 'Input/" + std::string(entry) + "': '" + dir +
+                         "' holds no cg_fields.csv (give output directories of granflow cg).");
   if (!(s.r_max > s.r_min))
     throw InputError("Parameter 'Selection/r max' = " + number(s.r_max) +
                      " is out of range: it must exceed 'Selection/r min' = " + number(s.r_min) +

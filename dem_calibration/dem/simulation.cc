@@ -325,9 +325,15 @@ void DemParameters::check() const
   {
     if (!(inner_radius > 0))
       range_error("Geometry/Inner radius", inner_radius, "must be > 0");
+    if (!(outer_radius > inner_radius))
+      range_error("Geometry/Outer radius",
+                  outer_radius,
+                  "must exceed Geometry/Inner radius = " + std::to_string(inner_radius));
     if (!(split_radius > inner_radius && split_radius < outer_radius))
-      range_error(
-          "Geometry/Split radius", split_radius, "must lie between the inner and outer radius");
+      range_error("Geometry/Split radius",
+                  split_radius,
+                  "must lie between Geometry/Inner radius = " + std::to_string(inner_radius) +
+                      " and Geometry/Outer radius = " + std::to_string(outer_radius));
     // the fixed particles of the inner and the outer wall must not overlap each other
     if (outer_radius - inner_radius < 4 * max_diameter)
       range_error("Geometry/Outer radius",

@@ -232,7 +232,10 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
   nonlocal.validate();
   const FluidityModel model(rh, fluidity_floors(rh, nonlocal));
 
-  const RunDirectory dir(parameters.output.directory);
+  const RunDirectory output(parameters.output.directory);
+  // Results go to a hidden folder and replace the previous ones only when this run ends: a run
+  // killed on the way leaves the old results intact.
+  const RunDirectory dir = begin_staged_results(output, comm);
   remove_old_results(dir, comm);
   if (rank == 0)
     dir.record_parameters(input, prm);
@@ -293,6 +296,7 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
   {
     if (rank == 0)
       dir.write("failed_convergence.csv", convergence_csv(solver.solve_history()));
+    commit_staged_results(output, dir, comm);
     throw;
   }
   report.statistics      = as_solve_statistics(stats);
@@ -361,6 +365,7 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");
   }
+  commit_staged_results(output, dir, comm);
   pcout << "granflow solve: nonlocal converged in " << stats.newton_iterations << " Newton steps (+"
         << stats.staggered_iterations << " staggered), torque " << report.torques.rotating
         << " N m (imbalance " << report.torques.relative_imbalance()

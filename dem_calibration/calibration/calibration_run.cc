@@ -281,12 +281,6 @@ void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
   if (dry_runs.empty() && wet_runs.empty())
     throw InputError("Parameters 'Input/Dry runs' and 'Input/Wet runs' are both empty: give at "
                      "least one output directory of granflow cg.");
-  for (const auto &[entry, list] :
-       {std::pair{"Dry runs", &dry_runs}, std::pair{"Wet runs", &wet_runs}})
-    for (const auto &dir : *list)
-      if (!std::filesystem::exists(std::filesystem::path(dir) / "cg_fields.csv"))
-        throw InputError("Parameter 'Input/" + std::string(entry) + "': '" + dir +
-                         "' holds no cg_fields.csv (give output directories of granflow cg).");
   if (!(s.r_max > s.r_min))
     throw InputError("Parameter 'Selection/r max' = " + number(s.r_max) +
                      " is out of range: it must exceed 'Selection/r min' = " + number(s.r_min) +
@@ -302,6 +296,13 @@ void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
     throw InputError("Parameter 'Fits/Maximum relative error' must be > 0.");
   if (output_directory.empty())
     throw InputError("Parameter 'Output/Directory' is empty.");
+  // Values first, then the files they name.
+  for (const auto &[entry, list] :
+       {std::pair{"Dry runs", &dry_runs}, std::pair{"Wet runs", &wet_runs}})
+    for (const auto &dir : *list)
+      if (!std::filesystem::exists(std::filesystem::path(dir) / "cg_fields.csv"))
+        throw InputError("Parameter 'Input/" + std::string(entry) + "': '" + dir +
+                         "' holds no cg_fields.csv (give output directories of granflow cg).");
 }
 
 
@@ -427,13 +428,18 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
   RunDirectory dir(par.output_directory);
   dir.record_parameters(input, prm);
   dir.write("dem_shear_band.csv", dem_shear_band_csv(result.bands));
-  dir.write(
-      "dem_omega_profiles.csv",
-      dem_omega_profiles_csv(band->table,
-                             result.bands,
-                             H,
-                             band->summary.at("geometry").at("rotation_frequency").get<double>(),
-                             par.fits.selection.min_volume_fraction));
+  // omega in the CG table is scaled by the rotation rate; older cg summaries do not carry it.
+  const auto &band_geometry = band->summary.at("geometry");
+  if (band_geometry.contains("rotation_frequency"))
+    dir.write("dem_omega_profiles.csv",
+              dem_omega_profiles_csv(band->table,
+                                     result.bands,
+                                     H,
+                                     band_geometry.at("rotation_frequency").get<double>(),
+                                     par.fits.selection.min_volume_fraction));
+  else
+    std::cerr << "calibrate: the band run's cg_summary.json has no geometry/rotation_frequency; "
+                 "dem_omega_profiles.csv is not written\n";
   dir.write("calibrated_rheology.prm", calibrated_rheology_prm(result.rheology, result.material));
 
   std::ostringstream data;

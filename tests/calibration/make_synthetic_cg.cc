@@ -51,7 +51,8 @@ int main(int argc, char **argv)
   std::ofstream json(dir + "/cg_summary.json");
   json << "{\"geometry\": {\"H\": " << H << ", \"mean_diameter\": " << m.particle_diameter
        << ", \"particle_density\": " << m.particle_density << ", \"gravity\": " << m.gravity
-       << ", \"rotation_frequency\": " << f << "},\n \"material\": {\"contact_stiffness\": " << m.contact_stiffness
+       << ", \"rotation_frequency\": " << f
+       << "},\n \"material\": {\"contact_stiffness\": " << m.contact_stiffness
        << ", \"surface_tension\": 0, \"contact_angle_deg\": 20},\n \"grid\": {\"r_min\": " << R_i
        << ", \"r_max\": " << R_o << "}}\n";
   std::cout << "wrote " << dir << "/cg_fields.csv\n";

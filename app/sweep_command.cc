@@ -2,6 +2,7 @@
 // a child process so a failed point (non-convergence, crash) is recorded and the sweep goes on.
 #include "app/commands.h"
 
+#include "core/child_process.h"
 #include "core/csv_table.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
@@ -55,36 +56,7 @@ int run_solve(const std::string              &parameter_file,
               const std::vector<std::string> &overrides,
               const std::string              &log_file)
 {
-  std::vector<std::string> args = {"/proc/self/exe", "solve", parameter_file};
-  for (const auto &o : overrides)
-  {
-    args.push_back("--set");
-    args.push_back(o);
-  }
-  std::cout.flush();
-  const pid_t pid = ::fork();
-  if (pid < 0)
-    throw std::runtime_error("sweep: fork failed");
-  if (pid == 0)
-  {
-    std::FILE *log = std::fopen(log_file.c_str(), "w");
-    if (log)
-    {
-      ::dup2(fileno(log), STDOUT_FILENO);
-      ::dup2(fileno(log), STDERR_FILENO);
-    }
-    std::vector<char *> argv;
-    for (auto &a : args)
-      argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFEXITED(status))
-    return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return run_solve_process("sweep", "/proc/self/exe", parameter_file, overrides, log_file);
 }
 
 

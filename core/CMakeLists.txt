@@ -2,6 +2,7 @@
 # shared by the continuum solver and the DEM calibration. Knows no physics beyond that.
 add_library(granflow_core STATIC
   atomic_file.cc
+  child_process.cc
   parameter_input.cc
   run_directory.cc
   csv_table.cc

@@ -1,0 +1,51 @@
+#include "core/child_process.h"
+
+#include "core/input_error.h"
+
+#include <cstdio>
+#include <iostream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace granflow
+{
+int run_solve_process(const std::string              &who,
+                      const std::string              &executable,
+                      const std::string              &parameter_file,
+                      const std::vector<std::string> &overrides,
+                      const std::string              &log_file)
+{
+  std::vector<std::string> args = {executable, "solve", parameter_file};
+  for (const auto &o : overrides)
+  {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  // Buffered output would otherwise be written twice, once by each process.
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = ::fork();
+  if (pid < 0)
+    throw ComputationError(who + ": fork failed; cannot run granflow solve.");
+  if (pid == 0)
+  {
+    std::FILE *log = std::fopen(log_file.c_str(), "w");
+    if (log)
+    {
+      ::dup2(fileno(log), STDOUT_FILENO);
+      ::dup2(fileno(log), STDERR_FILENO);
+    }
+    std::vector<char *> argv;
+    for (auto &a : args)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  if (WIFEXITED(status))
+    return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+} // namespace granflow

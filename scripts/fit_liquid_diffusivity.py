@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """Fit the liquid diffusivity D_liq of Eq. 6.1 to a DEM run of the planar split-bottom cell
-(thesis Sec. 6.3.1): nonlinear least squares of the continuum front x_c(t) of `granflow migrate`
-against the coarse-grained DEM front x_c(t) (Eq. 6.2) at the front heights, for t >= t_min.
+(thesis Sec. 6.3.1): nonlinear least squares of the continuum liquid density Q(x, t) of
+`granflow migrate` against the coarse-grained DEM one at the front heights (--fit-to profiles,
+the default: Sec. 6.3.1 tunes D_liq "to match the specific liquid volume", Fig. 6.3a), or of the
+continuum front x_c(t) against the DEM front (Eq. 6.2; --fit-to fronts), for t >= t_min. The
+front trajectories x_c(t) of both are then compared (Fig. 6.3b).
 
 The continuum model uses the DEM-measured band: W(z) = W_top [1 - (1 - z/H)^2]^beta (Eq. 2.34)
 fitted to the erf widths of planar_band.csv (written by `granflow cg` with cg_planar.prm), centred
@@ -11,6 +14,13 @@ error is sqrt(s^2 / (J^T J)) with s^2 = SSR / (n - 1), J = d residual / d D_liq.
 
   /usr/bin/python3 scripts/fit_liquid_diffusivity.py --dem cg_planar --granflow build/granflow \
       --migrate parameter_files/migrate_planar.prm --out fit_liquid
+
+Profiles: DEM liquid_profiles.csv (granflow cg: the rows Eq. 6.2 sees, t, z, x, Q) against the
+continuum liquid_profiles.csv, interpolated to the DEM x and linearly in time to the window
+times, both as Q / Q_0 (the DEM Q_0 of each height); all samples at all heights and windows with
+t >= t_min are residuals. The continuum starts, uniform, at the DEM reference window
+(t_reference of liquid_front.csv). The DEM noise is
+correlated in x, so the standard error of a profile fit is a lower bound.
 
 Writes OUT/d_liq_fit.csv (D_liq, standard error, band, residuals), OUT/front_trajectories.csv
 (t, z, DEM and continuum x_c, relative difference), OUT/front_trajectories.png and the best
@@ -67,7 +77,11 @@ def dem_fronts(path, heights, side, t_min, t_max):
         if keep.sum() < 2:
             fail("fewer than 2 DEM front values at z = %g m in [%g, %g] s" % (z, t_min, t_max))
     q0 = float(np.nanmean(table["Q_0"])) if "Q_0" in table else None
-    return fronts, q0
+    # Q_0 per height (the profiles are compared as Q / Q_0: the DEM Q_0 varies with z)
+    q0_at = {z: float(np.nanmean(table["Q_0"][np.isclose(table["z"], z, rtol=0, atol=1e-9)]))
+             for z in heights} if "Q_0" in table else {}
+    t_ref = float(table["t_reference"][0]) if "t_reference" in table else 0.0
+    return fronts, q0, t_ref, q0_at
 
 
 def band_width_law(band_path, height, z_range):
@@ -88,6 +102,7 @@ class Continuum:
 
     def __init__(self, args, settings, work):
         self.args, self.settings, self.work, self.runs = args, settings, work, 0
+        self.t_ref = 0.0
 
     def run(self, d_liq, directory):
         command = [self.args.granflow, "migrate", self.args.migrate]
@@ -104,12 +119,49 @@ class Continuum:
         return read_csv(os.path.join(directory, "liquid_front.csv"))
 
     def fronts(self, d_liq, directory=None):
-        table = self.run(d_liq, directory or self.work)
+        """x_c(t) per height; t on the DEM clock (continuum time + the DEM reference time)."""
+        directory = directory or self.work
+        table = self.run(d_liq, directory)
         out = {}
         for z in self.args.heights:
             at = np.isclose(table["z"], z, rtol=0, atol=1e-9)
-            out[z] = (table["t"][at], side_mean({k: v[at] for k, v in table.items()}, "right"))
+            out[z] = (table["t"][at] + self.t_ref,
+                      side_mean({k: v[at] for k, v in table.items()}, "right"))
+        self.last_directory = directory
         return out
+
+    def profiles(self):
+        """Q(t, x) per height of the last run: (times on the DEM clock, x, Q[time, x])."""
+        table = profile_table(os.path.join(self.last_directory, "liquid_profiles.csv"),
+                              self.args.heights)
+        return {z: (t + self.t_ref, x, q) for z, (t, x, q) in table.items()}
+
+
+def profile_table(path, heights, t_min=-1e30, t_max=1e30):
+    """liquid_profiles.csv (t, z, x, Q) as {z: (t[n_t], x[n_x], Q[n_t, n_x])}."""
+    table = read_csv(path)
+    out = {}
+    for z in heights:
+        at = np.isclose(table["z"], z, rtol=0, atol=1e-9)
+        if not at.any():
+            fail("%s has no rows at z = %g m" % (path, z))
+        t, x, q = table["t"][at], table["x"][at], table["Q"][at]
+        times = np.unique(t)
+        xs = x[t == times[0]]
+        grid = q.reshape(times.size, xs.size)
+        keep = (times >= t_min) & (times <= t_max)
+        out[z] = (times[keep], xs, grid[keep])
+    return out
+
+
+def interpolate_profiles(model, times, xs):
+    """Continuum Q (t_model, x_model, Q) at the DEM times and positions (linear in t and x)."""
+    tc, xc, qc = model
+    in_x = np.array([np.interp(xs, xc, row) for row in qc])
+    out = np.empty((times.size, xs.size))
+    for j in range(xs.size):
+        out[:, j] = np.interp(times, tc, in_x[:, j])
+    return out
 
 
 def main():
@@ -140,15 +192,37 @@ def main():
     parser.add_argument("--output-interval", type=float, default=0.25,
                         help="continuum output interval [s]")
     parser.add_argument("--cells", default="132,32", help="continuum cells across, vertical")
+    parser.add_argument("--fit-to", choices=["profiles", "fronts"], default="profiles",
+                        help="residuals: the liquid density profiles Q(x, t) at the heights "
+                        "(Sec. 6.3.1) or the fronts x_c(t)")
+    parser.add_argument("--fit-heights", default="",
+                        help="heights [m] whose residuals enter the fit (default: --heights); "
+                        "the fronts are compared at all --heights")
+    parser.add_argument("--compare-from", type=float, default=-1.0,
+                        help="compare the fronts for t >= this [s] (end of the initial "
+                        "transient; default: --t-min)")
     parser.add_argument("--no-plot", action="store_true")
     args = parser.parse_args()
+    if args.compare_from < 0:
+        args.compare_from = args.t_min
     args.heights = [float(z) for z in args.heights.split(",")]
+    args.fit_heights = ([float(z) for z in args.fit_heights.split(",")] if args.fit_heights
+                        else list(args.heights))
+    if not all(any(math.isclose(z, h, abs_tol=1e-9) for h in args.heights)
+               for z in args.fit_heights):
+        fail("--fit-heights must be a subset of --heights")
+    args.fit_heights = [h for h in args.heights
+                        if any(math.isclose(z, h, abs_tol=1e-9) for z in args.fit_heights)]
     if not (args.initial > 0):
         fail("--initial must be > 0")
     os.makedirs(args.out, exist_ok=True)
 
-    fronts, dem_q0 = dem_fronts(os.path.join(args.dem, "liquid_front.csv"), args.heights,
-                                args.side, args.t_min, args.t_max)
+    fronts, dem_q0, t_ref, dem_q0_at = dem_fronts(os.path.join(args.dem, "liquid_front.csv"), args.heights,
+                                args.side, min(args.t_min, args.compare_from), args.t_max)
+    dem_profiles = None
+    if args.fit_to == "profiles":
+        dem_profiles = profile_table(os.path.join(args.dem, "liquid_profiles.csv"),
+                                     args.heights, args.t_min, args.t_max)
     q0 = args.q0 if args.q0 > 0 else (dem_q0 if dem_q0 and dem_q0 > 0 else 0.01)
     if args.top_width > 0:
         w_top, beta, w_err, centre, band_rows = args.top_width, args.exponent, (0, 0), 0.0, None
@@ -158,6 +232,8 @@ def main():
             os.path.join(args.dem, "planar_band.csv"), args.height, z_range)
         band_rows = (bz, bw)
     t_end = max(float(t[-1]) for t, _ in fronts.values())
+    if dem_profiles is not None:
+        t_end = max(t_end, max(float(t[-1]) for t, _, _ in dem_profiles.values()))
     cells = args.cells.split(",")
     settings = {
         "Cell/Geometry": "planar", "Cell/Width": "%.9g" % args.width,
@@ -166,21 +242,30 @@ def main():
         "Shear band/Top width": "%.9g" % w_top, "Shear band/Width exponent": "%.9g" % beta,
         "Migration/Equation": "full", "Migration/Reduction": "none",
         "Migration/Initial liquid density": "%.9g" % q0,
-        "Time/End time": "%.9g" % t_end, "Time/Time step": "%.9g" % args.time_step,
+        "Time/End time": "%.9g" % (t_end - t_ref), "Time/Time step": "%.9g" % args.time_step,
         "Time/Output interval": "%.9g" % args.output_interval,
         "Mesh/Cells across": cells[0], "Mesh/Cells vertical": cells[1],
         "Output/Front heights": ", ".join("%.9g" % z for z in args.heights),
         "Output/Write fields": "false", "Output/Plot": "false", "Output/Quiet": "true"}
     model = Continuum(args, settings, os.path.join(args.out, "work"))
+    model.t_ref = t_ref  # the DEM reference window is the continuum's uniform initial state
 
     def residuals(log_d):
         c = model.fronts(math.exp(log_d[0]))
         res = []
-        for z in args.heights:
+        if dem_profiles is not None:
+            continuum = model.profiles()
+            for z in args.fit_heights:
+                t, xs, q = dem_profiles[z]
+                res.append((interpolate_profiles(continuum[z], t, xs) / q0
+                            - q / dem_q0_at.get(z, q0)).ravel())
+            return np.concatenate(res)
+        for z in args.fit_heights:
             t, x = fronts[z]
+            keep = t >= args.t_min
             tc, xc = c[z]
             ok = np.isfinite(xc)
-            res.append(np.interp(t, tc[ok], xc[ok]) - x)
+            res.append(np.interp(t[keep], tc[ok], xc[ok]) - x[keep])
         return np.concatenate(res)
 
     fit = least_squares(residuals, np.array([math.log(args.initial)]), method="lm",
@@ -198,6 +283,8 @@ def main():
     rows, summary = [], []
     for z in args.heights:
         t, x = fronts[z]
+        keep = t >= args.compare_from
+        t, x = t[keep], x[keep]
         tc, xc = best[z]
         ok = np.isfinite(xc)
         x_model = np.interp(t, tc[ok], xc[ok])
@@ -207,13 +294,16 @@ def main():
                         float(np.mean(rel))))
 
     with open(os.path.join(args.out, "d_liq_fit.csv"), "w") as f:
-        f.write("# D_liq of Eq. 6.1 fitted to the DEM front x_c(t) (Eq. 6.2), Sec. 6.3.1\n")
-        f.write("D_liq,D_liq_error,points,rms_residual,t_min,t_max,side,W_top,W_top_error,beta,"
-                "beta_error,band_centre,Q_0,migrate_runs\n")
-        f.write("%.6g,%.3g,%d,%.4g,%g,%g,%s,%.6g,%.3g,%.4g,%.3g,%.4g,%.6g,%d\n"
-                % (d_liq, d_err, n, math.sqrt(ssr / n), args.t_min, t_end, args.side, w_top,
-                   w_err[0], beta, w_err[1], centre, q0, model.runs))
-        f.write("# per height: z, rms / max / mean of (x_dem - x_continuum) / x_continuum\n")
+        f.write("# D_liq of Eq. 6.1 fitted to the DEM %s (Sec. 6.3.1); rms_residual in m "
+                "(fronts) or in units of Q_0 (profiles)\n"
+                % ("liquid density Q(x, t)" if dem_profiles is not None else "front x_c(t)"))
+        f.write("D_liq,D_liq_error,points,rms_residual,fit_to,t_min,t_max,side,W_top,"
+                "W_top_error,beta,beta_error,band_centre,Q_0,migrate_runs\n")
+        f.write("%.6g,%.3g,%d,%.4g,%s,%g,%g,%s,%.6g,%.3g,%.4g,%.3g,%.4g,%.6g,%d\n"
+                % (d_liq, d_err, n, math.sqrt(ssr / n), args.fit_to, args.t_min, t_end,
+                   args.side, w_top, w_err[0], beta, w_err[1], centre, q0, model.runs))
+        f.write("# per height, t >= %g s: z, rms / max / mean of (x_dem - x_continuum) / "
+                "x_continuum\n" % args.compare_from)
         f.write("z,rel_rms,rel_max_abs,rel_mean\n")
         for s in summary:
             f.write("%g,%.4f,%.4f,%.4f\n" % s)
@@ -224,11 +314,12 @@ def main():
         f.write("t,z,x_c_dem,x_c_continuum,rel\n")
         for r in rows:
             f.write("%.6g,%g,%.6g,%.6g,%.5f\n" % r)
-    print("D_liq = %.4g +- %.2g m^2 (%d points, t >= %g s, %d migrate runs)"
-          % (d_liq, d_err, n, args.t_min, model.runs))
+    print("D_liq = %.4g +- %.2g m^2 (fit to %s, %d points, t >= %g s, %d migrate runs)"
+          % (d_liq, d_err, args.fit_to, n, args.t_min, model.runs))
     print("band: W_top = %.4g m, beta = %.3g, centre %.3g m" % (w_top, beta, centre))
     for z, rms, mx, mean in summary:
-        print("z = %g m: relative difference rms %.3f, max %.3f, mean %+.3f" % (z, rms, mx, mean))
+        print("z = %g m, t >= %g s: front relative difference rms %.3f, max %.3f, mean %+.3f"
+              % (z, args.compare_from, rms, mx, mean))
 
     if args.no_plot:
         return
@@ -239,9 +330,9 @@ def main():
     except ImportError:
         print("fit_liquid_diffusivity: no matplotlib, no plot", file=sys.stderr)
         return
-    panels = 2 if band_rows is not None else 1
+    panels = 1 + (band_rows is not None) + (dem_profiles is not None)
     fig, axes = plt.subplots(1, panels, figsize=(5.5 * panels, 4.2))
-    axes = np.atleast_1d(axes)
+    axes = list(np.atleast_1d(axes))
     all_dem = dem_fronts(os.path.join(args.dem, "liquid_front.csv"), args.heights, args.side,
                          -1e30, 1e30)[0]
     colours = ["tab:blue", "tab:green", "tab:red", "tab:purple"]
@@ -256,14 +347,29 @@ def main():
     axes[0].set_ylabel("x_c [mm] (Eq. 6.2)")
     axes[0].set_title("D_liq = %.3g +- %.1g m$^2$" % (d_liq, d_err))
     axes[0].legend(fontsize=8)
+    if dem_profiles is not None:
+        # Fig. 6.3a: Q(x) of the last windows (mean of the last 4, against noise)
+        ax = axes[1]
+        continuum = model.profiles()
+        for k, z in enumerate(args.heights):
+            c = colours[k % len(colours)]
+            t, xs, q = dem_profiles[z]
+            last = slice(max(0, t.size - 4), t.size)
+            model_q = interpolate_profiles(continuum[z], t[last], xs).mean(axis=0)
+            ax.plot(1e3 * xs, q[last].mean(axis=0) / dem_q0_at.get(z, q0), ".", ms=3, color=c,
+                    label="DEM, z = %g mm" % (1e3 * z))
+            ax.plot(1e3 * xs, model_q / q0, "-", color=c, label="continuum")
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("Q / Q_0 at t = %.3g s (last 4 windows)" % float(t[-1]))
+        ax.legend(fontsize=8)
     if band_rows is not None:
         zz = np.linspace(0, args.height, 100)
-        axes[1].plot(1e3 * band_rows[1], 1e3 * band_rows[0], "o", label="DEM erf fit")
-        axes[1].plot(1e3 * np.maximum(w_top * (1 - (1 - zz / args.height) ** 2) ** beta, 0),
+        axes[-1].plot(1e3 * band_rows[1], 1e3 * band_rows[0], "o", label="DEM erf fit")
+        axes[-1].plot(1e3 * np.maximum(w_top * (1 - (1 - zz / args.height) ** 2) ** beta, 0),
                      1e3 * zz, "-", label="Eq. 2.34: W_top %.2f mm, beta %.2f" % (1e3 * w_top, beta))
-        axes[1].set_xlabel("W [mm]")
-        axes[1].set_ylabel("z [mm]")
-        axes[1].legend(fontsize=8)
+        axes[-1].set_xlabel("W [mm]")
+        axes[-1].set_ylabel("z [mm]")
+        axes[-1].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "front_trajectories.png"), dpi=120)
 

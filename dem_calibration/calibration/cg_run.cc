@@ -211,9 +211,33 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry("Front reference",
                       "initial field",
                       Selection("initial field|initial mean"),
-                      "Q_0 of Eq. 6.2: 'initial field' uses Q(x, z) of the first window "
+                      "Q_0 of Eq. 6.2: 'initial field' uses Q(x, z) of the reference window "
                       "(structure next to the walls is then no front), 'initial mean' its mean "
                       "over x at the height.");
+    prm.declare_entry("Front quantity",
+                      "liquid per volume",
+                      Selection("liquid per volume|liquid per particle"),
+                      "Q of Eq. 6.2: 'liquid per volume' = (films + bridges at the contact "
+                      "points) per m^3; 'liquid per particle' = the liquid the particles carry "
+                      "(films, half of each bridge at each partner's centre) divided by the "
+                      "number density, times the mean number density of the row in the first "
+                      "window (same units; without the packing-density noise of the sheared "
+                      "band, which Eq. 6.1 does not have, and without the d/2 shift of liquid "
+                      "when films turn into bridges, which shows as transport near walls and "
+                      "the free surface).");
+    prm.declare_entry("Reference time",
+                      "0",
+                      Double(0),
+                      "Shear time [s]: the first window whose mean time is at least this gives "
+                      "Q_0 (Front reference); earlier windows have no front rows. With initial "
+                      "condition A the films turn into bridges during the first ~0.5 s, which "
+                      "moves liquid on the grid without any shear (1 s is safe).");
+    prm.declare_entry("Fold sides",
+                      "false",
+                      Bool(),
+                      "Average Q at equal distances on both sides of the band centre before Eq. "
+                      "6.2 (the cell is symmetric; halves the noise variance). Then x_c_left = "
+                      "x_c_right.");
   }
   prm.leave_subsection();
 }
@@ -294,6 +318,9 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
       front_heights.push_back(std::stod(z));
     band_centre     = prm.get_double("Band centre");
     front_reference = prm.get("Front reference");
+    front_quantity  = prm.get("Front quantity");
+    fold_sides      = prm.get_bool("Fold sides");
+    reference_time  = prm.get_double("Reference time");
   }
   prm.leave_subsection();
 
@@ -394,13 +421,17 @@ WindowFields window_fields(const CGFields &f, const double time)
   const std::size_t n = f.nodes.size();
   w.films.resize(n);
   w.bridges.resize(n);
+  w.carried.resize(n);
   w.volume_fraction.resize(n);
+  w.number_density.resize(n);
   w.omega.resize(n);
   for (std::size_t k = 0; k < n; ++k)
   {
     w.films[k]           = f.nodes[k].liquid_films;
     w.bridges[k]         = f.nodes[k].liquid_bridges;
+    w.carried[k]         = f.nodes[k].liquid_carried;
     w.volume_fraction[k] = f.nodes[k].volume_fraction;
+    w.number_density[k]  = f.nodes[k].number_density;
     w.omega[k]           = f.nodes[k].omega;
   }
   return w;
@@ -413,8 +444,10 @@ std::string liquid_series_csv(const std::vector<WindowFields> &windows)
   std::ostringstream out;
   out << "# liquid content per time window (planar average over y): t = mean shear time of the "
          "window [s], x, z [m],\n# Q = liquid_films + liquid_bridges [m^3 liquid / m^3], phi "
-         "[-], omega = u_y / v_y [-]\n"
-      << "t,x,z,Q,liquid_films,liquid_bridges,phi,omega,snapshots\n"
+         "[-], number_density [1/m^3], omega = u_y / v_y [-];\n# liquid_carried: films and half of "
+         "each bridge at the particle centres [m^3 / m^3]\n"
+      << "t,x,z,Q,liquid_films,liquid_bridges,liquid_carried,phi,number_density,omega,"
+         "snapshots\n"
       << std::setprecision(10);
   for (const WindowFields &w : windows)
     for (unsigned int kz = 0; kz < w.grid.n_z; ++kz)
@@ -423,7 +456,7 @@ std::string liquid_series_csv(const std::vector<WindowFields> &windows)
         const std::size_t k = static_cast<std::size_t>(kz) * w.grid.n_r + kx;
         out << w.time << ',' << w.grid.r(kx) << ',' << w.grid.z(kz) << ','
             << w.films[k] + w.bridges[k] << ',' << w.films[k] << ',' << w.bridges[k] << ','
-            << w.volume_fraction[k] << ',';
+            << w.carried[k] << ',' << w.volume_fraction[k] << ',' << w.number_density[k] << ',';
         if (std::isfinite(w.omega[k]))
           out << w.omega[k];
         else
@@ -437,8 +470,9 @@ std::string liquid_series_csv(const std::vector<WindowFields> &windows)
 
 namespace
 {
-// Q (films + bridges) along x at height z, linear between the grid rows around z.
-std::vector<double> liquid_row(const WindowFields &w, const double z)
+// Row of a field along x at height z, linear between the grid rows around z.
+template <typename Value>
+std::vector<double> field_row(const WindowFields &w, const double z, const Value &value)
 {
   const Grid         &g  = w.grid;
   const double        t  = std::clamp((z - g.z_min) / g.dz(), 0.0, double(g.n_z - 1));
@@ -448,9 +482,46 @@ std::vector<double> liquid_row(const WindowFields &w, const double z)
   for (unsigned int i = 0; i < g.n_r; ++i)
   {
     const std::size_t lo = static_cast<std::size_t>(k0) * g.n_r + i, hi = lo + g.n_r;
-    q[i] = (1 - a) * (w.films[lo] + w.bridges[lo]) + a * (w.films[hi] + w.bridges[hi]);
+    q[i] = (1 - a) * value(lo) + a * value(hi);
   }
   return q;
+}
+
+
+
+// Q along x at height z: films + bridges per volume, or carried liquid per particle times n_ref.
+std::vector<double>
+liquid_row(const WindowFields &w, const double z, const bool per_particle, const double n_ref)
+{
+  if (!per_particle)
+    return field_row(w, z, [&](const std::size_t k) { return w.films[k] + w.bridges[k]; });
+  std::vector<double>       q = field_row(w, z, [&](const std::size_t k) { return w.carried[k]; });
+  const std::vector<double> n =
+      field_row(w, z, [&](const std::size_t k) { return w.number_density[k]; });
+  for (std::size_t i = 0; i < q.size(); ++i)
+    q[i] = n[i] > 0.0 ? q[i] / n[i] * n_ref : 0.0;
+  return q;
+}
+
+
+
+// (Q(c + s) + Q(c - s)) / 2 at every sample whose mirror image lies on the grid (linear
+// interpolation), Q elsewhere.
+std::vector<double> folded(const std::vector<double> &x, const std::vector<double> &q, double c)
+{
+  std::vector<double> f = q;
+  for (std::size_t i = 0; i < x.size(); ++i)
+  {
+    const double m = 2.0 * c - x[i];
+    if (m < x.front() || m > x.back())
+      continue;
+    const std::size_t j =
+        std::min<std::size_t>(std::upper_bound(x.begin(), x.end(), m) - x.begin(), x.size() - 1);
+    const std::size_t i0 = j == 0 ? 0 : j - 1;
+    const double      a  = x[j] > x[i0] ? (m - x[i0]) / (x[j] - x[i0]) : 0.0;
+    f[i]                 = 0.5 * (q[i] + (1 - a) * q[i0] + a * q[j]);
+  }
+  return f;
 }
 
 
@@ -504,19 +575,30 @@ std::string planar_band_csv(const CGFields &f)
 
 
 
-std::string liquid_front_csv(const std::vector<WindowFields> &windows,
-                             const CGFields                  &averaged,
-                             const std::vector<double>       &heights,
-                             const double                     centre,
-                             const bool                       reference_field)
+LiquidFrontTables liquid_front_tables(const std::vector<WindowFields> &windows,
+                                      const CGFields                  &averaged,
+                                      const std::vector<double>       &heights,
+                                      const LiquidFrontOptions        &options)
 {
-  std::ostringstream out;
+  const double       centre          = options.band_centre;
+  const bool         reference_field = options.reference_field;
+  std::ostringstream out, profiles;
+  profiles << "# Q along x at the front heights per window, as Eq. 6.2 sees it (Q - Q_0(x) + mean "
+              "Q_0 with the initial-field reference); the columns of granflow migrate's "
+              "liquid_profiles.csv\n"
+           << "t,z,x,Q\n"
+           << std::setprecision(10);
   out << "# Eq. 6.2 on the coarse-grained DEM liquid content per time window; x_c, x_peak as "
          "distances from band_centre [m]; W of the time-averaged velocity profile (erf fit, "
          "interpolated to z); Q_0 = "
-      << (reference_field ? "Q(x, z) of the first window" : "mean Q of the first window at z")
-      << " (column Q_0: its mean)\n"
-      << "t,z,band_centre,W,x_c_left,x_c_right,x_peak_left,x_peak_right,Q_max,Q_min,Q_0\n"
+      << (reference_field ? "Q(x, z) of the reference window (t_reference)"
+                          : "mean Q of the reference window at z")
+      << " (column Q_0: its mean); Q = "
+      << (options.per_particle ? "liquid per particle x mean number density of the reference window"
+                               : "liquid (films + bridges) per volume")
+      << (options.fold_sides ? ", averaged over both sides of the centre" : "") << "\n"
+      << "t,z,band_centre,W,x_c_left,x_c_right,x_peak_left,x_peak_right,Q_max,Q_min,Q_0,"
+         "t_reference\n"
       << std::setprecision(10);
   auto put = [&](const double v)
   {
@@ -551,19 +633,39 @@ std::string liquid_front_csv(const std::vector<WindowFields> &windows,
   std::vector<double> x(g.n_r);
   for (unsigned int i = 0; i < g.n_r; ++i)
     x[i] = g.r(i);
+  const auto reference =
+      std::find_if(windows.begin(),
+                   windows.end(),
+                   [&](const WindowFields &w) { return w.time >= options.reference_time; });
+  if (reference == windows.end())
+    throw InputError("Parameter 'Liquid front/Reference time' = " + number(options.reference_time) +
+                     " s is out of range: it must not exceed the mean time of the last window, " +
+                     number(windows.back().time) + " s.");
   for (const double z : heights)
   {
-    const std::vector<double> initial = liquid_row(windows.front(), z);
+    double n_ref = 0.0;
+    for (const double n : field_row(
+             *reference, z, [&](const std::size_t k) { return reference->number_density[k]; }))
+      n_ref += n / g.n_r;
+    auto row = [&](const WindowFields &w)
+    {
+      const std::vector<double> q = liquid_row(w, z, options.per_particle, n_ref);
+      return options.fold_sides ? folded(x, q, centre) : q;
+    };
+    const std::vector<double> initial = row(*reference);
     double                    Q_0     = 0.0;
     for (const double q : initial)
       Q_0 += q / initial.size();
     const double W = width_at(z);
-    for (const WindowFields &w : windows)
+    for (auto window = reference; window != windows.end(); ++window)
     {
-      std::vector<double> q = liquid_row(w, z);
+      const WindowFields &w = *window;
+      std::vector<double> q = row(w);
       if (reference_field) // Q - Q_0(x) + mean Q_0 against the mean: Qt = max(Q - Q_0(x), 0)
         for (std::size_t i = 0; i < q.size(); ++i)
           q[i] += Q_0 - initial[i];
+      for (std::size_t i = 0; i < q.size(); ++i)
+        profiles << w.time << ',' << z << ',' << x[i] << ',' << q[i] << '\n';
       const LiquidFrontRow r = liquid_front_eq62(x, q, centre, Q_0);
       out << w.time << ',' << z << ',' << centre << ',';
       put(W);
@@ -573,10 +675,10 @@ std::string liquid_front_csv(const std::vector<WindowFields> &windows,
       put(r.Q_max);
       out << ',';
       put(r.Q_min);
-      out << ',' << Q_0 << '\n';
+      out << ',' << Q_0 << ',' << reference->time << '\n';
     }
   }
-  return out.str();
+  return {out.str(), profiles.str()};
 }
 
 
@@ -685,12 +787,19 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   {
     dir.write("liquid_series.csv", liquid_series_csv(windows));
     if (!parameters.front_heights.empty())
-      dir.write("liquid_front.csv",
-                liquid_front_csv(windows,
-                                 result.fields,
-                                 parameters.front_heights,
-                                 parameters.band_centre,
-                                 parameters.front_reference == "initial field"));
+    {
+      const LiquidFrontTables tables =
+          liquid_front_tables(windows,
+                              result.fields,
+                              parameters.front_heights,
+                              {parameters.band_centre,
+                               parameters.front_reference == "initial field",
+                               parameters.front_quantity == "liquid per particle",
+                               parameters.fold_sides,
+                               parameters.reference_time});
+      dir.write("liquid_front.csv", tables.fronts);
+      dir.write("liquid_profiles.csv", tables.profiles);
+    }
     std::cout << "cg: " << windows.size() << " time windows of " << parameters.series_window
               << " s; wrote " << dir.file("liquid_series.csv") << std::endl;
   }

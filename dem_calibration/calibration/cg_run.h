@@ -60,6 +60,16 @@ struct CGRunParameters
   /** @brief Q_0 of Eq. 6.2: "initial field" (Q(x, z) of the first window, so wall layering is no
    * front) or "initial mean" (its mean over x at the height). */
   std::string front_reference = "initial field";
+  /** @brief Q of Eq. 6.2: "liquid per volume" (films + bridges per m^3) or "liquid per particle"
+   * (liquid carried per particle, CGNode::liquid_carried / number density, times the mean
+   * number density of the row in the first window: free of the packing-density noise of the
+   * sheared band and of the film-to-bridge shift). */
+  std::string front_quantity = "liquid per volume";
+  /** @brief Average Q(centre + s) and Q(centre - s) before Eq. 6.2 (the cell is symmetric). */
+  bool fold_sides = false;
+  /** @brief Shear time (s) of the reference window: the first window whose mean time is at least
+   * this is Q_0 (initial condition A turns the films into bridges in the first ~0.5 s). */
+  double reference_time = 0;
   ///@}
 
   /** @brief Declare every entry (sections Input, Geometry, Coarse graining, Material, Output). */
@@ -85,25 +95,40 @@ struct WindowFields
   double              time        = 0; ///< mean shear time of the window's snapshots (s)
   std::size_t         n_snapshots = 0;
   Grid                grid;
-  std::vector<double> films, bridges, volume_fraction, omega;
+  std::vector<double> films, bridges, carried, volume_fraction, number_density, omega;
+};
+/** @brief liquid_front.csv and liquid_profiles.csv (`t,z,x,Q`: the rows Eq. 6.2 is applied to). */
+struct LiquidFrontTables
+{
+  std::string fronts, profiles;
+};
+/** @brief How liquid_front.csv turns the windows into Q(x) rows for Eq. 6.2. */
+struct LiquidFrontOptions
+{
+  double band_centre     = 0;     ///< x of the band centre (m)
+  bool   reference_field = true;  ///< Q_0(x) of the first window, else its mean over x
+  bool   per_particle    = false; ///< liquid per particle (times the mean number density)
+  bool   fold_sides      = false; ///< average both sides of the centre first
+  double reference_time  = 0;     ///< the first window at or after this time is Q_0 (s)
 };
 /** @brief The liquid fields of @p fields, at time @p time. */
 WindowFields window_fields(const CGFields &fields, double time);
-/** @brief liquid_series.csv: `t,x,z,Q,liquid_films,liquid_bridges,phi,omega,snapshots`. */
+/** @brief liquid_series.csv:
+ * `t,x,z,Q,liquid_films,liquid_bridges,liquid_carried,phi,number_density,omega,snapshots`. */
 std::string liquid_series_csv(const std::vector<WindowFields> &windows);
 /** @brief planar_band.csv: `z,R_c,W,A,B,fit_rms` (R_c: the band centre x), the erf fit of u_y / v_y
  * (x) per row. */
 std::string planar_band_csv(const CGFields &averaged);
 /**
  * @brief liquid_front.csv with the columns of `granflow migrate` (plus Q_0): Eq. 6.2 at each
- * height for each window; Q_0 from the first window (its field if @p reference_field, else its
- * mean over x at the height); W from the erf fit of the time average @p averaged.
+ * height for each window; Q_0 from the first window (its field or its mean over x at the
+ * height, @p options); W from the erf fit of the time average @p averaged. Also the Q rows
+ * themselves (liquid_profiles.csv).
  */
-std::string liquid_front_csv(const std::vector<WindowFields> &windows,
-                             const CGFields                  &averaged,
-                             const std::vector<double>       &heights,
-                             double                           band_centre,
-                             bool                             reference_field);
+LiquidFrontTables liquid_front_tables(const std::vector<WindowFields> &windows,
+                                      const CGFields                  &averaged,
+                                      const std::vector<double>       &heights,
+                                      const LiquidFrontOptions        &options);
 
 /**
  * @brief Coarse-grain the snapshots selected by @p parameters (those with shear time in

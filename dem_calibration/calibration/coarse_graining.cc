@@ -181,6 +181,7 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
                             s.momentum_flux[4] += m * v[0] * v[2] * psi;
                             s.momentum_flux[5] += m * v[1] * v[2] * psi;
                             s.films += film * psi;
+                            s.carried += film * psi;
                             s.contacts += nc * psi;
                             s.wet_contacts += nw * psi;
                           });
@@ -207,6 +208,10 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
       deposit(planar ? cp[0] : std::hypot(cp[0], cp[1]),
               cp[2],
               [&](Sums &s, double psi) { s.bridges += vb * psi; });
+      for (const Vec3 *centre : {&xi, &xj})
+        deposit(planar ? (*centre)[0] : std::hypot((*centre)[0], (*centre)[1]),
+                (*centre)[2],
+                [&](Sums &s, double psi) { s.carried += 0.5 * vb * psi; });
     }
 
     if (settings.skip_contact_stress)
@@ -286,6 +291,7 @@ CGFields CoarseGrainer::fields() const
       node.volume_fraction = s.volume * vf;
       node.liquid_films    = s.films * vf;
       node.liquid_bridges  = s.bridges * vf;
+      node.liquid_carried  = s.carried * vf;
       for (int k = 0; k < 6; ++k)
         node.contact_stress[k] = s.contact[k] * vf;
       node.valid = M > 0.0 && (R > 0.0 || settings.planar);

@@ -101,6 +101,11 @@ struct CGNode
   double I = 0, p_star = 0, pg_star = 0, Bo = 0;
   /** @brief Liquid volume per volume in films and in bridges (-). */
   double liquid_films = 0, liquid_bridges = 0;
+  /** @brief Liquid volume per volume carried by the particles (-): each film at its particle's
+   * centre, each bridge half at each partner's centre (films + bridges placed at contact points
+   * shift liquid by d/2 where bridges form, which shows as transport near walls and the free
+   * surface). Divided by number_density: the mean liquid per particle. */
+  double liquid_carried = 0;
   /** @brief Mean number of touching contacts and of liquid bridges per particle. */
   double contact_number = 0, wet_contact_number = 0;
   /** @brief Whether particles contributed to this node (density > 0). */
@@ -168,7 +173,7 @@ private:
     std::array<double, 6> momentum_gradient{}; ///< d(P_c)/dR, d(P_c)/dZ for c = r, t, z
     SymTensor             momentum_flux{};
     SymTensor             contact{};
-    double                films = 0, bridges = 0, contacts = 0, wet_contacts = 0;
+    double                films = 0, bridges = 0, carried = 0, contacts = 0, wet_contacts = 0;
   };
 
   template <typename F>

@@ -230,6 +230,9 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
     xs[k] = p.x_min() + (p.x_max() - p.x_min()) * k / (p.samples_across - 1.0);
 
   CsvTable conservation({"t", "total_liquid", "relative_change"});
+  // Q along x at the front heights, every output time: what the D_liq fit against coarse-grained
+  // DEM profiles compares (Sec. 6.3.1 matches the liquid density, Fig. 6.3a)
+  CsvTable                                                 profiles({"t", "z", "x", "Q"});
   std::vector<std::vector<std::pair<double, std::string>>> pvd_records(n_problems);
   if (p.write_fields)
     std::filesystem::create_directories(out.file("fields"));
@@ -257,12 +260,15 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
       const auto     &pr = *problems[one_dim ? h : 0];
       const BandSlice b  = profile->band(z);
       FrontRecord     r;
-      r.t      = t;
-      r.z      = z;
-      r.centre = b.centre;
-      r.width  = b.width;
-      r.front  = liquid_front(xs, pr.sample(xs, z), b.centre, Q_0);
+      r.t                         = t;
+      r.z                         = z;
+      r.centre                    = b.centre;
+      r.width                     = b.width;
+      const std::vector<double> Q = pr.sample(xs, z);
+      r.front                     = liquid_front(xs, Q, b.centre, Q_0);
       report.fronts.push_back(r);
+      for (std::size_t k = 0; k < xs.size(); ++k)
+        profiles.add_row({t, z, xs[k], Q[k]});
     }
 
     if (p.write_fields && (output % p.fields_every == 0 || step == n_steps))
@@ -299,6 +305,7 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
     if (!(worst <= p.conservation_tolerance))
     {
       out.write("liquid_front.csv", liquid_front_csv(report.fronts));
+      out.write("liquid_profiles.csv", profiles.to_string());
       out.write("conservation.csv", conservation.to_string());
       throw ComputationError("total liquid not conserved: relative change " + number(worst, 3) +
                              " at t = " + number(t) +
@@ -320,6 +327,9 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
     report.final_total += pr->total_liquid();
 
   out.write("liquid_front.csv", liquid_front_csv(report.fronts));
+  out.write("liquid_profiles.csv",
+            profiles.to_string({"Q [m^3/m^3] along x (r) [m] at the front heights z [m], every "
+                                "output time t [s]; the samples of Eq. 6.2."}));
   out.write("conservation.csv",
             conservation.to_string({"total liquid: int Q dx dz per unit depth [m^2] (planar), "
                                     "int Q r dr dz per radian [m^3] (ring); sum over the 1D "

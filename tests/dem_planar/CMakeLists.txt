@@ -1,6 +1,6 @@
 # Planar (linear) split-bottom DEM cell with liquid migration, planar coarse-graining and the
 # D_liq fit of Sec. 6.3.1.
-add_executable(dem_planar_test planar_cell_test.cc)
+add_executable(dem_planar_test planar_cell_test.cc liquid_front_options_test.cc)
 target_link_libraries(dem_planar_test granflow_calibration granflow_dem GTest::gtest_main)
 deal_ii_setup_target(dem_planar_test)
 gtest_discover_tests(dem_planar_test PROPERTIES LABELS "dem;migration")

@@ -1,6 +1,7 @@
 #!/bin/bash
-# The D_liq fit (scripts/fit_liquid_diffusivity.py) recovers a known D_liq from synthetic fronts:
-# the continuum model with D_liq = 3e-5 m^2 on a coarse mesh stands in for the DEM liquid_front.csv.
+# The D_liq fit (scripts/fit_liquid_diffusivity.py) recovers a known D_liq from synthetic data:
+# the continuum model with D_liq = 3e-5 m^2 on a coarse mesh stands in for the DEM liquid_front.csv
+# and liquid_profiles.csv; both the profile fit and the front fit must find it.
 # usage: fit_synthetic_test.sh GRANFLOW SOURCE_DIR WORK_DIR
 set -euo pipefail
 granflow=$1 source=$2 work=$3
@@ -14,17 +15,20 @@ common=(--set "Cell/Width=0.066" --set "Cell/Height=0.0176" --set "Shear band/So
         --set "Output/Plot=false" --set "Output/Quiet=true")
 "$granflow" migrate "$source/parameter_files/migrate_planar.prm" "${common[@]}" \
   --set "Migration/Liquid diffusivity=3e-5" --set "Output/Directory=$work/synthetic" > /dev/null
-cp "$work/synthetic/liquid_front.csv" "$work/dem/liquid_front.csv"
-out=$(/usr/bin/python3 "$source/scripts/fit_liquid_diffusivity.py" --dem "$work/dem" \
-  --granflow "$granflow" --migrate "$source/parameter_files/migrate_planar.prm" \
-  --out "$work/fit" --t-min 1 --initial 1e-5 --top-width 0.0088 --exponent 0.6 --q0 0.005 \
-  --time-step 0.05 --cells 66,16 --no-plot)
-echo "$out"
-d=$(awk -F, 'NR == 3 {print $1}' "$work/fit/d_liq_fit.csv")
-rel=$(awk -F, 'NR == 6 {print $3}' "$work/fit/d_liq_fit.csv")
-echo "fitted D_liq = $d (true 3e-5), largest relative front difference $rel"
-awk -v d="$d" 'BEGIN { r = d / 3e-5 - 1; if (r < 0) r = -r; exit !(r < 1e-3) }' \
-  || { echo "FAIL: fitted D_liq $d differs from 3e-5 by more than 0.1 %"; exit 1; }
-awk -v r="$rel" 'BEGIN { exit !(r < 1e-3) }' \
-  || { echo "FAIL: fitted fronts differ by $rel"; exit 1; }
+cp "$work/synthetic/liquid_front.csv" "$work/synthetic/liquid_profiles.csv" "$work/dem/"
+# both residuals: the liquid density profiles (default, Sec. 6.3.1) and the fronts x_c(t)
+for mode in profiles fronts; do
+  out=$(/usr/bin/python3 "$source/scripts/fit_liquid_diffusivity.py" --dem "$work/dem" \
+    --granflow "$granflow" --migrate "$source/parameter_files/migrate_planar.prm" \
+    --out "$work/fit_$mode" --fit-to $mode --t-min 1 --initial 1e-5 --top-width 0.0088 \
+    --exponent 0.6 --q0 0.005 --time-step 0.05 --cells 66,16 --no-plot)
+  echo "$out"
+  d=$(awk -F, 'NR == 3 {print $1}' "$work/fit_$mode/d_liq_fit.csv")
+  rel=$(awk -F, 'NR == 6 {print $3}' "$work/fit_$mode/d_liq_fit.csv")
+  echo "$mode: fitted D_liq = $d (true 3e-5), largest relative front difference $rel"
+  awk -v d="$d" 'BEGIN { r = d / 3e-5 - 1; if (r < 0) r = -r; exit !(r < 1e-3) }' \
+    || { echo "FAIL ($mode): fitted D_liq $d differs from 3e-5 by more than 0.1 %"; exit 1; }
+  awk -v r="$rel" 'BEGIN { exit !(r < 1e-3) }' \
+    || { echo "FAIL ($mode): fitted fronts differ by $rel"; exit 1; }
+done
 echo "PASS"

@@ -62,7 +62,7 @@ TEST(DemPlanarCell, BottomHalvesAndSideWallsMoveAtPlusMinusHalfV)
   Engine              e(1);
   build_system(e, p);
   e.set_time_step(choose_time_step(e, p));
-  const double    v = p.split_velocity;
+  const double v = p.split_velocity;
   // particles are re-sorted by cell at list builds: key the start positions by id
   std::vector<V3> start(e.size());
   for (std::size_t i = 0; i < e.size(); ++i)
@@ -288,4 +288,64 @@ TEST(DemPlanarCoarseGraining, SettledBedGivesLithostaticStressAndTheLiquidConten
     ++checked;
   }
   EXPECT_GE(checked, 5);
+}
+
+// The liquid carried by the particles puts films at the centres and each bridge half at each
+// partner's centre (liquid_bridges stays at the contact point): with a kernel too narrow to
+// reach from one particle to the other, carried / number density at a centre is exactly that
+// particle's film plus half its bridge, and the integral is the total liquid.
+TEST(DemPlanarCoarseGraining, CarriedLiquidSplitsEachBridgeBetweenItsPartners)
+{
+  Snapshot s;
+  s.geometry.type  = "planar split bottom";
+  s.geometry.box_y = 6 * d;
+  s.resize_particles(2);
+  const double film[2] = {20e-12, 5e-12}, Vb = 30e-12;
+  for (std::size_t k = 0; k < 2; ++k)
+  {
+    s.id[k]          = static_cast<std::int64_t>(k + 1);
+    s.position[k]    = {{(k == 0 ? -0.5 : 0.5) * d, 3 * d, 3 * d}};
+    s.radius[k]      = 0.5 * d;
+    s.mass[k]        = 2000 * M_PI / 6 * d * d * d;
+    s.film_volume[k] = film[k];
+  }
+  s.resize_contacts(1);
+  s.contact_i[0]     = 1;
+  s.contact_j[0]     = 2;
+  s.contact_point[0] = {{0, 3 * d, 3 * d}};
+  s.branch[0]        = {{-d, 0, 0}};
+  s.bridge_volume[0] = Vb;
+  s.wet[0]           = 1;
+
+  granflow::calibration::CGSettings cg;
+  cg.planar              = true;
+  cg.planar_length       = s.geometry.box_y;
+  cg.skip_contact_stress = true;
+  cg.width               = 0.15 * d; // cutoff 3 w = 0.45 d < d / 2: a centre sees one particle
+  cg.grid.r_min          = -2 * d;
+  cg.grid.r_max          = 2 * d;
+  cg.grid.z_min          = 1 * d;
+  cg.grid.z_max          = 5 * d;
+  cg.grid.n_r            = 81; // 0.05 d spacing: the centres and the contact point are nodes
+  cg.grid.n_z            = 81;
+  granflow::calibration::CoarseGrainer grainer(cg);
+  grainer.add(s);
+  const auto f = grainer.fields();
+
+  double carried = 0, bridges = 0;
+  for (const auto &n : f.nodes)
+  {
+    carried += n.liquid_carried * f.grid.dr() * f.grid.dz() * s.geometry.box_y;
+    bridges += n.liquid_bridges * f.grid.dr() * f.grid.dz() * s.geometry.box_y;
+  }
+  // 2e-3: node sums of the truncated kernel at 0.33 w spacing (seen: 8e-4 for the bridge)
+  EXPECT_NEAR(carried / (film[0] + film[1] + Vb), 1.0, 2e-3);
+  EXPECT_NEAR(bridges / Vb, 1.0, 2e-3);
+  const auto &a = f.at(30, 40), &b = f.at(50, 40), &c = f.at(40, 40); // x = -d/2, d/2, 0
+  ASSERT_NEAR(a.r, -0.5 * d, 1e-12);
+  ASSERT_NEAR(b.r, 0.5 * d, 1e-12);
+  EXPECT_NEAR(a.liquid_carried / a.number_density, film[0] + 0.5 * Vb, 1e-9 * Vb);
+  EXPECT_NEAR(b.liquid_carried / b.number_density, film[1] + 0.5 * Vb, 1e-9 * Vb);
+  EXPECT_EQ(c.liquid_carried, 0.0); // 0.5 d from both centres: beyond the cutoff
+  EXPECT_GT(c.liquid_bridges, 0.0); // the bridge itself sits at the contact point
 }

@@ -139,13 +139,21 @@ class Continuum:
 
 def profile_table(path, heights, t_min=-1e30, t_max=1e30):
     """liquid_profiles.csv (t, z, x, Q) as {z: (t[n_t], x[n_x], Q[n_t, n_x])}."""
-    table = read_csv(path)
+    if not os.path.isfile(path):
+        fail("no file " + path)
+    with open(path) as f:
+        for skip, line in enumerate(f, start=1):
+            if not line.startswith("#"):
+                break
+    if line.strip().split(",")[:4] != ["t", "z", "x", "Q"]:
+        fail("%s: the columns must be t,z,x,Q" % path)
+    data = np.loadtxt(path, delimiter=",", comments="#", skiprows=skip, ndmin=2)
     out = {}
     for z in heights:
-        at = np.isclose(table["z"], z, rtol=0, atol=1e-9)
+        at = np.isclose(data[:, 1], z, rtol=0, atol=1e-9)
         if not at.any():
             fail("%s has no rows at z = %g m" % (path, z))
-        t, x, q = table["t"][at], table["x"][at], table["Q"][at]
+        t, x, q = data[at, 0], data[at, 2], data[at, 3]
         times = np.unique(t)
         xs = x[t == times[0]]
         grid = q.reshape(times.size, xs.size)
@@ -192,6 +200,8 @@ def main():
     parser.add_argument("--output-interval", type=float, default=0.25,
                         help="continuum output interval [s]")
     parser.add_argument("--cells", default="132,32", help="continuum cells across, vertical")
+    parser.add_argument("--samples", type=int, default=265,
+                        help="continuum samples of Q across the cell (Eq. 6.2, profiles)")
     parser.add_argument("--fit-to", choices=["profiles", "fronts"], default="profiles",
                         help="residuals: the liquid density profiles Q(x, t) at the heights "
                         "(Sec. 6.3.1) or the fronts x_c(t)")
@@ -246,6 +256,7 @@ def main():
         "Time/Output interval": "%.9g" % args.output_interval,
         "Mesh/Cells across": cells[0], "Mesh/Cells vertical": cells[1],
         "Output/Front heights": ", ".join("%.9g" % z for z in args.heights),
+        "Output/Samples across": "%d" % args.samples,
         "Output/Write fields": "false", "Output/Plot": "false", "Output/Quiet": "true"}
     model = Continuum(args, settings, os.path.join(args.out, "work"))
     model.t_ref = t_ref  # the DEM reference window is the continuum's uniform initial state
@@ -335,7 +346,8 @@ def main():
     axes = list(np.atleast_1d(axes))
     all_dem = dem_fronts(os.path.join(args.dem, "liquid_front.csv"), args.heights, args.side,
                          -1e30, 1e30)[0]
-    colours = ["tab:blue", "tab:green", "tab:red", "tab:purple"]
+    colours = ["tab:blue", "tab:green", "tab:red", "tab:purple", "tab:orange", "tab:brown",
+               "tab:cyan", "tab:olive"]
     for k, z in enumerate(args.heights):
         c = colours[k % len(colours)]
         t, x = all_dem[z]

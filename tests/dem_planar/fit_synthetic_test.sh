@@ -11,7 +11,8 @@ common=(--set "Cell/Width=0.066" --set "Cell/Height=0.0176" --set "Shear band/So
         --set "Shear band/Width exponent=0.6" --set "Migration/Initial liquid density=0.005"
         --set "Time/End time=6" --set "Time/Time step=0.05" --set "Time/Output interval=0.25"
         --set "Mesh/Cells across=66" --set "Mesh/Cells vertical=16"
-        --set "Output/Front heights=0.008, 0.012" --set "Output/Write fields=false"
+        --set "Output/Front heights=0.008, 0.012" --set "Output/Samples across=265"
+        --set "Output/Write fields=false"
         --set "Output/Plot=false" --set "Output/Quiet=true")
 "$granflow" migrate "$source/parameter_files/migrate_planar.prm" "${common[@]}" \
   --set "Migration/Liquid diffusivity=3e-5" --set "Output/Directory=$work/synthetic" > /dev/null

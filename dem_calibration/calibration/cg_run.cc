@@ -214,17 +214,18 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "Q_0 of Eq. 6.2: 'initial field' uses Q(x, z) of the reference window "
                       "(structure next to the walls is then no front), 'initial mean' its mean "
                       "over x at the height.");
-    prm.declare_entry("Front quantity",
-                      "liquid per volume",
-                      Selection("liquid per volume|liquid per particle"),
-                      "Q of Eq. 6.2: 'liquid per volume' = (films + bridges at the contact "
-                      "points) per m^3; 'liquid per particle' = the liquid the particles carry "
-                      "(films, half of each bridge at each partner's centre) divided by the "
-                      "number density, times the mean number density of the row in the first "
-                      "window (same units; without the packing-density noise of the sheared "
-                      "band, which Eq. 6.1 does not have, and without the d/2 shift of liquid "
-                      "when films turn into bridges, which shows as transport near walls and "
-                      "the free surface).");
+    prm.declare_entry(
+        "Front quantity",
+        "liquid per volume",
+        Selection("liquid per volume|liquid per particle"),
+        "Q of Eq. 6.2: 'liquid per volume' = (films + bridges at the contact "
+        "points) per m^3; 'liquid per particle' = the liquid the particles carry "
+        "(films, half of each bridge at each partner's centre) divided by the "
+        "number density, times the mean number density of the row in the "
+        "reference window (same units; without the packing-density noise of the sheared "
+        "band, which Eq. 6.1 does not have, and without the d/2 shift of liquid "
+        "when films turn into bridges, which shows as transport near walls and "
+        "the free surface).");
     prm.declare_entry("Reference time",
                       "0",
                       Double(0),

@@ -57,12 +57,12 @@ struct CGRunParameters
   std::vector<double> front_heights;
   /** @brief Band centre x (m) for Eq. 6.2. */
   double band_centre = 0;
-  /** @brief Q_0 of Eq. 6.2: "initial field" (Q(x, z) of the first window, so wall layering is no
-   * front) or "initial mean" (its mean over x at the height). */
+  /** @brief Q_0 of Eq. 6.2: "initial field" (Q(x, z) of the reference window, so wall layering is
+   * no front) or "initial mean" (its mean over x at the height). */
   std::string front_reference = "initial field";
   /** @brief Q of Eq. 6.2: "liquid per volume" (films + bridges per m^3) or "liquid per particle"
    * (liquid carried per particle, CGNode::liquid_carried / number density, times the mean
-   * number density of the row in the first window: free of the packing-density noise of the
+   * number density of the row in the reference window: free of the packing-density noise of the
    * sheared band and of the film-to-bridge shift). */
   std::string front_quantity = "liquid per volume";
   /** @brief Average Q(centre + s) and Q(centre - s) before Eq. 6.2 (the cell is symmetric). */
@@ -106,7 +106,7 @@ struct LiquidFrontTables
 struct LiquidFrontOptions
 {
   double band_centre     = 0;     ///< x of the band centre (m)
-  bool   reference_field = true;  ///< Q_0(x) of the first window, else its mean over x
+  bool   reference_field = true;  ///< Q_0(x) of the reference window, else its mean over x
   bool   per_particle    = false; ///< liquid per particle (times the mean number density)
   bool   fold_sides      = false; ///< average both sides of the centre first
   double reference_time  = 0;     ///< the first window at or after this time is Q_0 (s)
@@ -121,7 +121,7 @@ std::string liquid_series_csv(const std::vector<WindowFields> &windows);
 std::string planar_band_csv(const CGFields &averaged);
 /**
  * @brief liquid_front.csv with the columns of `granflow migrate` (plus Q_0): Eq. 6.2 at each
- * height for each window; Q_0 from the first window (its field or its mean over x at the
+ * height for each window; Q_0 from the reference window (its field or its mean over x at the
  * height, @p options); W from the erf fit of the time average @p averaged. Also the Q rows
  * themselves (liquid_profiles.csv).
  */

@@ -336,6 +336,10 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
   positive(cutoff_widths, "Coarse graining/Cutoff");
   positive(line_points_per_width, "Coarse graining/Line integral points per width");
   positive(contact_stiffness, "Material/Contact stiffness");
+  if (series_window > 0.0 && reference_time > end_time)
+    throw InputError("Parameter 'Liquid front/Reference time' = " + number(reference_time) +
+                     " s is out of range: it must be <= 'Input/End time' = " + number(end_time) +
+                     " s (the reference window lies in the snapshots read).");
   if (end_time < start_time)
     throw InputError("Parameter 'Input/End time' = " + number(end_time) +
                      " is out of range: it must be >= 'Input/Start time' = " + number(start_time) +

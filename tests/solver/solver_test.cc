@@ -674,10 +674,12 @@ TEST(SolverParameters, GeometryValidation)
 TEST(Mpi, TwoRanksEqualOneRank)
 {
   const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
-  Case               all("refinement_study.prm", {}, "mpi_world");
-  SolveReport        r_all = all.solve(MPI_COMM_WORLD);
-  Case               self("refinement_study.prm", {}, "mpi_self_" + std::to_string(rank));
-  SolveReport        r_self = self.solve(MPI_COMM_SELF);
+  // the world size in the names: ctest runs this test on 1 and on 2 ranks, possibly at once
+  const std::string ranks = std::to_string(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD));
+  Case              all("refinement_study.prm", {}, "mpi_world_np" + ranks);
+  SolveReport       r_all = all.solve(MPI_COMM_WORLD);
+  Case self("refinement_study.prm", {}, "mpi_self_np" + ranks + "_rank" + std::to_string(rank));
+  SolveReport r_self = self.solve(MPI_COMM_SELF);
   EXPECT_NEAR(
       r_all.torques.rotating, r_self.torques.rotating, 1e-8 * std::abs(r_self.torques.rotating));
   for (std::size_t k = 0; k < r_all.bands.size(); ++k)

@@ -19,8 +19,8 @@ Profiles: DEM liquid_profiles.csv (granflow cg: the rows Eq. 6.2 sees, t, z, x, 
 continuum liquid_profiles.csv, interpolated to the DEM x and linearly in time to the window
 times, both as Q / Q_0 (the DEM Q_0 of each height); all samples at all heights and windows with
 t >= t_min are residuals. The continuum starts, uniform, at the DEM reference window
-(t_reference of liquid_front.csv). The DEM noise is
-correlated in x, so the standard error of a profile fit is a lower bound.
+(t_reference of liquid_front.csv). The DEM noise is correlated in x, so the standard error of a
+profile fit is a lower bound.
 
 Writes OUT/d_liq_fit.csv (D_liq, standard error, band, residuals), OUT/front_trajectories.csv
 (t, z, DEM and continuum x_c, relative difference), OUT/front_trajectories.png and the best
@@ -216,19 +216,21 @@ def main():
     if args.compare_from < 0:
         args.compare_from = args.t_min
     args.heights = [float(z) for z in args.heights.split(",")]
-    args.fit_heights = ([float(z) for z in args.fit_heights.split(",")] if args.fit_heights
-                        else list(args.heights))
-    if not all(any(math.isclose(z, h, abs_tol=1e-9) for h in args.heights)
-               for z in args.fit_heights):
-        fail("--fit-heights must be a subset of --heights")
-    args.fit_heights = [h for h in args.heights
-                        if any(math.isclose(z, h, abs_tol=1e-9) for z in args.fit_heights)]
+    if args.fit_heights:
+        wanted = [float(z) for z in args.fit_heights.split(",")]
+        args.fit_heights = [h for h in args.heights
+                            if any(math.isclose(z, h, abs_tol=1e-9) for z in wanted)]
+        if len(args.fit_heights) != len(set(wanted)):
+            fail("--fit-heights must be a subset of --heights")
+    else:
+        args.fit_heights = list(args.heights)
     if not (args.initial > 0):
         fail("--initial must be > 0")
     os.makedirs(args.out, exist_ok=True)
 
-    fronts, dem_q0, t_ref, dem_q0_at = dem_fronts(os.path.join(args.dem, "liquid_front.csv"), args.heights,
-                                args.side, min(args.t_min, args.compare_from), args.t_max)
+    fronts, dem_q0, t_ref, dem_q0_at = dem_fronts(
+        os.path.join(args.dem, "liquid_front.csv"), args.heights, args.side,
+        min(args.t_min, args.compare_from), args.t_max)
     dem_profiles = None
     if args.fit_to == "profiles":
         dem_profiles = profile_table(os.path.join(args.dem, "liquid_profiles.csv"),
@@ -262,7 +264,7 @@ def main():
     model.t_ref = t_ref  # the DEM reference window is the continuum's uniform initial state
 
     def residuals(log_d):
-        c = model.fronts(math.exp(log_d[0]))
+        c = model.fronts(math.exp(log_d[0]))  # runs granflow migrate; profiles() reads that run
         res = []
         if dem_profiles is not None:
             continuum = model.profiles()

@@ -1,4 +1,5 @@
-// `granflow dem FILE.prm [--restart DIR]`: a DEM run of the split-bottom cell (or a periodic box).
+// `granflow dem FILE.prm [--restart DIR | --start-from DIR] [--export-lammps DIR]`: a DEM run of
+// the split-bottom cell (or a periodic box).
 #include "app/commands.h"
 
 #include "core/run_directory.h"
@@ -24,8 +25,25 @@ void add_dem_commands(CLI::App &app)
                   "parameter file must be given. Bitwise identical to an uninterrupted run with "
                   "the same thread count.")
       ->type_name("DIR");
+  auto start_from = std::make_shared<std::string>();
+  dem->add_option("--start-from",
+                  *start_from,
+                  "Start a new run (in 'DEM/Output directory') from the sheared or prepared "
+                  "state of the run in DIR. 'DEM/Geometry/Wedge angle' may be a whole multiple "
+                  "of that run's wedge (e.g. 360 for a 60 deg run): the state is replicated, so "
+                  "the wider wedge or full ring has the same particles, walls and contacts. "
+                  "End time counts from that run's start of shear.")
+      ->type_name("DIR");
+  auto export_lammps = std::make_shared<std::string>();
+  dem->add_option("--export-lammps",
+                  *export_lammps,
+                  "Write the state as a LAMMPS data file, input deck and granflow cg parameter "
+                  "file into DIR instead of shearing: after the preparation (which is run, and "
+                  "checkpointed, so --restart can shear the same state in granflow), or the "
+                  "state of --restart/--start-from. A wedge is exported as the full ring.")
+      ->type_name("DIR");
   dem->callback(
-      [options, restart]
+      [options, restart, start_from, export_lammps]
       {
         dealii::ParameterHandler prm;
         if (!prepare_parameters(*options, prm, dem::DemParameters::declare_parameters))
@@ -35,7 +53,17 @@ void add_dem_commands(CLI::App &app)
         RunDirectory directory(restart->empty() ? parameters.output_directory : *restart);
         if (restart->empty())
           directory.record_parameters(options->input, prm);
-        dem::DemRun run(parameters, *restart);
+        dem::DemRun run(parameters, *restart, *start_from);
+        if (!export_lammps->empty())
+        {
+          const std::string warnings = run.export_lammps(*export_lammps, true);
+          if (!warnings.empty())
+            std::cerr << "dem: warning: " << warnings;
+          std::cout << "dem: LAMMPS deck written to " << *export_lammps
+                    << "/in.granflow (data.granflow, cg_lammps.prm); run it there with "
+                       "'mpirun -np N lmp -in in.granflow'\n";
+          return;
+        }
         std::cout << run.run(true);
       });
 }

@@ -2,8 +2,9 @@
 # Install everything granflow needs on a fresh Debian 12 machine (run as root).
 # Idempotent: when every package is present it only checks and says so.
 #   scripts/install_dependencies.sh [--benchmarks]
-# --benchmarks also installs LAMMPS (Debian package lammps) for benchmarks/dem/run_benchmark.sh;
-# the build, the tests and CI do not need it.
+# LAMMPS (Debian package lammps) is installed always: tests run it to check the DEM export and
+# the importer on dumps it writes. --benchmarks is accepted for older instructions (it adds
+# nothing now).
 set -euo pipefail
 
 packages=(
@@ -13,13 +14,13 @@ packages=(
   libdeal.ii-dev openmpi-bin libhdf5-openmpi-dev
   # libraries used directly
   libcli11-dev nlohmann-json3-dev libgsl-dev
-  # tests
-  libgtest-dev libgmock-dev numdiff
-  # plots
-  python3 python3-matplotlib python3-numpy
+  # tests: LAMMPS runs the exported DEM decks and writes dumps for the importer tests
+  libgtest-dev libgmock-dev numdiff lammps
+  # plots, DEM comparisons (snapshots are HDF5)
+  python3 python3-matplotlib python3-numpy python3-scipy python3-h5py
 )
 if [ "${1:-}" = --benchmarks ]; then
-  packages+=(lammps)
+  :
 elif [ $# -gt 0 ]; then
   echo "install_dependencies: unknown option '$1' (allowed: --benchmarks)" >&2
   exit 2

@@ -80,10 +80,26 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "Format lammps: the dump local file of pair forces; format mercury: the "
                       ".fstat file. Empty: no contacts (no contact stress).");
     prm.declare_entry("Contact columns",
-                      "c_1[1], c_1[2], c_2[1], c_2[2], c_2[3]",
-                      List(dealii::Patterns::Anything(), 5, 5),
+                      "c_1[1], c_1[2], c_2[1], c_2[2], c_2[3], c_2[4], c_2[5], c_2[6]",
+                      List(dealii::Patterns::Anything(), 5, 8),
                       "Format lammps: names of the local-dump columns with the id of atom 1, the "
-                      "id of atom 2 and the force (fx, fy, fz) on atom 1 by atom 2 [N].");
+                      "id of atom 2, the normal force (fx, fy, fz of compute pair/local) and the "
+                      "tangential force (p1, p2, p3 of compute pair/local for the granular pair "
+                      "styles) on atom 1 by atom 2 [N]: 8 names; 5 (no tangential force) only "
+                      "with 'Contact force = normal only'.");
+    prm.declare_entry("Contact force",
+                      "normal and tangential",
+                      Selection("normal and tangential|normal only"),
+                      "Format lammps: 'normal only' accepts a contact dump without the tangential "
+                      "force (LAMMPS' fx fy fz of the granular styles): the contact stress then "
+                      "misses friction.");
+    prm.declare_entry("Mean velocity columns",
+                      "",
+                      List(dealii::Patterns::Anything(), 0, 3),
+                      "Format lammps: three particle-dump columns with the velocity averaged "
+                      "since the previous dump (fix ave/atom 1 N N ...), cylindrical (v_r, "
+                      "v_theta, v_z) [m/s] for the split-bottom ring, Cartesian otherwise; empty: "
+                      "none (the instantaneous velocities are averaged).");
     prm.declare_entry("Fixed types",
                       "",
                       List(Integer()),
@@ -164,6 +180,16 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       Bool(),
                       "Average fixed (wall) particles as material too; default: they are the "
                       "boundary and their contacts are integrated from the contact point only.");
+    prm.declare_entry("Velocity",
+                      "time-averaged",
+                      Selection("time-averaged|instantaneous"),
+                      "Particle velocities of the velocity field: 'time-averaged' (each "
+                      "snapshot's velocities averaged over every step since the previous one, "
+                      "where the snapshot carries them: granflow dem snapshots, LAMMPS dumps with "
+                      "'Input/Mean velocity columns'; snapshots without them count with their "
+                      "instantaneous velocities and cg_summary.json says how many) or "
+                      "'instantaneous' (the velocities at the snapshot instants, which carry the "
+                      "elastic vibrations of the packing).");
   }
   prm.leave_subsection();
 
@@ -251,10 +277,12 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     const std::string f = prm.get("Format");
     format = f == "granflow" ? Format::granflow : f == "lammps" ? Format::lammps : Format::mercury;
-    snapshot_files         = split_list(prm.get("Snapshot files"));
-    particle_file          = prm.get("Particle file");
-    contact_file           = prm.get("Contact file");
-    import.contact_columns = split_list(prm.get("Contact columns"));
+    snapshot_files               = split_list(prm.get("Snapshot files"));
+    particle_file                = prm.get("Particle file");
+    contact_file                 = prm.get("Contact file");
+    import.contact_columns       = split_list(prm.get("Contact columns"));
+    import.normal_force_only     = prm.get("Contact force") == "normal only";
+    import.mean_velocity_columns = split_list(prm.get("Mean velocity columns"));
     import.fixed_types.clear();
     for (const auto &t : split_list(prm.get("Fixed types")))
       import.fixed_types.push_back(std::stoi(t));
@@ -281,18 +309,19 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
 
   prm.enter_subsection("Coarse graining");
   {
-    kernel                = Kernel::type_from_string(prm.get("Kernel"));
-    width                 = prm.get_double("Width");
-    width_in_diameters    = prm.get("Width unit") == "diameters";
-    cutoff_widths         = prm.get_double("Cutoff");
-    n_r                   = prm.get_integer("Radial nodes");
-    n_z                   = prm.get_integer("Vertical nodes");
-    r_min                 = prm.get_double("r min");
-    r_max                 = prm.get_double("r max");
-    z_min                 = prm.get_double("z min");
-    z_max                 = prm.get_double("z max");
-    line_points_per_width = prm.get_double("Line integral points per width");
-    include_fixed         = prm.get_bool("Include fixed particles");
+    kernel                 = Kernel::type_from_string(prm.get("Kernel"));
+    width                  = prm.get_double("Width");
+    width_in_diameters     = prm.get("Width unit") == "diameters";
+    cutoff_widths          = prm.get_double("Cutoff");
+    n_r                    = prm.get_integer("Radial nodes");
+    n_z                    = prm.get_integer("Vertical nodes");
+    r_min                  = prm.get_double("r min");
+    r_max                  = prm.get_double("r max");
+    z_min                  = prm.get_double("z min");
+    z_max                  = prm.get_double("z max");
+    line_points_per_width  = prm.get_double("Line integral points per width");
+    include_fixed          = prm.get_bool("Include fixed particles");
+    time_averaged_velocity = prm.get("Velocity") == "time-averaged";
   }
   prm.leave_subsection();
 
@@ -388,6 +417,7 @@ CGSettings CGRunParameters::settings(const dem::CellGeometry &g) const
   s.rotation_frequency         = g.rotation_frequency;
   s.line_points_per_width      = line_points_per_width;
   s.include_fixed_particles    = include_fixed;
+  s.time_averaged_velocity     = time_averaged_velocity;
   s.material.particle_diameter = g.mean_diameter;
   s.material.particle_density  = g.particle_density;
   s.material.gravity           = g.gravity;
@@ -814,34 +844,40 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   nlohmann::json   j;
   j["snapshots_read"]     = result.snapshots_read;
   j["snapshots_averaged"] = result.fields.n_snapshots;
-  j["time_begin_s"]       = result.fields.time_begin;
-  j["time_end_s"]         = result.fields.time_end;
-  j["total_mass_kg"]      = result.fields.total_mass;
-  j["kernel"]             = s.kernel == Kernel::Type::gaussian ? "gaussian" : "lucy";
-  j["width_m"]            = s.width;
-  j["grid"]               = {{"r_min", s.grid.r_min},
-                             {"r_max", s.grid.r_max},
-                             {"z_min", s.grid.z_min},
-                             {"z_max", s.grid.z_max},
-                             {"n_r", s.grid.n_r},
-                             {"n_z", s.grid.n_z}};
-  j["geometry"]           = {{"type", g.type},
-                             {"R_i", g.inner_radius},
-                             {"R_s", g.split_radius},
-                             {"R_o", g.outer_radius},
-                             {"H", g.fill_height},
-                             {"wedge_angle_deg", g.wedge_angle},
-                             {"rotation_frequency", g.rotation_frequency},
-                             {"gravity", g.gravity},
-                             {"particle_density", g.particle_density},
-                             {"mean_diameter", g.mean_diameter}};
-  j["material"]           = {{"contact_stiffness", s.material.contact_stiffness},
-                             {"surface_tension", s.material.surface_tension},
-                             {"contact_angle_deg", parameters.contact_angle_deg}};
+  j["velocity"]           = s.time_averaged_velocity ? "time-averaged" : "instantaneous";
+  j["snapshots_with_time_averaged_velocity"] = result.fields.n_time_averaged;
+  j["mean_velocity_steps_per_snapshot"]      = result.fields.mean_velocity_steps;
+  j["time_begin_s"]                          = result.fields.time_begin;
+  j["time_end_s"]                            = result.fields.time_end;
+  j["total_mass_kg"]                         = result.fields.total_mass;
+  j["kernel"]   = s.kernel == Kernel::Type::gaussian ? "gaussian" : "lucy";
+  j["width_m"]  = s.width;
+  j["grid"]     = {{"r_min", s.grid.r_min},
+                   {"r_max", s.grid.r_max},
+                   {"z_min", s.grid.z_min},
+                   {"z_max", s.grid.z_max},
+                   {"n_r", s.grid.n_r},
+                   {"n_z", s.grid.n_z}};
+  j["geometry"] = {{"type", g.type},
+                   {"R_i", g.inner_radius},
+                   {"R_s", g.split_radius},
+                   {"R_o", g.outer_radius},
+                   {"H", g.fill_height},
+                   {"wedge_angle_deg", g.wedge_angle},
+                   {"rotation_frequency", g.rotation_frequency},
+                   {"gravity", g.gravity},
+                   {"particle_density", g.particle_density},
+                   {"mean_diameter", g.mean_diameter}};
+  j["material"] = {{"contact_stiffness", s.material.contact_stiffness},
+                   {"surface_tension", s.material.surface_tension},
+                   {"contact_angle_deg", parameters.contact_angle_deg}};
   dir.write("cg_summary.json", j.dump(2) + "\n");
   std::cout << "cg: averaged " << result.fields.n_snapshots << " of " << result.snapshots_read
-            << " snapshots onto " << s.grid.n_r << " x " << s.grid.n_z << " nodes; wrote "
-            << dir.file("cg_fields.csv") << std::endl;
+            << " snapshots onto " << s.grid.n_r << " x " << s.grid.n_z << " nodes ("
+            << (s.time_averaged_velocity ? std::to_string(result.fields.n_time_averaged) +
+                                               " with time-averaged velocities"
+                                         : std::string("instantaneous velocities"))
+            << "); wrote " << dir.file("cg_fields.csv") << std::endl;
   return result;
 }
 } // namespace granflow::calibration

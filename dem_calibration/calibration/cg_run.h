@@ -41,8 +41,9 @@ struct CGRunParameters
   double       cutoff_widths      = 3.0;
   unsigned int n_r = 47, n_z = 47;
   double       r_min = 0, r_max = 0, z_min = 0, z_max = 0; ///< max <= min: from the geometry
-  double       line_points_per_width = 8.0;
-  bool         include_fixed         = false;
+  double       line_points_per_width  = 8.0;
+  bool         include_fixed          = false;
+  bool         time_averaged_velocity = true;
 
   double contact_stiffness = 120.0, surface_tension = 0.0, contact_angle_deg = 20.0;
 

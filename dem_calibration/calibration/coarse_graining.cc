@@ -145,6 +145,12 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
 
   const bool planar        = settings.planar;
   double     snapshot_mass = 0.0;
+  const bool use_mean      = settings.time_averaged_velocity && !snap.mean_velocity.empty();
+  if (use_mean)
+  {
+    ++time_averaged_snapshots;
+    mean_velocity_steps += double(snap.mean_velocity_samples);
+  }
   for (std::size_t p = 0; p < n; ++p)
   {
     if (!is_material(p))
@@ -155,6 +161,7 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
     const double theta = planar ? 0.0 : std::atan2(x[1], x[0]);
     const double m     = snap.mass[p];
     const Vec3   v     = cylindrical_vector(snap.velocity[p], theta);
+    const Vec3   u     = use_mean ? cylindrical_vector(snap.mean_velocity[p], theta) : v;
     const double vol   = 4.0 / 3.0 * M_PI * std::pow(snap.radius[p], 3);
     const double film  = snap.film_volume[p];
     const double nc = n_contacts[p], nw = n_wet[p];
@@ -170,9 +177,9 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
                             s.mass_gradient[1] += m * dZ;
                             for (int a = 0; a < 3; ++a)
                             {
-                              s.momentum[a] += m * v[a] * psi;
-                              s.momentum_gradient[2 * a] += m * v[a] * dR;
-                              s.momentum_gradient[2 * a + 1] += m * v[a] * dZ;
+                              s.momentum[a] += m * u[a] * psi;
+                              s.momentum_gradient[2 * a] += m * u[a] * dR;
+                              s.momentum_gradient[2 * a + 1] += m * u[a] * dZ;
                             }
                             s.momentum_flux[0] += m * v[0] * v[0] * psi;
                             s.momentum_flux[1] += m * v[1] * v[1] * psi;
@@ -259,12 +266,15 @@ void CoarseGrainer::add(const dem::Snapshot &snap)
 CGFields CoarseGrainer::fields() const
 {
   CGFields out;
-  out.grid        = settings.grid;
-  out.n_snapshots = snapshots;
-  out.time_begin  = first_time;
-  out.time_end    = last_time;
-  out.total_mass  = snapshots ? mass_sum / snapshots : 0.0;
-  out.planar      = settings.planar;
+  out.grid            = settings.grid;
+  out.n_snapshots     = snapshots;
+  out.n_time_averaged = time_averaged_snapshots;
+  out.mean_velocity_steps =
+      time_averaged_snapshots ? mean_velocity_steps / double(time_averaged_snapshots) : 0.0;
+  out.time_begin = first_time;
+  out.time_end   = last_time;
+  out.total_mass = snapshots ? mass_sum / snapshots : 0.0;
+  out.planar     = settings.planar;
   out.nodes.resize(sums.size());
   const Grid               &g   = settings.grid;
   const double              n   = snapshots ? static_cast<double>(snapshots) : 1.0;

@@ -75,6 +75,9 @@ struct CGSettings
   bool skip_contact_stress = false;
   /** @brief Relative wall speed v_y (m/s) of the planar cell for omega = u_y / v_y; 0: 0. */
   double split_velocity = 0;
+  /** @brief Momentum from the snapshots' time-averaged particle velocities where they carry
+   * them (dem::Snapshot::mean_velocity); the kinetic stress keeps the instantaneous ones. */
+  bool time_averaged_velocity = true;
 };
 
 /** @brief The coarse-grained, time-averaged continuum fields at one grid node (SI). */
@@ -119,6 +122,10 @@ struct CGFields
   std::vector<CGNode> nodes;
   /** @brief Number of snapshots averaged. */
   std::size_t n_snapshots = 0;
+  /** @brief How many of them contributed time-averaged velocities, and the mean number of
+   * steps averaged per such snapshot. */
+  std::size_t n_time_averaged     = 0;
+  double      mean_velocity_steps = 0;
   /** @brief First and last time averaged (s). */
   double time_begin = 0, time_end = 0;
   /** @brief Total particle mass in the snapshots, averaged (kg). */
@@ -186,6 +193,8 @@ private:
   std::vector<Sums> sums;
   std::size_t       snapshots  = 0;
   double            first_time = 0, last_time = 0, mass_sum = 0;
+  std::size_t       time_averaged_snapshots = 0;
+  double            mean_velocity_steps     = 0;
 };
 
 /** @brief cg_fields.csv: header comment with units, a header row of names, one row per node. */

@@ -194,8 +194,23 @@ void read_lammps(const std::string      &particle_file,
     if (!local)
       throw InputError("cannot open the LAMMPS contact dump '" + contact_file + "'.");
   }
-  if (options.contact_columns.size() != 5)
-    throw InputError("LAMMPS import: 'Contact columns' needs 5 names (id1, id2, fx, fy, fz).");
+  const std::size_t n_columns = options.contact_columns.size();
+  if (n_columns == 5 && !options.normal_force_only)
+    throw InputError(
+        "LAMMPS import: 'Input/Contact columns' names 5 columns (ids, fx fy fz): for LAMMPS' "
+        "granular pair styles fx fy fz of compute pair/local are the normal force only, so the "
+        "contact stress would miss friction. Add the tangential force (p1 p2 p3 of compute "
+        "pair/local) as names 6-8, or set 'Input/Contact force = normal only' to accept that.");
+  if (n_columns != 5 && n_columns != 8)
+    throw InputError("LAMMPS import: 'Input/Contact columns' needs 8 names (id1, id2, the normal "
+                     "force fx fy fz and the tangential force on atom 1), or 5 with 'Contact "
+                     "force = normal only'; got " +
+                     std::to_string(n_columns) + ".");
+  if (!options.mean_velocity_columns.empty() && options.mean_velocity_columns.size() != 3)
+    throw InputError("LAMMPS import: 'Input/Mean velocity columns' needs 3 names or none; got " +
+                     std::to_string(options.mean_velocity_columns.size()) + ".");
+  const bool    cylindrical_mean = options.geometry.type == "split bottom";
+  std::uint64_t previous_step    = 0;
 
   std::size_t line_a = 0, line_c = 0;
   DumpBlock   a, c;
@@ -224,6 +239,11 @@ void read_lammps(const std::string      &particle_file,
                            s += n + " ";
                          return s;
                        }());
+    int cmean[3] = {-1, -1, -1};
+    for (std::size_t q = 0; q < options.mean_velocity_columns.size(); ++q)
+      if ((cmean[q] = a.column(options.mean_velocity_columns[q])) < 0)
+        throw InputError("'" + particle_file + "': no column '" + options.mean_velocity_columns[q] +
+                         "' (parameter 'Input/Mean velocity columns').");
     dem::Snapshot s;
     s.geometry   = options.geometry;
     s.step       = a.step;
@@ -242,6 +262,18 @@ void read_lammps(const std::string      &particle_file,
       const bool fixed = std::find(options.fixed_types.begin(), options.fixed_types.end(), type) !=
                          options.fixed_types.end();
       index[id] = s.n_particles();
+      if (cmean[0] >= 0)
+      {
+        const double a0 = row[cmean[0]], a1 = row[cmean[1]], a2 = row[cmean[2]];
+        if (cylindrical_mean)
+        {
+          const double r = std::hypot(row[cx], row[cy]);
+          const double c = r > 0 ? row[cx] / r : 1.0, sn = r > 0 ? row[cy] / r : 0.0;
+          s.mean_velocity.push_back({{c * a0 - sn * a1, sn * a0 + c * a1, a2}});
+        }
+        else
+          s.mean_velocity.push_back({{a0, a1, a2}});
+      }
       push_particle(s,
                     id,
                     {{row[cx], row[cy], row[cz]}},
@@ -258,10 +290,13 @@ void read_lammps(const std::string      &particle_file,
       have_c = read_block(local, contact_file, line_c, c);
       c_done = !have_c;
     }
+    if (cmean[0] >= 0)
+      s.mean_velocity_samples = a.step - previous_step;
+    previous_step = a.step;
     if (have_c && c.step == a.step)
     {
-      int k[5];
-      for (int q = 0; q < 5; ++q)
+      int k[8];
+      for (std::size_t q = 0; q < n_columns; ++q)
       {
         k[q] = c.column(options.contact_columns[q]);
         if (k[q] < 0)
@@ -286,15 +321,17 @@ void read_lammps(const std::string      &particle_file,
           }
         const double l = norm(b), ri = s.radius[it->second], rj = s.radius[jt->second];
         const double overlap = ri + rj - l;
-        const double t       = l > 0 ? (ri - 0.5 * overlap) / l : 0.0;
-        const Vec3  &xi      = s.position[it->second];
-        add_contact(s,
-                    i,
-                    j,
-                    {{xi[0] - t * b[0], xi[1] - t * b[1], xi[2] - t * b[2]}},
-                    {{row[k[2]], row[k[3]], row[k[4]]}},
-                    b,
-                    overlap);
+        Vec3         force{{row[k[2]], row[k[3]], row[k[4]]}};
+        if (n_columns == 8)
+          for (int d = 0; d < 3; ++d)
+            force[d] += row[k[5 + d]];
+        // neighbour pairs within the cut-off that do not touch carry no force (dry LAMMPS)
+        if (overlap <= 0 && force[0] == 0 && force[1] == 0 && force[2] == 0)
+          continue;
+        const double t  = l > 0 ? (ri - 0.5 * overlap) / l : 0.0;
+        const Vec3  &xi = s.position[it->second];
+        add_contact(
+            s, i, j, {{xi[0] - t * b[0], xi[1] - t * b[1], xi[2] - t * b[2]}}, force, b, overlap);
       }
     }
     callback(s);

@@ -22,11 +22,25 @@ struct ImportOptions
   double time_step = 0.0;
   /**
    * @brief LAMMPS contacts: names of the local-dump columns holding the id of atom 1, of atom 2,
-   * and the force on atom 1 by atom 2 (fx, fy, fz), e.g. from
-   * `compute 1 all property/local patom1 patom2` and `compute 2 all pair/local fx fy fz`
-   * dumped as `dump 1 all local N file c_1[1] c_1[2] c_2[1] c_2[2] c_2[3]`.
+   * the normal force on atom 1 by atom 2 (fx, fy, fz) and the tangential force on atom 1
+   * (p1, p2, p3), e.g. from `compute 1 all property/local patom1 patom2 cutoff radius` and
+   * `compute 2 all pair/local fx fy fz p1 p2 p3 cutoff radius` dumped as
+   * `dump 1 all local N file c_1[1] c_1[2] c_2[1] c_2[2] c_2[3] c_2[4] c_2[5] c_2[6]`.
+   * For LAMMPS' granular pair styles (gran/\*, granular) `fx fy fz` of compute pair/local are
+   * the normal force only: the tangential (friction) force is in p1-p3. Five names (no
+   * tangential columns) are accepted only with normal_force_only.
    */
-  std::vector<std::string> contact_columns = {"c_1[1]", "c_1[2]", "c_2[1]", "c_2[2]", "c_2[3]"};
+  std::vector<std::string> contact_columns = {
+      "c_1[1]", "c_1[2]", "c_2[1]", "c_2[2]", "c_2[3]", "c_2[4]", "c_2[5]", "c_2[6]"};
+  /** @brief Accept a contact dump with the normal force only (a contact stress without
+   * friction). */
+  bool normal_force_only = false;
+  /**
+   * @brief LAMMPS particles: names of three dump columns with the velocity averaged over the
+   * steps since the previous dump (`fix ave/atom 1 N N ...`), cylindrical (v_r, v_theta, v_z)
+   * for the split-bottom ring, Cartesian (vx, vy, vz) otherwise; empty: none.
+   */
+  std::vector<std::string> mean_velocity_columns;
 };
 
 /** @brief Called once per imported snapshot, in time order. */

@@ -2,6 +2,7 @@
 # for the HDF5 library it was built with (snapshots use the HDF5 C API).
 add_library(granflow_dem STATIC
   engine.cc
+  lammps_export.cc
   simulation.cc
   snapshot.cc)
 target_include_directories(granflow_dem PUBLIC ${CMAKE_SOURCE_DIR})

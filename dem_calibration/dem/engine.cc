@@ -10,6 +10,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 namespace granflow::dem
 {
@@ -187,6 +188,7 @@ Engine::add_particle(const V3 &x, const double r, const std::uint8_t f, const V3
   film.push_back(0);
   id.push_back(static_cast<std::int64_t>(i)); // particles are never removed: ids stay unique
   flags.push_back(f);
+  velocity_sum.push_back({});
   lists_valid = false;
   return i;
 }
@@ -319,6 +321,7 @@ void Engine::sort_particles(const std::vector<std::uint32_t> &order)
   permute(film);
   permute(id);
   permute(flags);
+  permute(velocity_sum);
 }
 
 
@@ -366,20 +369,24 @@ void Engine::build_lists()
     }
 
   // 2. Keep the history of active pairs, keyed by ids and image (composed with the shifts).
-  struct History
-  {
-    std::int64_t a, b;
-    int          image;
-    std::uint8_t state;
-    V3           spring;
-    double       bridge;
-    bool         operator<(const History &o) const
-    {
-      return a != o.a ? a < o.a : (b != o.b ? b < o.b : image < o.image);
-    }
-  };
   std::vector<History> old;
-  if (lists_valid)
+  if (!lists_valid && !pending_history.empty())
+  {
+    old.swap(pending_history);
+    std::unordered_map<std::int64_t, std::size_t> index;
+    index.reserve(2 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      index.emplace(id[i], i);
+    for (History &h : old)
+    {
+      // the pending keys are in the frame before step 1 mapped the particles back
+      const std::size_t ia = index.at(h.a), ib = index.at(h.b);
+      h.image  = Periodicity::compose(h.image, shift[ia], shift[ib]);
+      h.spring = P.transforms[shift[ia]].rotate(h.spring);
+    }
+    std::sort(old.begin(), old.end());
+  }
+  else if (lists_valid)
   {
     for (std::size_t k = 0; k < pairs.size(); ++k)
     {
@@ -935,6 +942,8 @@ void Engine::run(const std::uint64_t n_run)
   const std::size_t   n  = size();
   const double        dt = time_step;
   std::vector<double> max_move(n_threads);
+  const bool          cylindrical = average_frame == AverageFrame::cylindrical;
+  velocity_sum.resize(n);
   for (std::uint64_t s = 0; s < n_run; ++s)
   {
     if (walls_moving)
@@ -1006,8 +1015,19 @@ void Engine::run(const std::uint64_t n_run)
               velocity[i] += (0.5 * dt * inverse_mass[i]) * force[i];
               angular_velocity[i] += (0.5 * dt * inverse_inertia[i]) * torque[i];
             }
+            const V3 &u = velocity[i];
+            if (cylindrical)
+            {
+              const V3    &x = position[i];
+              const double r = std::sqrt(x.x * x.x + x.y * x.y);
+              const double c = r > 0 ? x.x / r : 1.0, s = r > 0 ? x.y / r : 0.0;
+              velocity_sum[i] += V3{c * u.x + s * u.y, c * u.y - s * u.x, u.z};
+            }
+            else
+              velocity_sum[i] += u;
           }
         });
+    ++velocity_samples;
     if (contact.liquid_migration && contact.adhesion == AdhesionModel::willett)
       process_liquid_events();
     ++n_steps;
@@ -1159,6 +1179,7 @@ void Engine::fill_snapshot(Snapshot &s)
 {
   const std::size_t n = size();
   s.resize_particles(n);
+  s.mean_velocity.resize(n);
   for (std::size_t i = 0; i < n; ++i)
   {
     s.id[i]               = id[i];
@@ -1169,7 +1190,10 @@ void Engine::fill_snapshot(Snapshot &s)
     s.mass[i]             = mass[i];
     s.film_volume[i]      = film[i];
     s.flags[i]            = flags[i];
+    const V3 u            = mean_velocity(i);
+    s.mean_velocity[i]    = {{u.x, u.y, u.z}};
   }
+  s.mean_velocity_samples = velocity_samples;
   s.resize_contacts(0);
   for (std::size_t a = 0; a < n; ++a)
     for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
@@ -1194,6 +1218,144 @@ void Engine::fill_snapshot(Snapshot &s)
       s.bridge_volume.push_back((p.state & wet) ? p.bridge : 0.0);
       s.wet.push_back((p.state & wet) ? 1 : 0);
     }
+}
+
+
+
+void Engine::reset_velocity_average()
+{
+  velocity_samples = 0;
+  velocity_sum.assign(size(), V3{});
+}
+
+
+
+V3 Engine::mean_velocity(const std::size_t i) const
+{
+  if (velocity_samples == 0 || velocity_sum.size() != size())
+    return velocity[i];
+  const V3 m = (1.0 / double(velocity_samples)) * velocity_sum[i];
+  if (average_frame == AverageFrame::cartesian)
+    return m;
+  const V3    &x = position[i];
+  const double r = std::sqrt(x.x * x.x + x.y * x.y);
+  const double c = r > 0 ? x.x / r : 1.0, s = r > 0 ? x.y / r : 0.0;
+  return {c * m.x - s * m.y, s * m.x + c * m.y, m.z};
+}
+
+
+
+void Engine::replicate_wedge(const unsigned int copies)
+{
+  if (periodicity.kind != Periodicity::Kind::wedge)
+    throw InputError("replicate_wedge: the state is not a periodic wedge");
+  const double phi       = periodicity.angle;
+  const double new_angle = copies * phi;
+  if (copies < 1 || new_angle > 2 * M_PI * (1 + 1e-9))
+    throw InputError("replicate_wedge: " + std::to_string(copies) + " copies of a " +
+                     std::to_string(phi * 180 / M_PI) + " deg wedge exceed 360 deg");
+  const bool full = std::abs(new_angle - 2 * M_PI) < 1e-9 * 2 * M_PI;
+  if (!lists_valid)
+    build_lists();
+  const std::size_t n      = size();
+  std::int64_t      stride = 0;
+  for (const std::int64_t k : id)
+    stride = std::max(stride, k + 1);
+
+  // Contacts of every copy, keyed by the new ids; copy k of particle a sits at R(k phi) x_a.
+  std::vector<History> history;
+  for (std::size_t q = 0; q < pairs.size(); ++q)
+  {
+    const Pair &p = pairs[q];
+    if (!p.state)
+      continue;
+    const std::uint32_t a  = pair_owner[q];
+    const int           kx = p.image % 3 - 1; // the wedge uses only k_x
+    for (unsigned int c = 0; c < copies; ++c)
+    {
+      const Periodicity::Transform R{std::cos(c * phi), std::sin(c * phi), {}};
+      int                          cb    = int(c) + kx;
+      int                          image = Periodicity::identity;
+      if (cb < 0 || cb >= int(copies))
+      {
+        // across the planes of the wider wedge (none for the full cell: the partner copy wraps)
+        const int wrap = cb < 0 ? 1 : -1;
+        cb += wrap * int(copies);
+        if (!full)
+          image = Periodicity::identity - wrap; // code of k_x = -wrap
+      }
+      History h{
+          id[a] + c * stride, id[p.j] + cb * stride, image, p.state, R.rotate(p.spring), p.bridge};
+      if (h.a > h.b)
+      {
+        // owned by the partner: the spring seen from it is reversed, in its frame
+        std::swap(h.a, h.b);
+        const int k = h.image % 3 - 1;
+        h.image     = Periodicity::identity - k;
+        const Periodicity::Transform back{std::cos(-k * new_angle), std::sin(-k * new_angle), {}};
+        h.spring = (-1.0) * back.rotate(h.spring);
+      }
+      history.push_back(h);
+    }
+  }
+
+  auto replicate = [&](auto &v, auto &&map)
+  {
+    const auto base = v;
+    v.resize(n * copies);
+    for (unsigned int c = 0; c < copies; ++c)
+      for (std::size_t i = 0; i < n; ++i)
+        v[c * n + i] = map(base[i], c);
+  };
+  auto same   = [](const auto &x, unsigned int) { return x; };
+  auto rotate = [&](const V3 &x, unsigned int c) {
+    return Periodicity::Transform{std::cos(c * phi), std::sin(c * phi), {}}.rotate(x);
+  };
+  replicate(position, rotate);
+  replicate(reference, rotate);
+  replicate(velocity, rotate);
+  replicate(angular_velocity, rotate);
+  replicate(force, rotate);
+  replicate(torque, rotate);
+  replicate(radius, same);
+  replicate(mass, same);
+  replicate(inverse_mass, same);
+  replicate(inverse_inertia, same);
+  replicate(film, same);
+  replicate(id, [&](std::int64_t k, unsigned int c) { return k + c * stride; });
+  replicate(flags, same);
+  velocity_sum.resize(n);
+  if (average_frame == AverageFrame::cylindrical)
+    replicate(velocity_sum, same);
+  else
+    replicate(velocity_sum, rotate);
+
+  if (full)
+  {
+    periodicity.kind  = Periodicity::Kind::none;
+    periodicity.angle = 0;
+  }
+  else
+    periodicity.angle = new_angle;
+  periodicity.setup();
+  if (fixed_grid)
+  {
+    // the grid covers the wider cell: x, y from the particles with the old margin, z as before
+    const double margin = 6 * *std::max_element(radius.begin(), radius.end());
+    double       lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300;
+    for (const V3 &x : position)
+    {
+      lo_x = std::min(lo_x, x.x), hi_x = std::max(hi_x, x.x);
+      lo_y = std::min(lo_y, x.y), hi_y = std::max(hi_y, x.y);
+    }
+    grid_low  = {lo_x - margin, lo_y - margin, grid_low.z};
+    grid_high = {hi_x + margin, hi_y + margin, grid_high.z};
+  }
+  // Build the lists now: the next step then starts from the replicated forces, as a continued
+  // run does (a fresh force evaluation would advance every tangential spring once more).
+  pending_history = std::move(history);
+  lists_valid     = false;
+  build_lists();
 }
 
 
@@ -1238,7 +1400,8 @@ constexpr std::uint64_t checkpoint_magic = 0x6772616e666c6f77ULL; // "granflow"
 void Engine::save(std::ostream &out) const
 {
   put(out, checkpoint_magic);
-  put(out, std::uint32_t(2)); // 2: WallMotion has counter_velocity
+  // 2: WallMotion has counter_velocity; 3: time-averaged velocities
+  put(out, std::uint32_t(3));
   put(out, contact);
   put(out, periodicity.kind);
   put(out, periodicity.angle);
@@ -1289,6 +1452,9 @@ void Engine::save(std::ostream &out) const
   put(out, elastic);
   put(out, contacts);
   put(out, bridges);
+  put(out, average_frame);
+  put(out, velocity_samples);
+  put(out, velocity_sum);
 }
 
 
@@ -1299,8 +1465,9 @@ void Engine::load(std::istream &in)
   std::uint32_t version = 0;
   get(in, magic);
   get(in, version);
-  if (magic != checkpoint_magic || version != 2)
-    throw InputError("not a granflow DEM checkpoint (or a different version)");
+  if (magic != checkpoint_magic || version < 2 || version > 3)
+    throw InputError("not a granflow DEM checkpoint of version 2 or 3 (found version " +
+                     std::to_string(version) + ")");
   get(in, contact);
   get(in, periodicity.kind);
   get(in, periodicity.angle);
@@ -1346,6 +1513,19 @@ void Engine::load(std::istream &in)
   get(in, sums[0].contacts);
   get(in, sums[0].bridges);
   const std::size_t n = size();
+  if (version >= 3)
+  {
+    get(in, average_frame);
+    get(in, velocity_samples);
+    get(in, velocity_sum);
+  }
+  else
+  {
+    // version 2 had no averaging: the window starts now
+    velocity_samples = 0;
+    velocity_sum.assign(n, V3{});
+  }
+  pending_history.clear();
   pair_owner.resize(pairs.size());
   for (std::size_t a = 0; a < n; ++a)
     for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)

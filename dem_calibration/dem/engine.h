@@ -278,6 +278,36 @@ public:
   double mass_of(std::size_t i) const { return mass[i]; }
   ///@}
 
+  /** @name Time-averaged velocities (what coarse-graining of a steady flow should average) */
+  ///@{
+  /** @brief Frame in which velocities are summed every step: cylindrical (v_r, v_theta, v_z)
+   * about the z axis for the ring cell, so that a particle moving along its orbit keeps its
+   * azimuthal speed in the mean; Cartesian for boxes. */
+  enum class AverageFrame : std::uint8_t
+  {
+    cartesian,
+    cylindrical
+  } average_frame = AverageFrame::cartesian;
+  /** @brief Sum of the velocities of every particle (in average_frame) since the last reset. */
+  std::vector<V3> velocity_sum;
+  /** @brief Number of steps summed into velocity_sum. */
+  std::uint64_t velocity_samples = 0;
+  /** @brief Start a new averaging window (after a snapshot). */
+  void reset_velocity_average();
+  /** @brief Cartesian velocity of particle @p i averaged over the window, expressed at its
+   * current position; the instantaneous velocity if the window is empty. */
+  V3 mean_velocity(std::size_t i) const;
+  ///@}
+
+  /**
+   * @brief Replace the wedge state by @p copies copies rotated by k phi_w (k = 0 .. copies-1):
+   * the same particles, walls and contacts (with their tangential springs and bridges) in a
+   * wedge @p copies times wider, or the full cell when copies phi_w = 360 deg (periodicity
+   * none). Copy k has ids id + k (max id + 1).
+   * @throws granflow::InputError if the state is not a wedge or copies phi_w exceeds 360 deg.
+   */
+  void replicate_wedge(unsigned int copies);
+
   /** @name Wall motion control */
   ///@{
   /** @brief Elapsed time of wall motion (s): moving walls are at R_z(omega tau) x_ref + v tau. */
@@ -323,6 +353,23 @@ public:
   void build_lists();
 
 private:
+  /** @brief An active pair carried over a list build, keyed by ids and image. */
+  struct History
+  {
+    std::int64_t a, b;
+    int          image;
+    std::uint8_t state;
+    V3           spring;
+    double       bridge;
+    bool         operator<(const History &o) const
+    {
+      return a != o.a ? a < o.a : (b != o.b ? b < o.b : image < o.image);
+    }
+  };
+  /** @brief Pair history to restore at the next list build when the lists are invalid (set by
+   * replicate_wedge). */
+  std::vector<History> pending_history;
+
   void   compute_forces(unsigned int thread, std::size_t begin, std::size_t end);
   void   compute_all_forces();
   void   process_liquid_events();

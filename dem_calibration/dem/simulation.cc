@@ -1,5 +1,7 @@
 #include "dem_calibration/dem/simulation.h"
 
+#include "dem_calibration/dem/lammps_export.h"
+
 #include "core/atomic_file.h"
 #include "core/input_error.h"
 
@@ -439,6 +441,7 @@ void build_system(Engine &e, const DemParameters &p)
     else
       e.periodicity.kind = Periodicity::Kind::none;
     e.periodicity.setup();
+    e.average_frame                = Engine::AverageFrame::cylindrical;
     e.wall_motion.angular_velocity = 2 * M_PI * p.rotation_frequency;
     const double Ri = p.inner_radius, Rs = p.split_radius, Ro = p.outer_radius;
 
@@ -673,14 +676,24 @@ std::string format_duration(double s)
 
 
 
-DemRun::DemRun(const DemParameters &parameters, const std::string &restart_directory)
+DemRun::DemRun(const DemParameters &parameters,
+               const std::string   &restart_directory,
+               const std::string   &start_from)
     : p(parameters)
     , system(std::make_unique<Engine>(parameters.threads))
     , directory(restart_directory.empty() ? parameters.output_directory : restart_directory)
 {
   p.check();
+  if (!restart_directory.empty() && !start_from.empty())
+    throw InputError("--restart and --start-from exclude each other: --restart continues a run "
+                     "in its own directory, --start-from starts a new one from its state");
   std::filesystem::create_directories(directory + "/snapshots");
   std::filesystem::create_directories(directory + "/checkpoint");
+  if (!start_from.empty())
+  {
+    start_from_run(start_from);
+    return;
+  }
   if (!restart_directory.empty())
   {
     const std::string path = directory + "/checkpoint/checkpoint.bin";
@@ -710,6 +723,90 @@ DemRun::DemRun(const DemParameters &parameters, const std::string &restart_direc
                "liquid_bridges,shear_time,phase\n";
   torque_csv = "t,torque_rotating,torque_static,torque_rotating_full_cell,torque_static_full_cell,"
                "shear_time\n";
+}
+
+
+
+void DemRun::start_from_run(const std::string &other)
+{
+  if (std::filesystem::exists(other) &&
+      std::filesystem::equivalent(std::filesystem::path(other), std::filesystem::path(directory)))
+    throw InputError("--start-from " + other +
+                     " is the output directory of this run; give "
+                     "another 'DEM/Output directory' (or use --restart to continue that run)");
+  const std::string path = other + "/checkpoint/checkpoint.bin";
+  if (!std::filesystem::exists(path))
+    throw InputError("--start-from " + other + ": no checkpoint " + path);
+  read_checkpoint(path);
+  if (phase == 0)
+    throw InputError("--start-from " + other +
+                     ": that run has not finished its preparation "
+                     "(its checkpoint is from the pouring phase)");
+  Engine &e = *system;
+  if (p.geometry == "split bottom")
+  {
+    const double old_angle =
+        e.periodicity.kind == Periodicity::Kind::wedge ? e.periodicity.angle / degree : 360.0;
+    const double ratio  = p.wedge_angle / old_angle;
+    const long   copies = std::lround(ratio);
+    if (copies < 1 || std::abs(ratio - copies) > 1e-9 * ratio)
+      throw InputError("parameter 'DEM/Geometry/Wedge angle' = " + std::to_string(p.wedge_angle) +
+                       " deg must be a whole multiple of the wedge of the run in " + other + " (" +
+                       std::to_string(old_angle) + " deg) to start from its state");
+    if (copies > 1)
+    {
+      e.replicate_wedge(static_cast<unsigned int>(copies));
+      liquid_at_start *= copies;
+      lost_particles *= copies;
+    }
+  }
+  // a new run: its own files, shear time counted on from the other run's start of shear
+  phase          = 1;
+  snapshot_count = 0;
+  energy_csv     = "t,kinetic,rotational,elastic,gravitational,n_contacts,n_bridges,"
+                   "liquid_films,liquid_bridges,shear_time,phase\n";
+  torque_csv     = "t,torque_rotating,torque_static,torque_rotating_full_cell,"
+                   "torque_static_full_cell,shear_time\n";
+  e.reset_velocity_average();
+  write_snapshot();
+}
+
+
+
+std::string DemRun::export_lammps(const std::string &lammps_directory, const bool show_progress)
+{
+  if (phase == 0)
+  {
+    advance(show_progress, true);
+    write_checkpoint();
+  }
+  Engine copy(1);
+  {
+    std::ostringstream out(std::ios::binary);
+    system->save(out);
+    std::istringstream in(out.str(), std::ios::binary);
+    copy.load(in);
+  }
+  if (copy.periodicity.kind == Periodicity::Kind::wedge)
+  {
+    const double ratio  = 2 * M_PI / copy.periodicity.angle;
+    const long   copies = std::lround(ratio);
+    if (std::abs(ratio - copies) > 1e-9 * ratio)
+      throw InputError("--export-lammps: LAMMPS has no periodic wedge, and a wedge of " +
+                       std::to_string(p.wedge_angle) +
+                       " deg does not tile the full ring (360 / angle must be whole)");
+    copy.replicate_wedge(static_cast<unsigned int>(copies));
+  }
+  LammpsExportSettings settings;
+  settings.geometry             = p.cell_geometry();
+  settings.geometry.wedge_angle = 360;
+  const double shear_time       = (copy.steps() - shear_start_step) * copy.dt();
+  settings.shear_time           = shear_time;
+  settings.run_time             = std::max(0.0, p.end_time - shear_time);
+  settings.dump_interval        = p.snapshot_interval;
+  settings.torque_interval      = p.energy_interval;
+  settings.source               = directory;
+  return write_lammps_export(copy, settings, lammps_directory);
 }
 
 
@@ -813,6 +910,7 @@ void DemRun::write_snapshot()
   s.step       = e.steps();
   s.geometry   = p.cell_geometry();
   e.fill_snapshot(s);
+  e.reset_velocity_average();
   char name[64];
   std::snprintf(
       name, sizeof name, "/snapshots/snapshot_%06llu.h5", (unsigned long long)snapshot_count++);
@@ -859,7 +957,7 @@ void DemRun::read_checkpoint(const std::string &path)
 
 
 
-std::string DemRun::run(const bool show_progress)
+void DemRun::advance(const bool show_progress, const bool stop_at_shear)
 {
   Engine             &e                = *system;
   const double        dt               = e.dt();
@@ -875,7 +973,7 @@ std::string DemRun::run(const bool show_progress)
   const std::uint64_t first_step = e.steps();
   if (first_step == 0 && phase == 0)
     record_energy();
-  while (phase != 2)
+  while (phase != 2 && !(stop_at_shear && phase == 1))
   {
     const std::uint64_t s    = e.steps();
     std::uint64_t       next = (s / energy_every + 1) * energy_every;
@@ -939,6 +1037,39 @@ std::string DemRun::run(const bool show_progress)
   }
   if (show_progress)
     std::fprintf(stderr, "\n");
+}
+
+
+
+std::string DemRun::run(const bool show_progress)
+{
+  Engine             &e          = *system;
+  const double        dt         = e.dt();
+  const std::uint64_t end_steps  = std::llround(p.end_time / dt);
+  const auto          start      = std::chrono::steady_clock::now();
+  const std::uint64_t first_step = e.steps();
+  if (phase == 2)
+  {
+    const std::uint64_t into = e.steps() - shear_start_step;
+    if (into >= end_steps)
+    {
+      // nothing to do: keep the summary of the run that got here
+      std::fprintf(stderr,
+                   "dem: nothing to do: the run in %s has %.6g s of shear, DEM/End time = %.6g s; "
+                   "give a later End time to extend it\n",
+                   directory.c_str(),
+                   into * dt,
+                   p.end_time);
+      std::ifstream      in(directory + "/summary.json");
+      std::ostringstream text;
+      text << in.rdbuf();
+      return text.str();
+    }
+    std::fprintf(
+        stderr, "dem: extending the run from %.6g s to %.6g s of shear\n", into * dt, p.end_time);
+    phase = 1;
+  }
+  advance(show_progress, false);
   write_checkpoint();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

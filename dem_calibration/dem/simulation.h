@@ -95,19 +95,41 @@ double choose_time_step(const Engine &engine, const DemParameters &p);
 class DemRun
 {
 public:
-  /** @brief A new run, or a continued one if @p restart_directory is not empty. */
-  DemRun(const DemParameters &p, const std::string &restart_directory = "");
-  /** @brief Run to the end; returns the summary as JSON text. */
+  /**
+   * @brief A new run, or a continued one if @p restart_directory is not empty (its End time may
+   * be later than the one the run reached: the run is extended), or a new run in
+   * `Output directory` that starts from the sheared or prepared state of the run in
+   * @p start_from. With @p start_from, `Geometry/Wedge angle` may be a whole multiple of that
+   * run's wedge: the state is replicated (Engine::replicate_wedge), so a wider wedge or the full
+   * ring holds the same particles, walls and contacts. End time counts from that run's start of
+   * shear.
+   */
+  DemRun(const DemParameters &p,
+         const std::string   &restart_directory = "",
+         const std::string   &start_from        = "");
+  /** @brief Run to the end; returns the summary as JSON text. If a restarted run has nothing
+   * left to do, says so on stderr and returns the summary it wrote before, unchanged. */
   std::string run(bool show_progress = true);
+  /**
+   * @brief Export the state for LAMMPS into @p lammps_directory (write_lammps_export): after
+   * the preparation (run now, with a checkpoint at the start of shear, so granflow can continue
+   * from the same state) or, for a restarted/started-from run, the loaded state. A wedge is
+   * exported as the full ring. The deck runs the shear time left to End time.
+   * @return warnings for the user (empty if none).
+   */
+  std::string export_lammps(const std::string &lammps_directory, bool show_progress = true);
   /** @brief The engine (for tests). */
   Engine &engine() { return *system; }
 
 private:
-  void        write_checkpoint();
-  void        read_checkpoint(const std::string &path);
-  void        record_energy();
-  void        write_snapshot();
-  void        start_shear();
+  void write_checkpoint();
+  void read_checkpoint(const std::string &path);
+  void record_energy();
+  void write_snapshot();
+  void start_shear();
+  void start_from_run(const std::string &other);
+  /** @brief The loop of run(); stops at the start of shear if @p stop_at_shear. */
+  void        advance(bool show_progress, bool stop_at_shear);
   std::string summary(double wall_seconds) const;
 
   DemParameters           p;

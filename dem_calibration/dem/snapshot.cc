@@ -202,7 +202,8 @@ void write_snapshot_hdf5(const std::string &path, const Snapshot &s)
       s.radius.size() != n || s.mass.size() != n || s.film_volume.size() != n ||
       s.flags.size() != n || s.contact_j.size() != m || s.contact_point.size() != m ||
       s.force.size() != m || s.branch.size() != m || s.overlap.size() != m ||
-      s.bridge_volume.size() != m || s.wet.size() != m)
+      s.bridge_volume.size() != m || s.wet.size() != m ||
+      !(s.mean_velocity.empty() || s.mean_velocity.size() == n))
     throw std::runtime_error("write_snapshot_hdf5: inconsistent array lengths");
 
   const std::string temporary = path + ".tmp" + std::to_string(getpid());
@@ -248,6 +249,12 @@ void write_snapshot_hdf5(const std::string &path, const Snapshot &s)
       write_scalars(p, "mass", H5T_NATIVE_DOUBLE, s.mass, dataset_properties);
       write_scalars(p, "film_volume", H5T_NATIVE_DOUBLE, s.film_volume, dataset_properties);
       write_scalars(p, "flags", H5T_NATIVE_UINT8, s.flags, dataset_properties);
+      if (!s.mean_velocity.empty())
+      {
+        write_vectors(p, "mean_velocity", s.mean_velocity, dataset_properties);
+        Handle d(H5Dopen2(p, "mean_velocity", H5P_DEFAULT), H5Dclose);
+        write_attribute(d, "samples", H5T_NATIVE_UINT64, &s.mean_velocity_samples);
+      }
     }
     {
       Handle c(H5Gcreate2(file, "contacts", H5P_DEFAULT, group_properties, H5P_DEFAULT), H5Gclose);
@@ -336,6 +343,16 @@ Snapshot read_snapshot_hdf5(const std::string &path)
     read_dataset(p, "mass", H5T_NATIVE_DOUBLE, s.mass.data(), n, 1, path);
     read_dataset(p, "film_volume", H5T_NATIVE_DOUBLE, s.film_volume.data(), n, 1, path);
     read_dataset(p, "flags", H5T_NATIVE_UINT8, s.flags.data(), n, 1, path);
+    if (H5Lexists(p, "mean_velocity", H5P_DEFAULT) > 0)
+    {
+      s.mean_velocity.resize(n);
+      read_dataset(p, "mean_velocity", H5T_NATIVE_DOUBLE, vector_data(s.mean_velocity), n, 3, path);
+      Handle d(H5Dopen2(p, "mean_velocity", H5P_DEFAULT), H5Dclose);
+      Handle attribute(H5Aopen(d, "samples", H5P_DEFAULT), H5Aclose);
+      if (!attribute.valid())
+        throw InputError("DEM snapshot '" + path + "': mean_velocity lacks attribute 'samples'");
+      check(H5Aread(attribute, H5T_NATIVE_UINT64, &s.mean_velocity_samples), "reading samples");
+    }
   }
   {
     Handle            c(H5Gopen2(file, "contacts", H5P_DEFAULT), H5Gclose);

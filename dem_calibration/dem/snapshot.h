@@ -109,6 +109,13 @@ struct Snapshot
   std::vector<double> film_volume;
   /** @brief Bit set of particle_flags (0 = a free, flowing particle). */
   std::vector<std::uint8_t> flags;
+  /** @brief Optional (empty or length n_particles()): the velocity averaged over every time step
+   * since the previous snapshot (m/s), Cartesian at the current position (for the ring summed in
+   * cylindrical components, so the orbit does not shorten it). Instantaneous velocities carry
+   * the elastic vibrations of the packing; this is what a steady flow field is made of. */
+  std::vector<Vec3> mean_velocity;
+  /** @brief Number of time steps averaged into mean_velocity (0: it is the instantaneous one). */
+  std::uint64_t mean_velocity_samples = 0;
   ///@}
 
   /** @name Contacts (length n_contacts()) */
@@ -152,7 +159,8 @@ struct Snapshot
  *   `gravity` (m/s^2), `particle_density` (kg/m^3), `mean_diameter` (m),
  *   `box_x`, `box_y`, `box_z` (m).
  * - `/particles/`: `id` (int64, N), `position`, `velocity`, `angular_velocity` (N x 3),
- *   `radius`, `mass`, `film_volume` (N), `flags` (uint8, N).
+ *   `radius`, `mass`, `film_volume` (N), `flags` (uint8, N); optional `mean_velocity` (N x 3,
+ *   with the attribute `samples`, uint64: the number of steps averaged).
  * - `/contacts/`: `i`, `j` (int64 ids, M), `contact_point`, `force`, `branch` (M x 3),
  *   `overlap`, `bridge_volume` (M), `wet` (uint8, M).
  * No time stamps are stored, so equal snapshots give byte-identical files.

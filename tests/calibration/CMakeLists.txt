@@ -1,8 +1,17 @@
 # Coarse-graining and calibration: unit tests (GoogleTest) and command-line tests.
-add_executable(calibration_test cg_test.cc fit_test.cc import_test.cc nonlocal_fit_test.cc)
+# LAMMPS (Debian package lammps, installed by scripts/install_dependencies.sh) writes the dumps
+# of lammps_written_test.cc; without it that test fails and says why.
+find_program(GRANFLOW_LAMMPS_EXECUTABLE NAMES lmp lmp_serial lmp_mpi)
+if(NOT GRANFLOW_LAMMPS_EXECUTABLE)
+  set(GRANFLOW_LAMMPS_EXECUTABLE lmp)
+endif()
+add_executable(calibration_test cg_test.cc fit_test.cc import_test.cc nonlocal_fit_test.cc
+  lammps_written_test.cc)
 target_include_directories(calibration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(calibration_test PRIVATE
-  GRANFLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  GRANFLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GRANFLOW_LAMMPS="${GRANFLOW_LAMMPS_EXECUTABLE}"
+  GRANFLOW_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}")
 target_link_libraries(calibration_test granflow_calibration GTest::gtest_main)
 deal_ii_setup_target(calibration_test)
 gtest_discover_tests(calibration_test PROPERTIES LABELS calibration)

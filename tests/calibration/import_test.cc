@@ -33,9 +33,11 @@ std::vector<dem::Snapshot> read_all_lammps(const ImportOptions &o)
 TEST(Importers, LammpsDump)
 {
   ImportOptions o;
-  o.fixed_types = {2};
-  o.time_step   = 1e-5;
-  const auto v  = read_all_lammps(o);
+  o.fixed_types       = {2};
+  o.time_step         = 1e-5;
+  o.contact_columns   = {"c_1[1]", "c_1[2]", "c_2[1]", "c_2[2]", "c_2[3]"};
+  o.normal_force_only = true; // the hand-written dump has no tangential columns
+  const auto v        = read_all_lammps(o);
   ASSERT_EQ(v.size(), 2u);
   const auto &s = v[0];
   EXPECT_EQ(s.step, 1000u);
@@ -69,7 +71,8 @@ TEST(Importers, LammpsDump)
 TEST(Importers, LammpsMissingColumnIsInputError)
 {
   ImportOptions o;
-  o.contact_columns = {"id1", "id2", "fx", "fy", "fz"};
+  o.contact_columns   = {"id1", "id2", "fx", "fy", "fz"};
+  o.normal_force_only = true;
   EXPECT_THROW(read_all_lammps(o), InputError);
 }
 

@@ -1,4 +1,5 @@
-add_executable(dem_test snapshot_test.cc contact_test.cc liquid_test.cc wedge_pressure_test.cc)
+add_executable(dem_test snapshot_test.cc contact_test.cc liquid_test.cc wedge_pressure_test.cc
+  replicate_test.cc)
 target_link_libraries(dem_test granflow_dem GTest::gtest_main)
 deal_ii_setup_target(dem_test)
 gtest_discover_tests(dem_test PROPERTIES LABELS dem)
@@ -35,3 +36,15 @@ add_test(NAME dem_dry_parameter_file_runs
     ${CMAKE_SOURCE_DIR}/parameter_files/dem_split_bottom_dry.prm
     ${CMAKE_CURRENT_BINARY_DIR}/dry_run_work)
 set_tests_properties(dem_dry_parameter_file_runs PROPERTIES LABELS dem TIMEOUT 300)
+
+# granflow and LAMMPS shear the same exported ring (tiny cell, ~1 min; needs the Debian package
+# lammps, installed by scripts/install_dependencies.sh).
+find_program(GRANFLOW_LMP NAMES lmp lmp_serial lmp_mpi)
+if(NOT GRANFLOW_LMP)
+  set(GRANFLOW_LMP lmp)
+endif()
+add_test(NAME dem_lammps_cross_check
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_cross_test.sh ${CMAKE_BINARY_DIR}/granflow
+    ${GRANFLOW_LMP} ${CMAKE_SOURCE_DIR}/parameter_files/dem_split_bottom_tiny.prm
+    ${CMAKE_CURRENT_BINARY_DIR}/lammps_cross_work)
+set_tests_properties(dem_lammps_cross_check PROPERTIES LABELS dem TIMEOUT 600 PROCESSORS 2)

@@ -1,0 +1,72 @@
+#!/usr/bin/python3
+"""Checks of lammps_cross_test.sh: granflow and LAMMPS, the same ring from the same state.
+
+- torque on the rotating walls, mean over shear time 0.005-0.02 s: within 2 % (the codes differ
+  in the tangential spring history, which LAMMPS starts at zero, and in the Coulomb limit while
+  the damped normal force is attractive; seen 0.3 % in the longer study);
+- coarse-grained pressure p and shear stress tau at t = 0.02 s, averaged over the nodes inside
+  the packing (phi > 0.3): within 2 % and 3 %; the volume fraction within 0.5 %
+  (seen: torque 0.26 %, p 0.60 %, tau 0.38 %, phi 0.002 %);
+- the LAMMPS dumps carried time-averaged velocities into cg (cg_summary.json)."""
+import csv
+import json
+import os
+import sys
+
+import numpy as np
+
+work = sys.argv[1]
+
+
+def table(path):
+    with open(path) as f:
+        rows = [line for line in f if line.strip() and not line.startswith("#")]
+    r = csv.reader(rows)
+    names = next(r)
+    data = np.array([[float(x) for x in row] for row in r])
+    return {n: data[:, k] for k, n in enumerate(names)}
+
+
+failures = []
+
+
+def check(what, value, reference, tolerance):
+    rel = abs(value / reference - 1)
+    ok = rel <= tolerance
+    print("%-40s granflow %.6g  LAMMPS %.6g  rel. difference %.4f (tolerance %.3f) %s"
+          % (what, reference, value, rel, tolerance, "ok" if ok else "FAILED"))
+    if not ok:
+        failures.append(what)
+
+
+g = table(os.path.join(work, "ring", "torque.csv"))
+m = (g["shear_time"] >= 0.005) & (g["shear_time"] <= 0.02 + 1e-9)
+torque_g = np.mean(g["torque_rotating_full_cell"][m])
+dt = float(next(l.split()[1] for l in open(os.path.join(work, "lammps", "in.granflow"))
+                if l.startswith("timestep")))
+lam = np.loadtxt(os.path.join(work, "lammps", "torque_lammps.txt"), comments="#", ndmin=2)
+t = lam[:, 0] * dt
+ml = (t >= 0.005 - 1e-9) & (t <= 0.02 + 1e-9)
+torque_l = np.mean(lam[ml, 1])
+if abs(torque_g) < 1e-6:
+    failures.append("no torque on the rotating walls (%g N m)" % torque_g)
+check("torque on the rotating walls [N m]", torque_l, torque_g, 0.02)
+
+cg_g = table(os.path.join(work, "cg_ring", "cg_fields.csv"))
+cg_l = table(os.path.join(work, "cg_lammps", "cg_fields.csv"))
+inside = (cg_g["phi"] > 0.3) & (cg_l["phi"] > 0.3)
+if inside.sum() < 50:
+    failures.append("too few nodes inside the packing: %d" % inside.sum())
+check("mean volume fraction", np.mean(cg_l["phi"][inside]), np.mean(cg_g["phi"][inside]), 0.005)
+check("mean pressure p [Pa]", np.mean(cg_l["p"][inside]), np.mean(cg_g["p"][inside]), 0.02)
+check("mean shear stress tau [Pa]", np.mean(cg_l["tau"][inside]), np.mean(cg_g["tau"][inside]), 0.03)
+
+with open(os.path.join(work, "cg_lammps", "cg_summary.json")) as f:
+    s = json.load(f)
+if s.get("snapshots_with_time_averaged_velocity", 0) < 1:
+    failures.append("the LAMMPS dumps gave no time-averaged velocities")
+
+if failures:
+    print("FAILED: " + "; ".join(failures))
+    sys.exit(1)
+print("granflow and LAMMPS agree")

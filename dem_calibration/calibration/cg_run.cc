@@ -97,9 +97,15 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "",
                       List(dealii::Patterns::Anything(), 0, 3),
                       "Format lammps: three particle-dump columns with the velocity averaged "
-                      "since the previous dump (fix ave/atom 1 N N ...), cylindrical (v_r, "
-                      "v_theta, v_z) [m/s] for the split-bottom ring, Cartesian otherwise; empty: "
-                      "none (the instantaneous velocities are averaged).");
+                      "since the previous dump (fix ave/atom 1 N N vx vy vz) [m/s], in 'Mean "
+                      "velocity frame'; empty: none (the instantaneous velocities are "
+                      "averaged).");
+    prm.declare_entry("Mean velocity frame",
+                      "cartesian",
+                      Selection("cartesian|cylindrical"),
+                      "Format lammps: the 'Mean velocity columns' are Cartesian (vx, vy, vz) or "
+                      "cylindrical (v_r, v_theta, v_z about the z axis, e.g. averaged from "
+                      "atom-style variables).");
     prm.declare_entry("Fixed types",
                       "",
                       List(Integer()),
@@ -277,12 +283,13 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     const std::string f = prm.get("Format");
     format = f == "granflow" ? Format::granflow : f == "lammps" ? Format::lammps : Format::mercury;
-    snapshot_files               = split_list(prm.get("Snapshot files"));
-    particle_file                = prm.get("Particle file");
-    contact_file                 = prm.get("Contact file");
-    import.contact_columns       = split_list(prm.get("Contact columns"));
-    import.normal_force_only     = prm.get("Contact force") == "normal only";
-    import.mean_velocity_columns = split_list(prm.get("Mean velocity columns"));
+    snapshot_files                   = split_list(prm.get("Snapshot files"));
+    particle_file                    = prm.get("Particle file");
+    contact_file                     = prm.get("Contact file");
+    import.contact_columns           = split_list(prm.get("Contact columns"));
+    import.normal_force_only         = prm.get("Contact force") == "normal only";
+    import.mean_velocity_columns     = split_list(prm.get("Mean velocity columns"));
+    import.mean_velocity_cylindrical = prm.get("Mean velocity frame") == "cylindrical";
     import.fixed_types.clear();
     for (const auto &t : split_list(prm.get("Fixed types")))
       import.fixed_types.push_back(std::stoi(t));

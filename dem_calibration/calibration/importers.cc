@@ -209,7 +209,7 @@ void read_lammps(const std::string      &particle_file,
   if (!options.mean_velocity_columns.empty() && options.mean_velocity_columns.size() != 3)
     throw InputError("LAMMPS import: 'Input/Mean velocity columns' needs 3 names or none; got " +
                      std::to_string(options.mean_velocity_columns.size()) + ".");
-  const bool    cylindrical_mean = options.geometry.type == "split bottom";
+  const bool    cylindrical_mean = options.mean_velocity_cylindrical;
   std::uint64_t previous_step    = 0;
 
   std::size_t line_a = 0, line_c = 0;

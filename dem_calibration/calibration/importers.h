@@ -37,10 +37,12 @@ struct ImportOptions
   bool normal_force_only = false;
   /**
    * @brief LAMMPS particles: names of three dump columns with the velocity averaged over the
-   * steps since the previous dump (`fix ave/atom 1 N N ...`), cylindrical (v_r, v_theta, v_z)
-   * for the split-bottom ring, Cartesian (vx, vy, vz) otherwise; empty: none.
+   * steps since the previous dump (`fix ave/atom 1 N N vx vy vz`); empty: none.
    */
   std::vector<std::string> mean_velocity_columns;
+  /** @brief The mean velocity columns are cylindrical (v_r, v_theta, v_z) about the z axis
+   * (averaged from atom-style variables) rather than Cartesian (vx, vy, vz). */
+  bool mean_velocity_cylindrical = false;
 };
 
 /** @brief Called once per imported snapshot, in time order. */

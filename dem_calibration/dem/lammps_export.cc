@@ -170,12 +170,6 @@ std::string write_lammps_export(const Engine               &e,
          << " rev/s about z (positions, velocities and spins)\n"
          << "fix             wall_motion moving_wall move rotate 0 0 0 0 0 1 " << number(1 / f)
          << "\n";
-    in << "# velocities summed every step in cylindrical components (v_r, v_theta, v_z), as "
-          "granflow's snapshots\n"
-       << "variable        v_r atom (x*vx+y*vy)/sqrt(x*x+y*y)\n"
-       << "variable        v_theta atom (x*vy-y*vx)/sqrt(x*x+y*y)\n"
-       << "fix             mean_velocity all ave/atom 1 " << dump_every << ' ' << dump_every
-       << " v_v_r v_v_theta vz\n";
   }
   else
   {
@@ -185,9 +179,13 @@ std::string write_lammps_export(const Engine               &e,
     if (vc.x != 0 || vc.y != 0 || vc.z != 0)
       in << "fix             counter_motion counter_wall move linear " << number(vc.x) << ' '
          << number(vc.y) << ' ' << number(vc.z) << "\n";
-    in << "fix             mean_velocity all ave/atom 1 " << dump_every << ' ' << dump_every
-       << " vx vy vz\n";
   }
+  // Cartesian sums, as LAMMPS users average (atom-style variables for v_r, v_theta every step
+  // would double the cost); over one dump interval the orbit shortens a mean v_theta by
+  // 1 - cos(Omega dt_dump / 2), 5e-4 at 3.6 deg, against granflow's cylindrical sums
+  in << "# velocities averaged over every step between dumps (Cartesian)\n"
+     << "fix             mean_velocity all ave/atom 1 " << dump_every << ' ' << dump_every
+     << " vx vy vz\n";
   in << "# torque about z on the wall particles: sum of (x f)_z + t_z, as granflow's torque.csv\n"
      << "compute         spin all property/atom tqx tqy tqz\n"
      << "variable        torque_z atom x*fy-y*fx+c_spin[3]\n"
@@ -229,6 +227,7 @@ std::string write_lammps_export(const Engine               &e,
         "c_contact_force[5], c_contact_force[6]\n"
      << "  set Mean velocity columns = f_mean_velocity[1], f_mean_velocity[2], "
         "f_mean_velocity[3]\n"
+     << "  set Mean velocity frame   = cartesian\n"
      << "  set Fixed types           = 2, 3, 4\n"
      << "  set Time step             = " << number(dt) << "\n"
      << "  set Start time            = " << number(0.5 * settings.run_time) << "\n"

@@ -18,7 +18,7 @@ struct LammpsExportSettings
   /** @brief Shear time still to run (s). */
   double run_time = 1;
   /** @brief Time between particle/contact dumps (s); the dumped velocities are averaged over
-   * every step of this interval as granflow's snapshots are. */
+   * every step of this interval (Cartesian; granflow's snapshots sum cylindrical components). */
   double dump_interval = 0.1;
   /** @brief Time between torque (wall force) samples (s). */
   double torque_interval = 0.01;

@@ -17,6 +17,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <unistd.h>
+
 namespace granflow::dem
 {
 namespace
@@ -676,6 +678,72 @@ std::string format_duration(double s)
 
 
 
+namespace
+{
+const char *energy_csv_header =
+    "# granflow dem energies of the simulated cell (the wedge for a wedge), one row per Energy "
+    "interval\n"
+    "# units: t, shear_time [s]; kinetic, rotational, elastic, gravitational [J]; n_contacts, "
+    "n_bridges [-]; liquid_films, liquid_bridges [m^3]; phase: preparation | shear\n"
+    "t,kinetic,rotational,elastic,gravitational,n_contacts,n_bridges,liquid_films,"
+    "liquid_bridges,shear_time,phase\n";
+const char *torque_csv_header =
+    "# granflow dem torque about z on the wall particles (sum of (x f)_z + t_z), one row per "
+    "Energy interval; *_full_cell: x 360/phi_w\n"
+    "# units: t, shear_time [s]; torque_* [N m]\n"
+    "t,torque_rotating,torque_static,torque_rotating_full_cell,torque_static_full_cell,"
+    "shear_time\n";
+
+/** Bytes per particle (free or wall) of a run: the engine's arrays, neighbour pairs with their
+ * history, thread buffers and a snapshot's particle and contact arrays (measured: 6.4 kB per
+ * particle resident for a 34,686-particle ring on one thread, libraries included). */
+constexpr double bytes_per_particle = 3000;
+
+/** Particles (free + wall) the set-up of @p p will make, without making them. */
+double estimated_particles(const DemParameters &p)
+{
+  const double mean_volume = M_PI / 6 * mean_cube(p.min_diameter, p.max_diameter);
+  const double s = 1.4 * p.min_diameter, row = s * std::sqrt(3.0) / 2,
+               loose = 1.02 * p.max_diameter;
+  double area = 0, rim = 0; // bottom area and wall length (m^2, m)
+  if (p.geometry == "split bottom")
+  {
+    const double phi = p.wedge_angle * degree;
+    area = 0.5 * phi * (p.outer_radius * p.outer_radius - p.inner_radius * p.inner_radius);
+    rim  = phi * (p.inner_radius + p.outer_radius);
+  }
+  else
+  {
+    area = p.box_x * p.box_y;
+    rim  = 2 * p.box_y;
+  }
+  const double n_free = p.n_particles > 0 ? double(p.n_particles)
+                                          : p.solid_fraction * area * p.fill_height / mean_volume;
+  const double top    = 2 * (n_free * loose * loose * loose / std::max(area, 1e-300)) +
+                     3 * p.max_diameter; // walls reach twice the loose lattice
+  return n_free + area / (s * row) + rim * top / (s * row);
+}
+
+
+
+/** Memory the system may still take (bytes): MemAvailable of /proc/meminfo, or physical RAM. */
+double available_memory()
+{
+  std::ifstream in("/proc/meminfo");
+  std::string   key;
+  double        kb = 0;
+  while (in >> key >> kb)
+  {
+    if (key == "MemAvailable:")
+      return kb * 1024;
+    in.ignore(256, '\n');
+  }
+  return double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+}
+} // namespace
+
+
+
 DemRun::DemRun(const DemParameters &parameters,
                const std::string   &restart_directory,
                const std::string   &start_from)
@@ -702,6 +770,19 @@ DemRun::DemRun(const DemParameters &parameters,
     read_checkpoint(path);
     return;
   }
+  {
+    const double n = estimated_particles(p), need = n * bytes_per_particle,
+                 have = available_memory();
+    if (need > have)
+    {
+      std::ostringstream msg;
+      msg << "the run would need about " << need / 1e9 << " GB for about " << n
+          << " particles (free and wall; 'DEM/Particles/Number of particles' = " << p.n_particles
+          << ", 0: from the fill height), but " << have / 1e9
+          << " GB are available: give fewer particles or a smaller cell";
+      throw InputError(msg.str());
+    }
+  }
   build_system(*system, p);
   system->set_time_step(choose_time_step(*system, p));
   // The cell grid covers the cell (walls included) with a margin; particles that leave it
@@ -719,10 +800,8 @@ DemRun::DemRun(const DemParameters &parameters,
     e.grid_high         = hi + V3{margin, margin, margin};
     e.fixed_grid        = true;
   }
-  energy_csv = "t,kinetic,rotational,elastic,gravitational,n_contacts,n_bridges,liquid_films,"
-               "liquid_bridges,shear_time,phase\n";
-  torque_csv = "t,torque_rotating,torque_static,torque_rotating_full_cell,torque_static_full_cell,"
-               "shear_time\n";
+  energy_csv = energy_csv_header;
+  torque_csv = torque_csv_header;
 }
 
 
@@ -763,10 +842,8 @@ void DemRun::start_from_run(const std::string &other)
   // a new run: its own files, shear time counted on from the other run's start of shear
   phase          = 1;
   snapshot_count = 0;
-  energy_csv     = "t,kinetic,rotational,elastic,gravitational,n_contacts,n_bridges,"
-                   "liquid_films,liquid_bridges,shear_time,phase\n";
-  torque_csv     = "t,torque_rotating,torque_static,torque_rotating_full_cell,"
-                   "torque_static_full_cell,shear_time\n";
+  energy_csv     = energy_csv_header;
+  torque_csv     = torque_csv_header;
   e.reset_velocity_average();
   write_snapshot();
 }

@@ -25,6 +25,12 @@ granflow_add_cli_test(NAME dem_bad_wedge_zero EXIT_CODE 2 LABEL dem
 granflow_add_cli_test(NAME dem_bad_time_step EXIT_CODE 2 LABEL dem
   MATCH "Time step.*too large"
   COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Time step=1e-4")
+# An absurd particle count is refused before anything is allocated, naming the memory estimate.
+granflow_add_cli_test(NAME dem_refuses_what_does_not_fit_in_memory EXIT_CODE 2 LABEL dem
+  MATCH "would need about [0-9.]+ GB for about 4[.][0-9]+e[+]09 particles .*'DEM/Particles/Number of particles' = 2000000000.* GB are available"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm}
+    --set "DEM/Particles/Number of particles=2000000000"
+    --set "DEM/Output directory=${CMAKE_CURRENT_BINARY_DIR}/absurd_count")
 granflow_add_cli_test(NAME dem_overlapping_walls EXIT_CODE 2 LABEL dem
   MATCH "Outer radius.*overlap"
   COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Geometry/Split radius=0.021"

@@ -30,6 +30,19 @@ grep -q "Total wall time" "$work/lammps/log.lammps"
   --set "DEM/Geometry/Wedge angle=360" --set "DEM/Output directory=$work/ring" \
   > "$work/ring.log" 2>&1
 
+# a wedge that is not a whole multiple of the prepared one is an input error naming the entry
+set +e
+"$granflow" dem "$prm" "${common[@]}" --start-from "$work/wedge" \
+  --set "DEM/Geometry/Wedge angle=45" --set "DEM/Output directory=$work/wedge45" \
+  > "$work/wedge45.log" 2>&1
+code=$?
+set -e
+if [ $code -ne 2 ] || ! grep -q "Wedge angle' = 45.*whole multiple.*(30" "$work/wedge45.log"; then
+  echo "--start-from with a 45 deg wedge from a 30 deg run: exit $code, expected 2 and a message:"
+  cat "$work/wedge45.log"
+  exit 1
+fi
+
 # coarse-grain the last snapshot of each the same way
 cat > "$work/cg_ring.prm" << EOF
 subsection Input

@@ -989,9 +989,9 @@ void DemRun::write_snapshot()
   e.fill_snapshot(s);
   e.reset_velocity_average();
   char name[64];
-  std::snprintf(
-      name, sizeof name, "/snapshots/snapshot_%06llu.h5", (unsigned long long)snapshot_count++);
-  write_snapshot_hdf5(directory + name, s);
+  std::snprintf(name, sizeof name, "snapshot_%06llu", (unsigned long long)snapshot_count++);
+  write_snapshot_hdf5(directory + "/snapshots/" + name + ".h5", s);
+  write_snapshot_xdmf(directory + "/snapshots/" + name + ".xmf", std::string(name) + ".h5", s);
 }
 
 
@@ -1010,6 +1010,7 @@ void DemRun::write_checkpoint()
   put_string(out, torque_csv);
   system->save(out);
   write_file_atomically(directory + "/checkpoint/checkpoint.bin", out.str());
+  write_snapshot_series_xdmf(directory + "/snapshots");
   write_file_atomically(directory + "/energy.csv", energy_csv);
   write_file_atomically(directory + "/torque.csv", torque_csv);
 }

@@ -1,10 +1,17 @@
 #include "dem_calibration/dem/snapshot.h"
 
+#include "core/atomic_file.h"
+
 #include "core/input_error.h"
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -274,6 +281,94 @@ void write_snapshot_hdf5(const std::string &path, const Snapshot &s)
     std::remove(temporary.c_str());
     throw std::runtime_error("cannot move " + temporary + " to " + path);
   }
+}
+
+
+
+namespace
+{
+std::string xdmf_item(const std::string &h5,
+                      const std::string &dataset,
+                      const std::size_t  n,
+                      const int          components,
+                      const char        *type,
+                      const int          precision)
+{
+  std::ostringstream out;
+  out << "<DataItem Dimensions=\"" << n;
+  if (components > 1)
+    out << ' ' << components;
+  out << "\" NumberType=\"" << type << "\" Precision=\"" << precision << "\" Format=\"HDF\">" << h5
+      << ":/particles/" << dataset << "</DataItem>";
+  return out.str();
+}
+
+constexpr const char *grid_begin = "    <Grid Name=\"particles\" GridType=\"Uniform\">";
+constexpr const char *grid_end   = "    </Grid>";
+} // namespace
+
+
+
+void write_snapshot_xdmf(const std::string &xmf_path, const std::string &h5_name, const Snapshot &s)
+{
+  const std::size_t  n = s.n_particles();
+  std::ostringstream out;
+  out << std::setprecision(17);
+  out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
+      << grid_begin << "\n"
+      << "      <Time Value=\"" << s.shear_time << "\"/>\n"
+      << "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+      << "      <Geometry GeometryType=\"XYZ\">\n        "
+      << xdmf_item(h5_name, "position", n, 3, "Float", 8) << "\n      </Geometry>\n";
+  auto attribute = [&](const char *name, const int components, const char *type, const int prec)
+  {
+    out << "      <Attribute Name=\"" << name << "\" AttributeType=\""
+        << (components == 3 ? "Vector" : "Scalar") << "\" Center=\"Node\">\n        "
+        << xdmf_item(h5_name, name, n, components, type, prec) << "\n      </Attribute>\n";
+  };
+  attribute("id", 1, "Int", 8);
+  attribute("radius", 1, "Float", 8);
+  attribute("mass", 1, "Float", 8);
+  attribute("velocity", 3, "Float", 8);
+  if (!s.mean_velocity.empty())
+    attribute("mean_velocity", 3, "Float", 8);
+  attribute("angular_velocity", 3, "Float", 8);
+  attribute("film_volume", 1, "Float", 8);
+  attribute("flags", 1, "UChar", 1);
+  out << grid_end << "\n  </Domain>\n</Xdmf>\n";
+  write_file_atomically(xmf_path, out.str());
+}
+
+
+
+void write_snapshot_series_xdmf(const std::string &directory)
+{
+  std::vector<std::string> names;
+  for (const auto &entry : std::filesystem::directory_iterator(directory))
+  {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("snapshot_", 0) == 0 && entry.path().extension() == ".xmf")
+      names.push_back(name);
+  }
+  std::sort(names.begin(), names.end());
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
+      << "<Xdmf Version=\"2.0\">\n  <Domain>\n"
+      << "  <Grid Name=\"snapshots\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const std::string &name : names)
+  {
+    std::ifstream      in(directory + "/" + name);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const std::string t = text.str();
+    const auto        b = t.find(grid_begin), e = t.find(grid_end);
+    if (b == std::string::npos || e == std::string::npos)
+      continue; // not one of ours
+    out << t.substr(b, e + std::string(grid_end).size() - b) << "\n";
+  }
+  out << "  </Grid>\n  </Domain>\n</Xdmf>\n";
+  write_file_atomically(directory + "/snapshots.xmf", out.str());
 }
 
 

@@ -169,6 +169,23 @@ struct Snapshot
 void write_snapshot_hdf5(const std::string &path, const Snapshot &snapshot);
 
 /**
+ * @brief Write the XDMF sidecar of the snapshot @p h5_name (a file name relative to the sidecar)
+ * to @p xmf_path (atomically): a Polyvertex grid of the particles at time shear_time with the
+ * attributes id, radius, mass, velocity, mean_velocity (if present), angular_velocity,
+ * film_volume and flags, all referring to the HDF5 datasets, so ParaView (Xdmf reader) and
+ * other XDMF readers open the particles directly.
+ */
+void write_snapshot_xdmf(const std::string &xmf_path,
+                         const std::string &h5_name,
+                         const Snapshot    &snapshot);
+
+/**
+ * @brief Rebuild `snapshots.xmf` in @p directory: one temporal collection of the grids of every
+ * `snapshot_*.xmf` sidecar there, in name order (atomically).
+ */
+void write_snapshot_series_xdmf(const std::string &directory);
+
+/**
  * @brief Read a file written by write_snapshot_hdf5().
  * @throws granflow::InputError if the file is missing, not a granflow snapshot, or inconsistent.
  */

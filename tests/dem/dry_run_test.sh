@@ -7,6 +7,7 @@ set -u
 bin=$1
 prm=$2
 work=$3
+here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
 "$bin" dem "$prm" --set "DEM/End time=0.005" \
   --set "DEM/Preparation/Relaxation energy ratio=10" \
@@ -23,5 +24,11 @@ done
 [ "$(wc -l < dry/energy.csv)" -ge 2 ] || { echo "energy.csv has no rows"; status=1; }
 grep -q '"particles": 1[0-9][0-9][0-9][0-9],' dry/summary.json \
   || { echo "summary.json: unexpected particle count"; cat dry/summary.json; status=1; }
+# the snapshots open in ParaView: their XDMF sidecars and time series match the HDF5 files
+/usr/bin/python3 "$here/xdmf_check.py" dry/snapshots || status=1
+# energy.csv and torque.csv say their units
+for f in energy.csv torque.csv; do
+  grep -q "^# units: t, shear_time \[s\]" "dry/$f" || { echo "$f has no units line"; status=1; }
+done
 [ $status -eq 0 ] && echo "dem_split_bottom_dry.prm runs and writes all outputs"
 exit $status

@@ -188,6 +188,15 @@ void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Outer radius", "0.110", Double(0), "R_o (m).");
   prm.declare_entry("Fill height", "0.040", Double(0), "H (m).");
   prm.declare_entry("Wedge angle", "30", Double(), "phi_w (degrees) in (0, 360]; 360: full cell.");
+  prm.declare_entry("Wall lattice",
+                    "nearest",
+                    dealii::Patterns::Selection("nearest|dense"),
+                    "Split bottom: how many wall particles a ring of radius r (bottom rows, "
+                    "cylinder layers) gets in the wedge phi_w: 'nearest' = round(phi_w r / s), "
+                    "so the mean spacing is s = 1.4 d_min in every wedge and in the full ring "
+                    "(the wedge is a faithful sector of the ring); 'dense' = ceil(phi_w r / s), "
+                    "the rule before: spacing <= s, so narrow wedges got denser, smoother walls "
+                    "near the axis (docs/dem.md, Validation in shear).");
   prm.declare_entry("Rotation frequency",
                     "0.01",
                     Double(0),
@@ -288,6 +297,7 @@ void DemParameters::parse_parameters(dealii::ParameterHandler &prm)
   outer_radius       = prm.get_double("Outer radius");
   fill_height        = prm.get_double("Fill height");
   wedge_angle        = prm.get_double("Wedge angle");
+  dense_wall_lattice = prm.get("Wall lattice") == "dense";
   rotation_frequency = prm.get_double("Rotation frequency");
   gravity            = prm.get_double("Gravity");
   box_x              = prm.get_double("Box length x");
@@ -476,9 +486,15 @@ void build_system(Engine &e, const DemParameters &p)
 
     // rough walls: bottom (tops at z = 0), inner cylinder (surface at R_i), outer (at R_o)
     // the bottom reaches under both cylinder walls, so the corners have no gaps
+    // wall particles on a ring of radius R in the wedge (Wall lattice)
+    auto ring_count = [&](const double R)
+    {
+      const double arcs = phi * R / s;
+      return std::max(1, int(p.dense_wall_lattice ? std::ceil(arcs) : std::lround(arcs)));
+    };
     for (double r = Ri - rmax + 0.5 * row; r < Ro + rmax; r += row)
     {
-      const int    m     = std::max(1, int(std::ceil(phi * r / s)));
+      const int    m     = ring_count(r);
       const double shift = unit(rng);
       for (int j = 0; j < m; ++j)
       {
@@ -492,7 +508,7 @@ void build_system(Engine &e, const DemParameters &p)
     for (const bool outer : {false, true})
     {
       const double R = outer ? Ro : Ri;
-      const int    m = std::max(1, int(std::ceil(phi * R / s)));
+      const int    m = ring_count(R);
       int          l = 0;
       for (double zw = 0.5 * row; zw < top; zw += row, ++l)
         for (int j = 0; j < m; ++j)

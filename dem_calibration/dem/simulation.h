@@ -53,7 +53,8 @@ struct DemParameters
   double      split_radius       = 0.085;
   double      outer_radius       = 0.110;
   double      fill_height        = 0.040;
-  double      wedge_angle        = 30; ///< degrees
+  double      wedge_angle        = 30;    ///< degrees
+  bool        dense_wall_lattice = false; ///< ceil instead of round for the wall ring counts
   double      rotation_frequency = 0.01;
   double      gravity            = 9.81;
   double      box_x = 0.02, box_y = 0.02, box_wall_velocity = 0.01;

@@ -91,6 +91,13 @@ void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "0.5",
                     Double(0),
                     "Simulated time between checkpoints (s); 0: only at the end.");
+  prm.declare_entry("Text dump",
+                    "false",
+                    dealii::Patterns::Bool(),
+                    "Also write each snapshot's particles as a LAMMPS-style text dump "
+                    "(snapshots/snapshot_NNNNNN.dump: id type x y z vx vy vz radius omegax "
+                    "omegay omegaz and the time-averaged velocity vxm vym vzm; type 1 free, 2 "
+                    "static wall, 3 moving, 4 counter-moving), which OVITO and LAMMPS tools read.");
   prm.declare_entry(
       "Progress interval", "2", Double(0), "Wall-clock time between progress lines (s).");
   prm.leave_subsection();
@@ -253,6 +260,7 @@ void DemParameters::parse_parameters(dealii::ParameterHandler &prm)
   energy_interval     = prm.get_double("Energy interval");
   snapshot_interval   = prm.get_double("Snapshot interval");
   checkpoint_interval = prm.get_double("Checkpoint interval");
+  text_dump           = prm.get_bool("Text dump");
   progress_interval   = prm.get_double("Progress interval");
   prm.leave_subsection();
   prm.enter_subsection("Particles");
@@ -1008,6 +1016,8 @@ void DemRun::write_snapshot()
   std::snprintf(name, sizeof name, "snapshot_%06llu", (unsigned long long)snapshot_count++);
   write_snapshot_hdf5(directory + "/snapshots/" + name + ".h5", s);
   write_snapshot_xdmf(directory + "/snapshots/" + name + ".xmf", std::string(name) + ".h5", s);
+  if (p.text_dump)
+    write_snapshot_text_dump(directory + "/snapshots/" + name + ".dump", s);
 }
 
 

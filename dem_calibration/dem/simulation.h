@@ -31,7 +31,8 @@ struct DemParameters
   double        energy_interval         = 0.01;
   double        snapshot_interval       = 0.1;
   double        checkpoint_interval     = 0.5;
-  double        progress_interval       = 2.0; ///< wall-clock seconds between progress lines
+  bool          text_dump               = false; ///< also a LAMMPS-style text dump per snapshot
+  double        progress_interval       = 2.0;   ///< wall-clock seconds between progress lines
 
   // particles
   double       min_diameter   = 2.2e-3 / 1.5;

@@ -342,6 +342,43 @@ void write_snapshot_xdmf(const std::string &xmf_path, const std::string &h5_name
 
 
 
+void write_snapshot_text_dump(const std::string &path, const Snapshot &s)
+{
+  const std::size_t n     = s.n_particles();
+  double            lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t i = 0; i < n; ++i)
+    for (int d = 0; d < 3; ++d)
+    {
+      lo[d] = std::min(lo[d], s.position[i][d] - s.radius[i]);
+      hi[d] = std::max(hi[d], s.position[i][d] + s.radius[i]);
+    }
+  std::ostringstream out;
+  out << std::setprecision(17);
+  out << "ITEM: TIME\n"
+      << s.time << "\nITEM: TIMESTEP\n"
+      << s.step << "\nITEM: NUMBER OF ATOMS\n"
+      << n << "\nITEM: BOX BOUNDS ff ff ff\n";
+  for (int d = 0; d < 3; ++d)
+    out << (n ? lo[d] : 0.0) << ' ' << (n ? hi[d] : 0.0) << '\n';
+  out << "ITEM: ATOMS id type x y z vx vy vz radius omegax omegay omegaz vxm vym vzm\n";
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const std::uint8_t f    = s.flags[i];
+    const int          type = !(f & particle_flags::fixed)           ? 1
+                              : (f & particle_flags::counter_moving) ? 4
+                              : (f & particle_flags::rotating)       ? 3
+                                                                     : 2;
+    const Vec3        &x = s.position[i], &v = s.velocity[i], &w = s.angular_velocity[i];
+    const Vec3        &m = s.mean_velocity.empty() ? v : s.mean_velocity[i];
+    out << s.id[i] + 1 << ' ' << type << ' ' << x[0] << ' ' << x[1] << ' ' << x[2] << ' ' << v[0]
+        << ' ' << v[1] << ' ' << v[2] << ' ' << s.radius[i] << ' ' << w[0] << ' ' << w[1] << ' '
+        << w[2] << ' ' << m[0] << ' ' << m[1] << ' ' << m[2] << '\n';
+  }
+  write_file_atomically(path, out.str());
+}
+
+
+
 void write_snapshot_series_xdmf(const std::string &directory)
 {
   std::vector<std::string> names;

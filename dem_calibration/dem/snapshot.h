@@ -180,6 +180,16 @@ void write_snapshot_xdmf(const std::string &xmf_path,
                          const Snapshot    &snapshot);
 
 /**
+ * @brief Write the particles of @p snapshot as one LAMMPS-style text dump block to @p path
+ * (atomically): `ITEM: TIME`, `TIMESTEP`, `NUMBER OF ATOMS`, `BOX BOUNDS` (the particles'
+ * bounding box, `ff ff ff`) and `ATOMS id type x y z vx vy vz radius omegax omegay omegaz vxm vym
+ * vzm` (ids + 1; type 1 free, 2 static wall, 3 moving, 4 counter-moving; vxm vym vzm the
+ * time-averaged velocity), 17 significant digits. OVITO and LAMMPS tools read it, and so does
+ * `granflow cg` (Format lammps).
+ */
+void write_snapshot_text_dump(const std::string &path, const Snapshot &snapshot);
+
+/**
  * @brief Rebuild `snapshots.xmf` in @p directory: one temporal collection of the grids of every
  * `snapshot_*.xmf` sidecar there, in name order (atomically).
  */

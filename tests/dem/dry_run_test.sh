@@ -13,6 +13,7 @@ rm -rf "$work" && mkdir -p "$work" && cd "$work" || exit 1
   --set "DEM/Preparation/Relaxation energy ratio=10" \
   --set "DEM/Preparation/Minimum time=0.01" \
   --set "DEM/Output/Snapshot interval=0.005" \
+  --set "DEM/Output/Text dump=true" \
   --set "DEM/Output/Progress interval=1000" \
   --set "DEM/Output directory=dry" > run.log 2>&1 || { echo "granflow dem failed"; cat run.log; exit 1; }
 status=0

@@ -2,7 +2,8 @@
 """The XDMF sidecars of DEM snapshots describe their HDF5 files correctly: every DataItem names
 a dataset that exists with the stated dimensions and number type, the Polyvertex topology has one
 element per particle, and snapshots.xmf holds one grid per snapshot in increasing time. This is
-what ParaView's Xdmf reader needs to open the particles.
+what ParaView's Xdmf reader needs to open the particles. Text dumps, where written, hold the
+same particles as their snapshots.
   xdmf_check.py SNAPSHOT_DIRECTORY"""
 import glob
 import os
@@ -65,7 +66,38 @@ else:
         failures.append("snapshots.xmf: %d grids for %d snapshots" % (len(times), len(h5)))
     if any(b <= a for a, b in zip(times, times[1:])):
         failures.append("snapshots.xmf: times not increasing: %s" % times)
+# LAMMPS-style text dumps (DEM/Output/Text dump): the same particles as the HDF5 snapshot
+dumps = sorted(glob.glob(os.path.join(directory, "snapshot_*.dump")))
+for path in dumps:
+    with open(path) as f:
+        lines = f.read().splitlines()
+    head = lines.index("ITEM: NUMBER OF ATOMS")
+    n = int(lines[head + 1])
+    columns = lines[head + 6].split()[2:]
+    rows = np.array([[float(x) for x in line.split()] for line in lines[head + 7:head + 7 + n]])
+    col = {c: k for k, c in enumerate(columns)}
+    with h5py.File(path[:-5] + ".h5", "r") as h:
+        p = h["particles"]
+        if rows.shape[0] != p["id"].shape[0]:
+            failures.append("%s: %d atoms, the snapshot has %d" % (path, rows.shape[0], p["id"].shape[0]))
+            continue
+        checks = [(rows[:, col["id"]] - 1, p["id"][()]),
+                  (rows[:, [col["x"], col["y"], col["z"]]], p["position"][()]),
+                  (rows[:, [col["vxm"], col["vym"], col["vzm"]]], p["mean_velocity"][()]),
+                  (rows[:, col["radius"]], p["radius"][()])]
+        for a, b in checks:
+            if not np.allclose(a, b, rtol=1e-15, atol=1e-18):
+                failures.append("%s differs from its snapshot" % path)
+                break
+        types = rows[:, col["type"]]
+        fixed = (p["flags"][()] & 1) != 0
+        if np.any((types == 1) == fixed):
+            failures.append("%s: types do not match the wall flags" % path)
+if sidecars and not dumps:
+    print("(no text dumps)")
+
 if failures:
     print("FAILED: " + "; ".join(failures))
     sys.exit(1)
-print("%d XDMF sidecars and the time series describe their snapshots" % len(sidecars))
+print("%d XDMF sidecars and the time series describe their snapshots; %d text dumps match them"
+      % (len(sidecars), len(dumps)))

@@ -7,6 +7,8 @@
 - coarse-grained pressure p and shear stress tau at t = 0.02 s, averaged over the nodes inside
   the packing (phi > 0.3): within 2 % and 3 %; the volume fraction within 0.5 %
   (seen: torque 0.26 %, p 0.60 %, tau 0.38 %, phi 0.002 %);
+- omega(r, z) = u_theta/(2 pi r f) of the time-averaged velocities at the same nodes: mean
+  absolute difference <= 0.005, largest <= 0.03 (seen 0.0011 and 0.0063);
 - the LAMMPS dumps carried time-averaged velocities into cg (cg_summary.json)."""
 import csv
 import json
@@ -60,6 +62,14 @@ if inside.sum() < 50:
 check("mean volume fraction", np.mean(cg_l["phi"][inside]), np.mean(cg_g["phi"][inside]), 0.005)
 check("mean pressure p [Pa]", np.mean(cg_l["p"][inside]), np.mean(cg_g["p"][inside]), 0.02)
 check("mean shear stress tau [Pa]", np.mean(cg_l["tau"][inside]), np.mean(cg_g["tau"][inside]), 0.03)
+
+# the flow field itself: omega = u_theta / (2 pi r f) from the time-averaged velocities
+d_omega = np.abs(cg_l["omega"][inside] - cg_g["omega"][inside])
+mean_omega = np.mean(np.abs(cg_g["omega"][inside]))
+print("omega/Omega: mean |difference| %.5f, largest %.5f (mean |omega| %.3f; tolerances 0.005, 0.03)"
+      % (np.mean(d_omega), np.max(d_omega), mean_omega))
+if not (mean_omega > 0.1 and np.mean(d_omega) <= 0.005 and np.max(d_omega) <= 0.03):
+    failures.append("omega fields differ")
 
 with open(os.path.join(work, "cg_lammps", "cg_summary.json")) as f:
     s = json.load(f)

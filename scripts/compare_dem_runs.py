@@ -8,7 +8,7 @@ the rotating walls (full cell: x 360/phi_w for wedges) with its fluctuations.
 
 The first run named in --runs is the reference of the differences (the targets of docs/dem.md:
 |dR_c| <= 1 mm, W within 15 %, torque within 10 %, inner zone <= 0.03 of the wall rate).
-Writes WORK/comparison.json, WORK/comparison.md and WORK/comparison.png.
+Writes WORK/NAME.json, WORK/NAME.md and WORK/NAME.png (--name, default comparison).
 
   compare_dem_runs.py --granflow build/granflow --work output/dem_validation \
       --runs lammps ring360 wedge60 [--start 1.0] [--end 1e30]
@@ -185,7 +185,8 @@ def main():
     ap.add_argument("--end", type=float, default=1e30)
     ap.add_argument("--width", type=float, default=1.0, help="CG kernel width [mean diameters]")
     ap.add_argument("--inner-width", type=float, default=0.010, help="inner zone R_i..R_i+this [m]")
-    ap.add_argument("--figure", default="comparison.png")
+    ap.add_argument("--name", default="comparison",
+                    help="output names: WORK/NAME.json, NAME.md, NAME.png")
     args = ap.parse_args()
 
     results = {}
@@ -258,9 +259,10 @@ def main():
             "inner_zone_le_0.03": bool(abs(res["inner_zone_mean"]) <= 0.03),
         }
 
-    with open(os.path.join(args.work, "comparison.json.tmp"), "w") as f:
+    out = os.path.join(args.work, args.name)
+    with open(out + ".json.tmp", "w") as f:
         json.dump({"reference": ref, "start_s": args.start, "runs": results}, f, indent=1)
-    os.replace(os.path.join(args.work, "comparison.json.tmp"), os.path.join(args.work, "comparison.json"))
+    os.replace(out + ".json.tmp", out + ".json")
 
     lines = ["| run | wedge [deg] | max abs dR_c [mm] | W / W_ref - 1 (mean, max abs) | torque [N m] (std) | "
              "torque / ref | inner zone omega/Omega (mean, max) | targets met |",
@@ -285,8 +287,9 @@ def main():
             cells.append("%.2f / %.2f" % (1e3 * b["R_c"], 1e3 * b["W"]) if b else "-")
         lines.append("| %.2f | " % (1e3 * z) + " | ".join(cells) + " |")
     text = "\n".join(lines) + "\n"
-    with open(os.path.join(args.work, "comparison.md"), "w") as f:
+    with open(out + ".md.tmp", "w") as f:
         f.write(text)
+    os.replace(out + ".md.tmp", out + ".md")
     print(text)
 
     try:
@@ -321,9 +324,8 @@ def main():
     ax[1, 2].set_ylabel("inner zone omega/Omega")
     ax[1, 1].legend(fontsize=8)
     fig.tight_layout()
-    tmp = os.path.join(args.work, "comparison.tmp.png")
-    fig.savefig(tmp, dpi=110)
-    os.replace(tmp, os.path.join(args.work, args.figure))
+    fig.savefig(out + ".tmp.png", dpi=110)
+    os.replace(out + ".tmp.png", out + ".png")
 
 
 if __name__ == "__main__":

@@ -3,9 +3,12 @@
 // half y >= L_y/2 moves slowly in x (a linear split-bottom shear). The bed is settled, written
 // as a LAMMPS data file + input script with the same contact law, dt and skin, then timed in
 // granflow on 1 and 2 threads, dry and with liquid bridges and migration.
-//   dem_benchmark OUTDIR [STEPS]
+// Every configuration is timed REPEATS times (one line each); particle-steps count every atom,
+// free and wall, as LAMMPS' "Loop time ... with N atoms" does.
+//   dem_benchmark OUTDIR [STEPS] [REPEATS]
 #include "dem_calibration/dem/simulation.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -18,11 +21,12 @@ int main(int argc, char **argv)
 {
   if (argc < 2)
   {
-    std::fprintf(stderr, "usage: %s OUTDIR [STEPS]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s OUTDIR [STEPS] [REPEATS]\n", argv[0]);
     return 2;
   }
-  const std::string out   = argv[1];
-  const long        steps = argc > 2 ? std::atol(argv[2]) : 2000;
+  const std::string out     = argv[1];
+  const long        steps   = argc > 2 ? std::atol(argv[2]) : 2000;
+  const int         repeats = argc > 3 ? std::max(1, std::atoi(argv[3])) : 3;
   DemParameters     p;
   p.geometry          = "periodic box";
   p.box_x             = 0.05;
@@ -74,7 +78,10 @@ int main(int argc, char **argv)
     const double  mean_mass = p.density * M_PI / 6 * std::pow(p.mean_diameter(), 3);
     std::ofstream in(out + "/bench.in");
     in.precision(17);
+    // processors * * 1: the bed is thin in z; LAMMPS' default grid splits the tall, mostly
+    // empty z of the box and puts every particle on one rank
     in << "units si\natom_style sphere\nboundary p p f\nnewton off\ncomm_modify vel yes\n"
+       << "processors * * 1\n"
        << "read_data bench.data\n"
        << "group flow type 1\ngroup wall type 2 3\ngroup moving type 3\ngroup static type 2\n"
        << "neighbor " << p.skin << " bin\nneigh_modify delay 0 every 1 check yes exclude type 2 2 "
@@ -90,54 +97,56 @@ int main(int argc, char **argv)
   }
 
   for (const unsigned int threads : {1u, 2u})
-  {
-    Engine e(threads);
-    state.seekg(0);
-    e.load(state);
-    const auto start = std::chrono::steady_clock::now();
-    e.run(steps);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("granflow threads=%u atoms=%zu steps=%ld wall=%.3f s particle_steps_per_s=%.4g\n",
-                threads,
-                e.size(),
-                steps,
-                wall,
-                double(e.size()) * steps / wall);
-    std::fflush(stdout);
-  }
+    for (int repeat = 0; repeat < repeats; ++repeat)
+    {
+      Engine e(threads);
+      state.seekg(0);
+      e.load(state);
+      const auto start = std::chrono::steady_clock::now();
+      e.run(steps);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::printf("granflow threads=%u atoms=%zu steps=%ld wall=%.3f s particle_steps_per_s=%.4g\n",
+                  threads,
+                  e.size(),
+                  steps,
+                  wall,
+                  double(e.size()) * steps / wall);
+      std::fflush(stdout);
+    }
 
   // The same bed with Willett bridges and liquid migration on (Table 5.1: sigma = 0.01 N/m,
   // theta = 20 deg, V_f0 = 50 nl, beta = 0.03), every pair within its rupture distance wet at
   // the start (initial condition B, the costly end: each pair carries a bridge).
   for (const unsigned int threads : {1u, 2u})
-  {
-    Engine e(threads);
-    state.seekg(0);
-    e.load(state);
-    e.contact.adhesion          = AdhesionModel::willett;
-    e.contact.surface_tension   = 0.01;
-    e.contact.contact_angle     = 20 * M_PI / 180;
-    e.contact.liquid_migration  = true;
-    e.contact.max_bridge_volume = 0.03 * std::pow(0.5 * p.mean_diameter(), 3);
-    e.build_lists(); // the interaction range grows by the rupture distance
-    const std::size_t bridges = e.set_bridges(50e-12 * e.n_free());
-    const auto        start   = std::chrono::steady_clock::now();
-    e.run(steps);
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const auto events = e.liquid_events();
-    std::printf("granflow-wet threads=%u atoms=%zu bridges=%zu formations=%llu ruptures=%llu "
-                "steps=%ld wall=%.3f s particle_steps_per_s=%.4g\n",
-                threads,
-                e.size(),
-                bridges,
-                (unsigned long long)events.formations,
-                (unsigned long long)events.ruptures,
-                steps,
-                wall,
-                double(e.size()) * steps / wall);
-    std::fflush(stdout);
-  }
+    for (int repeat = 0; repeat < repeats; ++repeat)
+    {
+      Engine e(threads);
+      state.seekg(0);
+      e.load(state);
+      e.contact.adhesion          = AdhesionModel::willett;
+      e.contact.surface_tension   = 0.01;
+      e.contact.contact_angle     = 20 * M_PI / 180;
+      e.contact.liquid_migration  = true;
+      e.contact.max_bridge_volume = 0.03 * std::pow(0.5 * p.mean_diameter(), 3);
+      e.build_lists(); // the interaction range grows by the rupture distance
+      const std::size_t bridges = e.set_bridges(50e-12 * e.n_free());
+      const auto        start   = std::chrono::steady_clock::now();
+      e.run(steps);
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const auto events = e.liquid_events();
+      std::printf("granflow-wet threads=%u atoms=%zu bridges=%zu formations=%llu ruptures=%llu "
+                  "steps=%ld wall=%.3f s particle_steps_per_s=%.4g\n",
+                  threads,
+                  e.size(),
+                  bridges,
+                  (unsigned long long)events.formations,
+                  (unsigned long long)events.ruptures,
+                  steps,
+                  wall,
+                  double(e.size()) * steps / wall);
+      std::fflush(stdout);
+    }
   return 0;
 }

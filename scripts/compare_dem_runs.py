@@ -116,7 +116,7 @@ def inner_zone_granflow(run_dir, R_i, width, f, start, end):
     if h5py is None:
         return []
     series = []
-    snaps = sorted(os.listdir(os.path.join(run_dir, "snapshots")))
+    snaps = sorted(n for n in os.listdir(os.path.join(run_dir, "snapshots")) if n.endswith(".h5"))
     for name in snaps:
         with h5py.File(os.path.join(run_dir, "snapshots", name), "r") as h:
             t = float(h.attrs["shear_time"])
@@ -158,7 +158,9 @@ def inner_zone_lammps(run_dir, R_i, width, f, start, end, dt):
                 r = np.hypot(x, y)
                 free = rows[:, col["type"]] == 1
                 sel = free & (r > R_i) & (r < R_i + width)
-                vt = rows[sel, col["f_mean_velocity[2]"]]
+                # the deck averages Cartesian velocities (fix ave/atom ... vx vy vz)
+                vx, vy = rows[sel, col["f_mean_velocity[1]"]], rows[sel, col["f_mean_velocity[2]"]]
+                vt = (x[sel] * vy - y[sel] * vx) / r[sel]
                 series.append((t, float(np.mean(vt / r[sel]) / (2 * math.pi * f))))
     return series
 

@@ -844,4 +844,53 @@ void FullSolver::extract_swirl(DoFHandler<2> &scalar_dofs, LA::MPI::Vector &u_th
   u_theta.reinit(owned, relevant, mpi_communicator);
   u_theta = tmp;
 }
+
+
+double FullSolver::jacobian_check(const double floor, const double epsilon) const
+{
+  LA::MPI::BlockVector rhs(owned_partitioning, mpi_communicator),
+      full(owned_partitioning, mpi_communicator);
+  assemble(present_solution, floor, Linearization::newton, true, rhs, full);
+
+  auto zero_constrained = [&](LA::MPI::BlockVector &v)
+  {
+    for (const auto i : locally_owned)
+      if (zero_constraints.is_constrained(i))
+        v(i) = 0.0;
+    v.compress(VectorOperation::insert);
+  };
+  // Deterministic direction, zero at prescribed DoFs, conforming at hanging nodes.
+  LA::MPI::BlockVector direction(owned_partitioning, mpi_communicator);
+  for (const auto i : locally_owned)
+    direction(i) = std::sin(1.0 + 0.7 * static_cast<double>(i));
+  direction.compress(VectorOperation::insert);
+  zero_constraints.distribute(direction);
+
+  LA::MPI::BlockVector jd(owned_partitioning, mpi_communicator);
+  system_matrix.vmult(jd, direction);
+  zero_constrained(jd);
+
+  LA::MPI::BlockVector owned(owned_partitioning, mpi_communicator);
+  LA::MPI::BlockVector point(owned_partitioning, relevant_partitioning, mpi_communicator);
+  LA::MPI::BlockVector r_plus(owned_partitioning, mpi_communicator),
+      r_minus(owned_partitioning, mpi_communicator);
+  const double h = epsilon * std::max(present_solution.linfty_norm(), 1e-300);
+  owned          = present_solution;
+  owned.add(h, direction);
+  point = owned;
+  assemble(point, floor, Linearization::newton, false, r_plus, full);
+  owned = present_solution;
+  owned.add(-h, direction);
+  point = owned;
+  assemble(point, floor, Linearization::newton, false, r_minus, full);
+  // rhs vectors hold -R: J d = -(rhs(u + h d) - rhs(u - h d)) / (2 h).
+  LA::MPI::BlockVector fd(owned_partitioning, mpi_communicator);
+  fd = r_minus;
+  fd.add(-1.0, r_plus);
+  fd *= 1.0 / (2.0 * h);
+  zero_constrained(fd);
+  const double norm = jd.l2_norm();
+  fd.add(-1.0, jd);
+  return fd.l2_norm() / std::max(norm, 1e-300);
+}
 } // namespace granflow::solver

@@ -84,6 +84,13 @@ public:
   /** @brief u_theta as a scalar Q_k field on @p scalar_dofs (distributed with FE_Q(k)). */
   void extract_swirl(dealii::DoFHandler<2> &scalar_dofs, LA::MPI::Vector &u_theta) const;
 
+  /**
+   * @brief As SwirlSolver::jacobian_check(): relative difference between the assembled Newton
+   * matrix applied to a fixed pseudo-random direction (zero at constrained DoFs) and the
+   * central finite difference of the residual at the present solution, floor @p floor.
+   */
+  double jacobian_check(double floor, double epsilon) const;
+
   double                                                 minimal_cell_diameter() const;
   const dealii::parallel::distributed::Triangulation<2> &triangulation() const { return tria; }
   const dealii::DoFHandler<2>                           &dof_handler() const { return dofs; }

@@ -23,6 +23,25 @@ function(granflow_add_cli_test)
   endif()
 endfunction()
 
+# Run a command and assert numbers from its output or its files (tests/check_numbers.py):
+# granflow_add_number_test(NAME name [LABEL l] [EXIT_CODE n] CHECKS checks... [COMMAND args...])
+find_program(GRANFLOW_TEST_PYTHON NAMES python3 REQUIRED)
+function(granflow_add_number_test)
+  cmake_parse_arguments(T "" "NAME;EXIT_CODE;LABEL" "CHECKS;COMMAND" ${ARGN})
+  if(NOT DEFINED T_EXIT_CODE)
+    set(T_EXIT_CODE 0)
+  endif()
+  if(T_COMMAND)
+    set(_command -- ${T_COMMAND})
+  endif()
+  add_test(NAME ${T_NAME}
+    COMMAND ${GRANFLOW_TEST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/check_numbers.py
+      --exit ${T_EXIT_CODE} ${T_CHECKS} ${_command})
+  if(T_LABEL)
+    set_tests_properties(${T_NAME} PROPERTIES LABELS ${T_LABEL})
+  endif()
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(rheology)
 add_subdirectory(cli)

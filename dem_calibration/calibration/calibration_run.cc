@@ -358,11 +358,12 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
                                      const ParameterInput           &input,
                                      const dealii::ParameterHandler &prm)
 {
-  CalibrationRunResult    result;
-  std::vector<StatePoint> dry, wet;
-  nlohmann::json          first_summary;
-  std::vector<RunData>    runs;
-  int                     run_index = 0;
+  CalibrationRunResult     result;
+  std::vector<StatePoint>  dry, wet;
+  nlohmann::json           first_summary;
+  std::vector<RunData>     runs;
+  std::vector<std::string> run_names;
+  int                      run_index = 0;
   for (const auto *list : {&par.dry_runs, &par.wet_runs})
     for (const auto &dir : *list)
     {
@@ -374,14 +375,47 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
       (is_wet ? wet : dry).insert((is_wet ? wet : dry).end(), pts.begin(), pts.end());
       if (first_summary.is_null())
         first_summary = r.summary;
+      run_names.push_back(dir);
       runs.push_back(std::move(r));
     }
   result.n_dry_points = dry.size();
   result.n_wet_points = wet.size();
 
-  // Material of the Rheology block: that of the first run.
+  // Material of the Rheology block: that of the first run. The particle properties must be
+  // the same in every run (one material is calibrated); gravity and surface tension may differ
+  // (the thesis sweeps both), and the block then says which value it took.
   try
   {
+    const struct
+    {
+      const char *section, *key, *name;
+      bool        must_agree;
+    } properties[] = {{"geometry", "mean_diameter", "mean particle diameter", true},
+                      {"geometry", "particle_density", "particle density", true},
+                      {"material", "contact_stiffness", "contact stiffness", true},
+                      {"material", "contact_angle_deg", "contact angle", true},
+                      {"geometry", "gravity", "gravity", false},
+                      {"material", "surface_tension", "surface tension", false}};
+    for (const auto &q : properties)
+    {
+      const double first = first_summary.at(q.section).at(q.key).get<double>();
+      for (std::size_t k = 1; k < runs.size(); ++k)
+      {
+        const double other = runs[k].summary.at(q.section).at(q.key).get<double>();
+        if (std::abs(other - first) <= 1e-9 * std::max(std::abs(first), std::abs(other)))
+          continue;
+        if (q.must_agree)
+          throw InputError("the runs are of different materials: the " + std::string(q.name) +
+                           " (cg_summary.json " + q.section + "/" + q.key + ") is " +
+                           number(first) + " in '" + run_names.front() + "' but " + number(other) +
+                           " in '" + run_names[k] + "'; calibrate one material at a time.");
+        std::cout << "calibrate: note: the runs differ in " << q.name << " (" << first << " in '"
+                  << run_names.front() << "', " << other << " in '" << run_names[k]
+                  << "'); the calibrated block takes " << first << " from the first run"
+                  << std::endl;
+        break;
+      }
+    }
     const auto &g                     = first_summary.at("geometry");
     const auto &mat                   = first_summary.at("material");
     result.material.particle_diameter = g.at("mean_diameter").get<double>();

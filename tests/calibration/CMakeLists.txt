@@ -16,14 +16,27 @@ add_executable(make_synthetic_cg make_synthetic_cg.cc)
 target_link_libraries(make_synthetic_cg granflow_rheology)
 deal_ii_setup_target(make_synthetic_cg)
 
-granflow_add_cli_test(NAME calibration_cg_mercury EXIT_CODE 0 LABEL calibration
-  MATCH "averaged 2 of 2 snapshots"
-  COMMAND ${G} cg ${D}/cg_mercury_test.prm --set "Input/Particle file=${D}/mercury.data"
-          --set "Input/Contact file=${D}/mercury.fstat" --set "Output/Directory=${B}/cg_mercury")
-granflow_add_cli_test(NAME calibration_cg_lammps EXIT_CODE 0 LABEL calibration
-  MATCH "averaged 2 of 2 snapshots"
-  COMMAND ${G} cg ${D}/cg_lammps_test.prm --set "Input/Particle file=${D}/lammps_particles.dump"
-          --set "Input/Contact file=${D}/lammps_contacts.dump" --set "Output/Directory=${B}/cg_lammps")
+# The hand-written files hold 2 free particles of radius 1.1 mm (rho_p = 2000) per snapshot and
+# one of the fixed type: the time-averaged CG mass is 2 * 2000 * 4/3 pi (1.1 mm)^3
+# = 2.2301119050e-5 kg (a fixed particle counted, or a diameter read as a radius, changes it by
+# 50% or 8x), averaged over the 2 snapshots at t = 0.5 s and 1 s.
+set(_cg_mass 2.230111905028e-5)
+foreach(_format mercury lammps)
+  set(_json ${B}/cg_${_format}/cg_summary.json)
+  if(_format STREQUAL mercury)
+    set(_files --set "Input/Particle file=${D}/mercury.data" --set "Input/Contact file=${D}/mercury.fstat")
+    set(_times --near json:${_json}:time_begin_s 0.5 1e-12 --near json:${_json}:time_end_s 1.0 1e-12)
+  else()
+    set(_files --set "Input/Particle file=${D}/lammps_particles.dump"
+               --set "Input/Contact file=${D}/lammps_contacts.dump")
+    # time steps 1000 and 2000 of 1e-5 s
+    set(_times --near json:${_json}:time_begin_s 0.01 1e-12 --near json:${_json}:time_end_s 0.02 1e-12)
+  endif()
+  granflow_add_number_test(NAME calibration_cg_${_format} LABEL calibration
+    CHECKS --match "averaged 2 of 2 snapshots" --near json:${_json}:snapshots_averaged 2 0
+           --near json:${_json}:total_mass_kg ${_cg_mass} 1e-7% ${_times}
+    COMMAND ${G} cg ${D}/cg_${_format}_test.prm ${_files} --set "Output/Directory=${B}/cg_${_format}")
+endforeach()
 granflow_add_cli_test(NAME calibration_cg_no_snapshots EXIT_CODE 2 LABEL calibration
   MATCH "matches no file"
   COMMAND ${G} cg ${D}/cg_mercury_test.prm --set "Input/Format=granflow"
@@ -31,21 +44,82 @@ granflow_add_cli_test(NAME calibration_cg_no_snapshots EXIT_CODE 2 LABEL calibra
 granflow_add_cli_test(NAME calibration_cg_print_parameters EXIT_CODE 0 LABEL calibration
   MATCH "Line integral points per width" COMMAND ${G} cg --print-parameters)
 
-add_test(NAME calibration_make_synthetic_cg COMMAND make_synthetic_cg ${B}/synthetic_cg)
-set_tests_properties(calibration_make_synthetic_cg PROPERTIES LABELS calibration
-  FIXTURES_SETUP synthetic_cg)
-granflow_add_cli_test(NAME calibration_calibrate_synthetic EXIT_CODE 0 LABEL calibration
-  MATCH "mu_o +=.*I_o +=.*band heights"
-  COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm --set "Input/Dry runs=${B}/synthetic_cg"
-          --set "Output/Directory=${B}/synthetic_calibration")
+# Synthetic coarse-grained runs (make_synthetic_cg.cc): the thesis coefficients (rheology/
+# friction_law.h defaults) with 1% noise on mu, band R_c = 85 mm - 0.4 z, W = W_top (1 - (1 -
+# z/H)^2)^0.6, W_top = 12 mm, in the thesis cell at 0.01 rev/s. Arguments: directory, surface
+# tension, seed, diameter, band-centre shift.
+foreach(_run "dry;0;3" "dry2;0;4" "wet;0.02;5" "band_shifted;0;6;0.0022;-0.005"
+        "other_material;0;7;0.003")
+  list(GET _run 0 _name)
+  list(SUBLIST _run 1 -1 _args)
+  add_test(NAME calibration_make_synthetic_cg_${_name}
+    COMMAND make_synthetic_cg ${B}/synthetic_cg_${_name} ${_args})
+  set_tests_properties(calibration_make_synthetic_cg_${_name} PROPERTIES LABELS calibration
+    FIXTURES_SETUP synthetic_cg)
+endforeach()
+
+# One dry run: the recovered coefficients against the generator's true values. Tolerances: mu_o
+# 1% (the noise; its standard error is 0.2%), I*, alpha_1, p_go* 3% (standard errors 1.6%,
+# 1.7%, 0.5%); coefficients the data cannot determine keep the thesis value exactly. The band:
+# W_top and beta of the width fit to 1e-6 (noise-free omega), R_c and W at z = H/2 and H to
+# 1 um, and omega of dem_omega_profiles.csv (rad/s) at three points against
+# 2 pi f (1/2 + 1/2 erf((r - R_c)/W)) computed from the generator's formulas.
+set(_cal ${B}/synthetic_calibration)
+set(_c json:${_cal}/calibration.json:coefficients)
+set(_w json:${_cal}/calibration.json:shear_band.width_fit.coefficients)
+set(_band csv:${_cal}/dem_shear_band.csv)
+set(_prof csv:${_cal}/dem_omega_profiles.csv)
+granflow_add_number_test(NAME calibration_calibrate_synthetic LABEL calibration
+  CHECKS --match "mu_o +=.*I_o +=.*band heights"
+    --near ${_c}.mu_o.value 0.16 1% --near ${_c}.I_star.value 4.85e-5 3%
+    --near ${_c}.alpha1.value 0.48 3% --near ${_c}.p_go_star.value 1.19 3%
+    --near ${_c}.mu_inf.value 0.40 0 --near ${_c}.I_o.value 0.07 0 --near ${_c}.a.value 1.47 0
+    --near json:${_cal}/calibration.json:n_dry_points 492 0
+    --near ${_w}.W_top.value 0.012 1e-4% --near ${_w}.beta.value 0.6 1e-4%
+    --near ${_band}:R_c:23 0.077 1e-6 --near ${_band}:W:23 0.010097596309 1e-6
+    --near ${_band}:R_c:46 0.069 1e-6 --near ${_band}:W:46 0.012 1e-6
+    --near ${_prof}:omega:70 0.00126258379110 1e-9 --near ${_prof}:omega:77 0.0308969986699 1e-9
+    --near ${_prof}:omega:134 0.0628079760448 1e-9
+  COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm --set "Input/Dry runs=${B}/synthetic_cg_dry"
+          --set "Output/Directory=${_cal}")
 set_tests_properties(calibration_calibrate_synthetic PROPERTIES FIXTURES_REQUIRED synthetic_cg
   FIXTURES_SETUP synthetic_calibration)
-granflow_add_cli_test(NAME calibration_calibrated_block_runs EXIT_CODE 0 LABEL calibration
-  MATCH "^mu = 0\\.[0-9]+\nmu_I = "
-  COMMAND ${G} rheology ${B}/synthetic_calibration/calibrated_rheology.prm
+# The calibrated block read back: mu at I = 1e-3, p* = 2e-3, p_g* = 5, Bo = 0 with the thesis
+# coefficients is mu_I f_q f_p f_g = 0.151879027529 (hand-computed from Eqs. 2.12-2.17, as in
+# rheology_test.cc); the recovered coefficients must reproduce it within 0.5%.
+granflow_add_number_test(NAME calibration_calibrated_block_runs LABEL calibration
+  CHECKS --near "out:^mu = ([0-9.eE+-]+)" 0.151879027529 0.5% --near "out:^f_c = ([0-9.eE+-]+)" 1 0
+  COMMAND ${G} rheology ${_cal}/calibrated_rheology.prm
           --I 0.001 --p-star 0.002 --pg-star 5 --Bo 0)
 set_tests_properties(calibration_calibrated_block_runs PROPERTIES
   FIXTURES_REQUIRED synthetic_calibration)
+
+# Several dry runs, a wet run and a separate band run: the points of every run are used
+# (2 x 492 dry), the wet run (sigma = 0.02 N/m) determines the Bond-number slope a = 1.47
+# (Eq. 2.21) within 5%, the differing surface tension is reported (the block takes the first
+# run's), and the band is that of the band run (R_c = 80 mm - 0.4 z, not 85 mm - 0.4 z).
+set(_multi ${B}/synthetic_calibration_multi)
+set(_c json:${_multi}/calibration.json:coefficients)
+granflow_add_number_test(NAME calibration_calibrate_several_runs LABEL calibration
+  CHECKS --near json:${_multi}/calibration.json:n_dry_points 984 0
+    --min json:${_multi}/calibration.json:n_wet_points 100
+    --near ${_c}.mu_o.value 0.16 1% --near ${_c}.a.value 1.47 5%
+    --near csv:${_multi}/dem_shear_band.csv:R_c:23 0.072 1e-6
+    --match "the runs differ in surface tension"
+  COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm
+          --set "Input/Dry runs=${B}/synthetic_cg_dry, ${B}/synthetic_cg_dry2"
+          --set "Input/Wet runs=${B}/synthetic_cg_wet"
+          --set "Input/Band run=${B}/synthetic_cg_band_shifted"
+          --set "Output/Directory=${_multi}")
+set_tests_properties(calibration_calibrate_several_runs PROPERTIES FIXTURES_REQUIRED synthetic_cg)
+# Runs of different materials (particle diameter 2.2 mm and 3 mm) are refused, naming both.
+granflow_add_cli_test(NAME calibration_calibrate_different_materials EXIT_CODE 2 LABEL calibration
+  MATCH "mean particle diameter.*is 0\\.0022 in '[^']*synthetic_cg_dry' but 0\\.003 in '[^']*synthetic_cg_other_material'"
+  COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm
+          --set "Input/Dry runs=${B}/synthetic_cg_dry, ${B}/synthetic_cg_other_material"
+          --set "Output/Directory=${B}/synthetic_calibration_mixed")
+set_tests_properties(calibration_calibrate_different_materials PROPERTIES
+  FIXTURES_REQUIRED synthetic_cg)
 granflow_add_cli_test(NAME calibration_calibrate_no_runs EXIT_CODE 2 LABEL calibration
   MATCH "Dry runs" COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm --set "Input/Dry runs=")
 

@@ -162,3 +162,57 @@ TEST(DemContact, FrictionlessGasConservesEnergy)
   EXPECT_LT(worst, 1e-4);
   EXPECT_GT(e.n_list_builds(), 5u);
 }
+
+// The wall torque about the z axis (Engine::wall_torques, the torque.csv column) during a
+// sliding collision with a static wall particle off the axis. Two independent numbers:
+// (1) the angular-momentum balance: the time integral of the wall torque equals minus the
+//     change of the free particle's angular momentum about z, m (x v_y - y v_x) + I w_z, which
+//     is computed from its trajectory and not from the forces (tolerance 0.2%: Verlet);
+// (2) the sliding-regime impulse: normal impulse J_n = 2 m v_n (elastic), tangential impulse
+//     mu J_n, applied at the contact point x_c = X_w + r_w on the line of centres, so the wall
+//     receives the angular impulse x_c mu J_n; the drift of the contact point along y during
+//     the contact (v_t t_c / 4, ~2%) and the initial sticking (~1%) bound the tolerance, 4%.
+// The wall particle's own spin torque (r_w n x f_t) is 18% of the total here, the arm x_w the
+// rest: dropping either, or the sign of the cross product, fails both checks.
+TEST(DemContact, WallTorqueOfASlidingCollision)
+{
+  Engine e(1);
+  e.gravity                      = {0, 0, 0};
+  e.contact.normal_damping       = 0;
+  e.contact.tangential_damping   = 0;
+  e.contact.sliding_friction     = 0.1;
+  e.contact.tangential_stiffness = 2.0 / 7.0 * e.contact.normal_stiffness;
+  const double X_w = 0.005, vn = 0.05, vt = 0.5, mu = 0.1;
+  e.add_particle({X_w, 0, 0}, radius, particle_flags::fixed);
+  e.add_particle({X_w + 2 * radius + 1e-6, 0, 0}, radius, 0, {-vn, vt, 0});
+  e.set_time_step(e.smallest_collision_time() / 4000);
+  const double m  = e.mass_of(e.index_of(1));
+  const double I  = 0.4 * m * radius * radius;
+  auto         Lz = [&]
+  {
+    const std::size_t b = e.index_of(1); // particles are re-sorted at list builds
+    const V3         &x = e.position[b], &v = e.velocity[b];
+    return m * (x.x * v.y - x.y * v.x) + I * e.angular_velocity[b].z;
+  };
+  const double L0      = Lz();
+  double       impulse = 0, moving = 0;
+  bool         touched = false;
+  for (;;)
+  {
+    e.step();
+    const auto torques = e.wall_torques();
+    impulse += torques.second * e.dt();
+    moving += std::abs(torques.first);
+    const bool contact = e.energy().contacts > 0;
+    if (contact)
+      touched = true;
+    else if (touched)
+      break;
+  }
+  const double J_n = 2 * m * vn, analytic = (X_w + radius) * mu * J_n;
+  std::cout << "wall angular impulse " << impulse << " N m s, -dL = " << L0 - Lz() << ", analytic "
+            << analytic << std::endl;
+  EXPECT_NEAR(impulse, L0 - Lz(), 2e-3 * analytic);
+  EXPECT_NEAR(impulse, analytic, 0.04 * analytic);
+  EXPECT_EQ(moving, 0.0); // no rotating wall particle in this system
+}

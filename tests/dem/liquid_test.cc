@@ -155,6 +155,43 @@ TEST(DemLiquidMigration, TotalLiquidIsConservedOverManyEvents)
   EXPECT_GT(e.liquid().second, 0.0);
 }
 
+// One rupture by hand (Eq. 5.6): A - B - C in a row, bridges A-B and B-C of volume V each.
+// C is moved just beyond the rupture distance of B-C: half of V goes to B's other wet bridge
+// (A-B: 1.5 V), half to C, which has no other bridge, as film (0.5 V); nothing else changes.
+TEST(DemLiquidMigration, RuptureSplitsTheBridgeHalfToEachSide)
+{
+  Engine e(1);
+  e.gravity                   = {0, 0, 0};
+  e.contact                   = willett();
+  e.contact.liquid_migration  = true;
+  e.contact.max_bridge_volume = 200e-12;
+  e.skin                      = 4e-3;
+  const double x_B = r1 + r2 - 1e-7, x_C = x_B + r2 + r1 - 1e-7, V = 60e-12;
+  e.add_particle({0, 0, 0}, r1);
+  e.add_particle({x_B, 0, 0}, r2);
+  e.add_particle({x_C, 0, 0}, r1);
+  e.set_time_step(1e-7);
+  e.step();
+  ASSERT_EQ(e.set_bridges(2 * V), 2u);
+  const double      Sc = (1 + e.contact.contact_angle / 2) * std::cbrt(V); // Eq. 5.3
+  const std::size_t c  = e.index_of(2);
+  e.position[c]        = {x_B + r2 + r1 + 1.2 * Sc, 0, 0};
+  e.velocity[c]        = {};
+  e.step();
+  EXPECT_EQ(e.liquid_events().ruptures, 1u);
+  std::size_t wet = 0;
+  for (const auto &p : e.pairs)
+    if (p.state & Engine::wet)
+    {
+      ++wet;
+      EXPECT_NEAR(p.bridge, 1.5 * V, 1e-12 * V); // A-B
+    }
+  EXPECT_EQ(wet, 1u);
+  EXPECT_NEAR(e.film[e.index_of(2)], 0.5 * V, 1e-12 * V);
+  EXPECT_EQ(e.film[e.index_of(0)], 0.0);
+  EXPECT_EQ(e.film[e.index_of(1)], 0.0);
+}
+
 TEST(DemLiquidMigration, InitialConditionsAandB)
 {
   Engine e(1);
@@ -218,6 +255,47 @@ TEST(DemPeriodicWedge, CrossingKeepsRadiusHeightAndSpeed)
   EXPECT_NEAR(std::sqrt(dot(e.velocity[0], e.velocity[0])), std::sqrt(4 + 0.01), 1e-12);
   EXPECT_NEAR(std::sqrt(dot(e.angular_velocity[0], e.angular_velocity[0])), std::sqrt(14.0), 1e-12);
   EXPECT_NEAR(e.angular_velocity[0].z, 3, 1e-12); // spin rotated about z with the particle
+}
+
+// A rotating wall particle (bottom or outer wall of the wedge cell) moves on its circle
+// R_z(Omega t) x_ref and is folded back by the wedge angle at the list builds after it crossed
+// theta = phi_w: at every step its polar angle is (theta_0 + Omega t) modulo phi_w (up to the
+// skin it may run ahead of a list build), its radius and height are unchanged, and its
+// velocity is Omega e_z x x of the folded position. Unfolded without the wrap, it would leave
+// the wedge and no longer meet the particles it should.
+TEST(DemPeriodicWedge, RotatingWallParticlesWrapAcrossThePlanes)
+{
+  Engine e(1);
+  wedge(e, 30);
+  const double phi_w = 30 * M_PI / 180, r = 0.05, theta0 = 29.9 * M_PI / 180, Omega = 2.0;
+  e.add_particle({r * std::cos(theta0), r * std::sin(theta0), 0.003},
+                 1e-3,
+                 particle_flags::fixed | particle_flags::rotating);
+  e.wall_motion.angular_velocity = Omega;
+  e.walls_moving                 = true;
+  e.set_time_step(1e-5);
+  bool wrapped = false;
+  for (int s = 0; s < 600; ++s)
+  {
+    e.step();
+    const V3     x        = e.position[0];
+    const double theta    = std::atan2(x.y, x.x);
+    const double expected = theta0 + Omega * e.time();
+    // the folded angle differs from the unfolded one by a whole number of wedge angles
+    const double turns = (expected - theta) / phi_w;
+    ASSERT_NEAR(turns, std::round(turns), 1e-9) << "step " << s;
+    ASSERT_GT(theta, -1e-12);
+    ASSERT_LT(theta, phi_w + e.skin / r);
+    wrapped = wrapped || std::round(turns) == 1;
+    EXPECT_NEAR(std::hypot(x.x, x.y), r, 1e-12);
+    EXPECT_EQ(x.z, 0.003);
+    const V3 v = e.velocity[0];
+    EXPECT_NEAR(v.x, -Omega * x.y, 1e-12);
+    EXPECT_NEAR(v.y, Omega * x.x, 1e-12);
+  }
+  // 600 steps turn it by 0.69 deg: past the plane at 30 deg, and folded back near 0
+  EXPECT_TRUE(wrapped);
+  EXPECT_LT(std::atan2(e.position[0].y, e.position[0].x), 1 * M_PI / 180);
 }
 
 TEST(DemPeriodicWedge, ContactAcrossThePlaneEqualsContactInside)

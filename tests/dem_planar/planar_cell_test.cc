@@ -102,9 +102,10 @@ TEST(DemPlanarCell, BottomHalvesAndSideWallsMoveAtPlusMinusHalfV)
     if ((e.flags[i] & particle_flags::fixed) && e.position[i].z > 0)
     {
       x_min = std::min(x_min, e.position[i].x - e.radius[i]);
-      x_max = std::max(x_max, e.position[i].x - e.radius[i]);
+      x_max = std::max(x_max, e.position[i].x + e.radius[i]);
     }
-  EXPECT_NEAR(x_min, -0.5 * p.box_x - 0, 2 * p.max_diameter);
+  EXPECT_NEAR(x_min, -0.5 * p.box_x, 2 * p.max_diameter);
+  EXPECT_NEAR(x_max, 0.5 * p.box_x, 2 * p.max_diameter);
 }
 
 TEST(DemPlanarCell, ContactAndBridgeSurviveThePeriodicBoundary)

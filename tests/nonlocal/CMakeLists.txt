@@ -24,13 +24,24 @@ granflow_add_cli_test(NAME nonlocal_bad_fluidity_floor EXIT_CODE 2 LABEL nonloca
           --set "Nonlocal solver/Fluidity floor=0"
           --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/bad")
 
-# Two MPI ranks (distributed mesh, gathered direct solve): same run as nonlocal_prm_solve.
+# Two MPI ranks (distributed mesh, gathered direct solve): the same run as nonlocal_prm_solve,
+# and the same results: torque and band at H/2 and at the surface agree with the one-rank run
+# to 1e-6 relative (both converge to the Newton tolerance; only the summation order differs).
+set_tests_properties(nonlocal_prm_solve PROPERTIES FIXTURES_SETUP nonlocal_one_rank)
 find_program(GRANFLOW_NONLOCAL_MPIEXEC NAMES mpirun mpiexec)
 if(GRANFLOW_NONLOCAL_MPIEXEC)
-  add_test(NAME nonlocal_prm_solve_two_ranks
+  set(_one ${CMAKE_CURRENT_BINARY_DIR}/output/prm/summary.json)
+  set(_two ${CMAKE_CURRENT_BINARY_DIR}/output/prm_two_ranks/summary.json)
+  set(_checks)
+  foreach(key torque_rotating_Nm R_c_mid_height_m W_mid_height_m R_c_surface_m W_surface_m)
+    list(APPEND _checks --same json:${_two}:${key} json:${_one}:${key} 1e-4%)
+  endforeach()
+  granflow_add_number_test(NAME nonlocal_prm_solve_two_ranks LABEL nonlocal
+    CHECKS --near json:${_two}:mpi_ranks 2 0 ${_checks}
     COMMAND ${GRANFLOW_NONLOCAL_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
             $<TARGET_FILE:nonlocal_solve> ${CMAKE_SOURCE_DIR}/parameter_files/split_bottom_nonlocal.prm
             --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/prm_two_ranks"
-            --set "Output/Quiet=true")
-  set_tests_properties(nonlocal_prm_solve_two_ranks PROPERTIES LABELS nonlocal TIMEOUT 120)
+            --set "Output/Quiet=true" --set "Output/Write HDF5=false")
+  set_tests_properties(nonlocal_prm_solve_two_ranks PROPERTIES TIMEOUT 120 PROCESSORS 2
+    FIXTURES_REQUIRED nonlocal_one_rank)
 endif()

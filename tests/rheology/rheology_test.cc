@@ -126,10 +126,13 @@ TEST(Friction, Limits)
 
 
 
+// Each switch turns its factor to exactly 1; mu is then the product of the other factors,
+// hand-computed at the README state (I = 1e-3, p* = 2e-3, p_g* = 5, Bo = 0.3) from Eqs. 2.12,
+// 2.14, 2.16, 2.17 and 2.21 with the thesis coefficients (python, double precision), not from
+// the implementation's own factors.
 TEST(Friction, SwitchesTurnFactorsToOne)
 {
   const DimensionlessNumbers n{1e-3, 2e-3, 5.0, 0.3};
-  const auto                 all = generalized().evaluate(n);
   auto                       off = [&](auto set)
   {
     FactorSwitches s;
@@ -138,19 +141,19 @@ TEST(Friction, SwitchesTurnFactorsToOne)
   };
   const auto no_inertial = off([](FactorSwitches &s) { s.inertial = false; });
   EXPECT_EQ(no_inertial.mu_I, thesis.mu_o);
-  EXPECT_NEAR(no_inertial.mu, thesis.mu_o * all.f_q * all.f_p * all.f_g * all.f_c, 1e-15);
+  EXPECT_NEAR(no_inertial.mu, 0.21432958876631927, 1e-14); // 0.16 f_q f_p f_g f_c
   const auto no_creep = off([](FactorSwitches &s) { s.creep = false; });
   EXPECT_EQ(no_creep.f_q, 1.0);
-  EXPECT_NEAR(no_creep.mu, all.mu / all.f_q, 1e-15);
+  EXPECT_NEAR(no_creep.mu, 0.2219482352650387, 1e-14); // mu_I f_p f_g f_c
   const auto no_soft = off([](FactorSwitches &s) { s.softness = false; });
   EXPECT_EQ(no_soft.f_p, 1.0);
-  EXPECT_NEAR(no_soft.mu, all.mu / all.f_p, 1e-15);
+  EXPECT_NEAR(no_soft.mu, 0.22968514000554663, 1e-14); // mu_I f_q f_g f_c
   const auto no_surface = off([](FactorSwitches &s) { s.surface = false; });
   EXPECT_EQ(no_surface.f_g, 1.0);
-  EXPECT_NEAR(no_surface.mu, all.mu / all.f_g, 1e-15);
+  EXPECT_NEAR(no_surface.mu, 0.22120890383704248, 1e-14); // mu_I f_q f_p f_c
   const auto no_cohesion = off([](FactorSwitches &s) { s.cohesion = false; });
   EXPECT_EQ(no_cohesion.f_c, 1.0);
-  EXPECT_NEAR(no_cohesion.mu, all.mu / all.f_c, 1e-15);
+  EXPECT_NEAR(no_cohesion.mu, 0.15187902752937754, 1e-14); // mu_I f_q f_p f_g
   EXPECT_EQ(no_cohesion.dmu_dBo, 0.0);
   const auto none = off([](FactorSwitches &s) { s = {false, false, false, false, false}; });
   EXPECT_EQ(none.mu, thesis.mu_o);
@@ -364,8 +367,11 @@ TEST(Cohesion, MohrCoulombLimit)
   const auto   n = dimensionless_numbers(m, 0.1, p).value;
   const auto   r = law.evaluate(n);
   const double c = law.cohesion(n, m);
-  EXPECT_NEAR(c, r.mu / r.f_c * 1.47 * m.max_capillary_force() / (d * d), 1e-12);
-  EXPECT_NEAR(r.mu * p, r.mu / r.f_c * p + c, 1e-10);
+  // hand-computed (python, Eqs. 2.12-2.22, 4.12): gdot = 0.1/s, p = 50 Pa, sigma = 0.02 N/m
+  // gives I = 1.3914e-3, Bo = 0.53675, mu_dry = 0.11588087028168, c = 4.5716406623631 Pa
+  EXPECT_NEAR(r.mu, 0.2073136835289425, 1e-13);
+  EXPECT_NEAR(c, 4.57164066236309, 1e-11);
+  EXPECT_NEAR(r.mu * p, 0.1158808702816807 * p + c, 1e-10);
   // p -> 0 at fixed gdot: I -> inf (mu_I -> mu_inf), f_q, f_p -> 1, f_g -> 1 - a'
   const double p0 = 1e-10;
   const auto   r0 = law.evaluate(dimensionless_numbers(m, 0.1, p0).value);

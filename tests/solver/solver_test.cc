@@ -343,6 +343,55 @@ TEST(SplitBottom, RheologyJacobianMatchesFiniteDifference)
 
 
 
+// Full mode (u_r, u_theta, u_z, p_dyn) with the same Carreau law plus inertia (rho = 1200 at
+// 0.5 rev/s, so the centrifugal, Coriolis and convective terms are not negligible) and a
+// lithostatic pressure: the assembled Newton matrix equals the finite-difference derivative of
+// the residual (the swirl check above, mirrored). A dropped or mis-signed term of the
+// linearization gives a relative difference of order 1e-2 or more.
+TEST(FullSolver, JacobianMatchesFiniteDifference)
+{
+  CellGeometry   g;
+  MeshParameters m;
+  m.radial_cells      = 12;
+  m.vertical_cells    = 4;
+  m.split_refinements = 1;
+  NonlinearSolverParameters n;
+  n.picard_iterations        = 2;
+  n.continuation_start_floor = 0.0;
+  n.tolerance                = 1e-10;
+  LinearSolverParameters l;
+  l.relative_tolerance = 1e-12;
+  FullSolver   solver(MPI_COMM_WORLD, g, m, n, l, true);
+  const double f = 0.5, R_s = g.split_radius;
+  solver.set_boundary_velocity(
+      [=](const dealii::Point<2> &x)
+      {
+        if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
+          return 2.0 * M_PI * f * x[0];
+        return 0.0;
+      },
+      {0, 1, 2, 3},
+      {4});
+  const double gc = 0.01, power = 0.3;
+  solver.set_viscosity(
+      [=](const double gdot, double, const dealii::Point<2> &, double)
+      {
+        const double s = 1.0 + (gdot / gc) * (gdot / gc);
+        const double e = std::pow(s, 0.5 * (power - 1.0));
+        return ViscosityValue{e, e * (power - 1.0) / s * gdot / (gc * gc), 0.0};
+      },
+      1e-4);
+  solver.set_pressure([&](const double z) { return 9.81 * 1200 * (0.04 - z); }, false);
+  solver.set_density(1200.0);
+  solver.make_mesh();
+  solver.solve();
+  const double fd = solver.jacobian_check(1e-4, 1e-6);
+  std::cout << "full-mode Jacobian vs finite difference: relative difference " << fd << std::endl;
+  EXPECT_LT(fd, 1e-6);
+}
+
+
+
 namespace
 {
 struct ReferenceBand
@@ -404,8 +453,12 @@ TEST(SplitBottom, DryPhysicsSanity)
     EXPECT_GT(b[k + 1].W, b[k].W) << "W must increase with height, z = " << b[k].z;
     EXPECT_TRUE(b[k].fit_ok);
   }
-  EXPECT_GT(b.back().R_c, 0.065);
-  EXPECT_LT(b.back().R_c, 0.080);
+  // Surface band centre against the 5/2 law of Fenistein & van Hecke (thesis Eq. 7.4):
+  // R_c(H) = R_s (1 - (H/R_s)^(5/2)) = 72.1 mm for H = 40 mm, R_s = 85 mm. This solve gives
+  // 73.0 mm; 1.5 mm is about two of its band-centre cells there, while a wrong sign of the
+  // curvature term or a rate-dependent shift of the band moves R_c(H) by several mm.
+  const double H = 0.040, R_s = 0.085, five_halves = R_s * (1 - std::pow(H / R_s, 2.5));
+  EXPECT_NEAR(b.back().R_c, five_halves, 1.5e-3);
   EXPECT_LT(r.torques.relative_imbalance(), 1e-3);
   EXPECT_GT(r.torques.rotating, 0.0);
   // The face integral (less accurate at the split singularity) agrees with the reactions.

@@ -1,15 +1,31 @@
 # End-to-end pipeline on the tiny DEM cell: granflow dem -> granflow cg -> granflow calibrate
 # (-> granflow solve with the calibrated Rheology block when the solver is built).
 #   cmake -DGRANFLOW=... -DSOURCE_DIR=... -DWORK=... -DWITH_SOLVER=ON|OFF -P pipeline_test.cmake
-# Asserts: every coefficient in calibration.json is a finite number, >= 100 critical-state points
-# and >= 2 coefficients determined by the data; the DEM
-# shows a band (erf centre inside the cell, finite positive width, outer material faster than
-# inner) at three heights; the solve converges and has its band inside the cell.
+# Asserts:
+# - DEM: torque.csv's full-cell columns are 360/phi_w = 12 times the wedge's (every row);
+# - calibration.json: >= 100 critical-state points, >= 2 coefficients determined, mu_o and mu_inf
+#   in (0.01, 1), and every coefficient the data could not determine keeps its thesis value;
+# - the DEM band at H/4, H/2, 3H/4: centre inside the split (R_i + 2 d, R_s), where a
+#   split-bottom band must be (it starts at R_s on the bottom and moves inward); width between
+#   d/2 and the split-to-inner-wall distance; the outer material faster than the inner;
+# - the continuum solve with the calibrated block: the band centre moves inward with height,
+#   R_s > R_c(H/2) > R_c(H) > R_s (1 - (H/R_s)^(5/2)) - 5 mm (5/2 law, thesis Eq. 7.4: 30.8 mm).
+# What the tiny DEM cell shows (600 particles, 0.25 s of averaging, inner wall 1.7 d from the
+# band): its centre sits at 28.6-29.5 mm, about 6 mm inside the split and inside the 5/2-law
+# value, and moves slightly *outward* with height. A split-bottom band does not do that; the
+# inner wall and the short average are the likely cause. That is recorded here, not asserted
+# away: the DEM checks are the ones the physics guarantees in any cell, not the 5/2 law.
 cmake_minimum_required(VERSION 3.19) # string(JSON)
 
 set(R_i 0.020)
+set(R_s 0.035)
 set(R_o 0.045)
 set(H 0.015)
+set(d 0.0022)
+set(R_c_low 0.0244)   # R_i + 2 d
+set(W_low 0.0011)     # d / 2
+set(W_high 0.015)     # R_s - R_i
+set(five_halves 0.0308) # R_s (1 - (H/R_s)^(5/2)) = 30.8 mm
 
 function(run_step name)
   string(TIMESTAMP t0 "%s")
@@ -45,6 +61,22 @@ foreach(f summary.json energy.csv torque.csv snapshots/snapshot_000010.h5)
     message(FATAL_ERROR "granflow dem did not write ${f}")
   endif()
 endforeach()
+# torque.csv: t,torque_rotating,torque_static,torque_rotating_full_cell,torque_static_full_cell,...
+# The full-cell columns are the wedge's times 360/phi_w = 12 (phi_w = 30 deg) in every row, to
+# the 10 printed digits.
+execute_process(COMMAND python3 -c "
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+bad = [r for r in rows for a, b in (('torque_rotating', 'torque_rotating_full_cell'),
+       ('torque_static', 'torque_static_full_cell'))
+       if abs(float(r[b]) - 12 * float(r[a])) > 1e-8 * abs(float(r[b]))]
+print(len(rows), 'rows', len(bad), 'not 12 x the wedge torque', bad[:2])
+sys.exit(1 if bad or not rows else 0)" ${WORK}/dem/torque.csv
+  RESULT_VARIABLE torque_bad OUTPUT_VARIABLE torque_out ERROR_VARIABLE torque_out)
+message(STATUS "  torque.csv: ${torque_out}")
+if(torque_bad)
+  message(FATAL_ERROR "torque.csv: the full-cell torque is not 360/phi_w x the wedge torque")
+endif()
 
 # 2. CG over the second half of the shear (the band is established after ~0.1 s)
 run_step("granflow cg" ${GRANFLOW} cg ${SOURCE_DIR}/parameter_files/cg_split_bottom.prm
@@ -69,10 +101,15 @@ set(n_determined 0)
 foreach(k RANGE ${last})
   string(JSON name MEMBER "${json}" coefficients ${k})
   string(JSON value GET "${json}" coefficients ${name} value)
-  require_in_range("coefficient ${name}" "${value}" -1e6 1e6)
   string(JSON determined GET "${json}" coefficients ${name} determined)
+  string(JSON thesis GET "${json}" coefficients ${name} thesis_value)
   if(determined)
     math(EXPR n_determined "${n_determined} + 1")
+    # a fitted coefficient is a finite number of the sign of the thesis value
+    require_in_range("coefficient ${name}" "${value}" 0 1e6)
+  elseif(NOT value STREQUAL thesis)
+    message(FATAL_ERROR "coefficient ${name} = ${value} was not determined by the data but "
+                        "differs from its thesis value ${thesis}")
   endif()
   message(STATUS "  ${name} = ${value} (determined: ${determined})")
 endforeach()
@@ -107,8 +144,8 @@ foreach(fraction 25 50 75)
   list(GET row 2 W)
   list(GET row 4 B)
   message(STATUS "  DEM band at z = ${z} m: R_c = ${R_c} m, W = ${W} m, B = ${B}")
-  require_in_range("DEM R_c(z = ${z})" "${R_c}" ${R_i} ${R_o})
-  require_in_range("DEM W(z = ${z})" "${W}" 1e-4 0.025)
+  require_in_range("DEM R_c(z = ${z})" "${R_c}" ${R_c_low} ${R_s})
+  require_in_range("DEM W(z = ${z})" "${W}" ${W_low} ${W_high})
   # omega/(2 pi f) rises by 2 B across the band: the outer material moves, the inner does not
   require_in_range("DEM band amplitude B(z = ${z})" "${B}" 0.15 1.0)
 endforeach()
@@ -147,8 +184,11 @@ end
   endif()
   string(JSON R_c GET "${summary}" R_c_mid_height_m)
   string(JSON W GET "${summary}" W_mid_height_m)
-  message(STATUS "  continuum band at H/2: R_c = ${R_c} m, W = ${W} m")
-  require_in_range("continuum R_c(H/2)" "${R_c}" ${R_i} ${R_o})
-  require_in_range("continuum W(H/2)" "${W}" 1e-4 0.025)
+  string(JSON R_c_top GET "${summary}" R_c_surface_m)
+  message(STATUS "  continuum band: R_c(H/2) = ${R_c} m, W(H/2) = ${W} m, R_c(H) = ${R_c_top} m")
+  # inward with height, from R_s at the bottom towards the 5/2-law value at the surface
+  require_in_range("continuum R_c(H/2)" "${R_c}" ${R_c_top} ${R_s})
+  require_in_range("continuum R_c(H)" "${R_c_top}" 0.0258 ${R_c}) # 5/2 law - 5 mm
+  require_in_range("continuum W(H/2)" "${W}" ${W_low} ${W_high})
 endif()
 message(STATUS "pipeline ok")

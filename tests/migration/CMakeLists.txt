@@ -18,13 +18,16 @@ add_test(NAME migration_cli_planar
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_migrate.cmake)
 set_tests_properties(migration_cli_planar PROPERTIES LABELS migration TIMEOUT 120)
 
-granflow_add_cli_test(NAME migration_cli_ring_short EXIT_CODE 0 LABEL migration
-  MATCH "max relative change of the total liquid"
+# Every command-line migration run conserves the total liquid to round-off: the number granflow
+# migrate prints after "max relative change of the total liquid" must be <= 1e-12 (the finite
+# volume scheme is conservative; MigrationConservation asserts the same bound).
+granflow_add_number_test(NAME migration_cli_ring_short LABEL migration
+  CHECKS --max "out:max relative change of the total liquid ([0-9.eE+-]+)" 1e-12
   COMMAND ${G} migrate ${P}/migrate_ring.prm --set "Time/End time=2" --set "Output/Plot=false"
           --set "Mesh/Cells across=60" --set "Mesh/Cells vertical=12"
           --set "Output/Directory=${O}/ring" --set "Output/Quiet=true")
-granflow_add_cli_test(NAME migration_cli_ring_band_file EXIT_CODE 0 LABEL migration
-  MATCH "max relative change of the total liquid"
+granflow_add_number_test(NAME migration_cli_ring_band_file LABEL migration
+  CHECKS --max "out:max relative change of the total liquid ([0-9.eE+-]+)" 1e-12
   COMMAND ${G} migrate ${P}/migrate_ring.prm --set "Time/End time=2" --set "Output/Plot=false"
           --set "Shear band/Source=shear band file"
           --set "Shear band/Shear band file=${CMAKE_CURRENT_SOURCE_DIR}/data/ring_dry_shear_band.csv"
@@ -51,16 +54,16 @@ granflow_add_cli_test(NAME migration_bad_band_source EXIT_CODE 2 LABEL migration
   COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Shear band/Source=shear band file"
           --set "Output/Directory=${O}/bad")
 # The ring cell driven by a continuum solve first (coarse mesh of refinement_study.prm).
-granflow_add_cli_test(NAME migration_cli_ring_solve EXIT_CODE 0 LABEL migration
-  MATCH "granflow solve: converged.*max relative change of the total liquid"
+granflow_add_number_test(NAME migration_cli_ring_solve LABEL migration
+  CHECKS --match "granflow solve: converged" --max "out:max relative change of the total liquid ([0-9.eE+-]+)" 1e-12
   COMMAND ${G} migrate ${P}/migrate_ring.prm --set "Time/End time=2" --set "Output/Plot=false"
           --set "Shear band/Source=solve"
           --set "Shear band/Flow parameter file=${P}/refinement_study.prm"
           --set "Mesh/Cells across=60" --set "Mesh/Cells vertical=12"
           --set "Output/Directory=${O}/ring_solve" --set "Output/Quiet=true")
 # Drift only (Eq. 6.8) in the 1D reduction writes the comparison with Eq. 6.13.
-granflow_add_cli_test(NAME migration_cli_drift_1d EXIT_CODE 0 LABEL migration
-  MATCH "max relative change of the total liquid"
+granflow_add_number_test(NAME migration_cli_drift_1d LABEL migration
+  CHECKS --max "out:max relative change of the total liquid ([0-9.eE+-]+)" 1e-12
   COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Time/End time=5" --set "Output/Plot=false"
           --set "Migration/Equation=drift" --set "Migration/Reduction=1d"
           --set "Output/Directory=${O}/drift_1d" --set "Output/Quiet=true")

@@ -27,8 +27,8 @@ granflow_add_cli_test(NAME planar_cli_bad_velocity EXIT_CODE 2 LABEL planar
           --set "Output/Directory=${O}/bad")
 if(TARGET granflow_migration)
   # `granflow migrate` with Source = solve on the planar cell (flow solved first).
-  granflow_add_cli_test(NAME planar_cli_migrate_solved EXIT_CODE 0 LABEL planar
-    MATCH "planar converged.*max relative change of the total liquid"
+  granflow_add_number_test(NAME planar_cli_migrate_solved LABEL planar
+  CHECKS --match "planar converged" --max "out:max relative change of the total liquid ([0-9.eE+-]+)" 1e-12
     COMMAND ${G} migrate ${P}/migrate_planar_solved.prm --set "Time/End time=2"
             --set "Shear band/Flow parameter file=${P}/split_bottom_planar.prm"
             --set "Output/Plot=false" --set "Output/Directory=${O}/cli_migrate_solved"

@@ -36,13 +36,33 @@ endif()
 set(G ${CMAKE_BINARY_DIR}/granflow)
 set(P ${CMAKE_SOURCE_DIR}/parameter_files)
 set(O ${CMAKE_CURRENT_BINARY_DIR}/output)
-granflow_add_cli_test(NAME solver_cli_solve_dry EXIT_CODE 0 LABEL solver
-  MATCH "converged in [0-9]+ Newton steps"
+# The main job and the refinement study against stored references. The numbers are those of
+#   granflow solve parameter_files/split_bottom_dry.prm            (= level 1 of the study)
+#   granflow refine parameter_files/refinement_study.prm --levels 2
+# (docs/validation.md lists the same run). Tolerances: torque 1e-5 relative, band centre and
+# width 1 um; the runs are deterministic and converge to residual 1e-11, so only a changed
+# discretization or rheology moves them (a factor 2 in gdot halves the torque, one more mesh
+# level moves the torque by 3.5e-4 relative).
+set(_dry ${O}/cli_dry/summary.json)
+granflow_add_number_test(NAME solver_cli_solve_dry LABEL solver
+  CHECKS --match "converged in [0-9]+ Newton steps"
+    --near json:${_dry}:torque_rotating_Nm 0.060824865872751 1e-3%
+    --max json:${_dry}:torque_relative_imbalance 1e-10
+    --near json:${_dry}:R_c_mid_height_m 0.075683811244871 1e-6
+    --near json:${_dry}:W_mid_height_m 0.011907565965098 1e-6
+    --near json:${_dry}:R_c_surface_m 0.073030533758036 1e-6
+    --near json:${_dry}:W_surface_m 0.013927433130483 1e-6
   COMMAND ${G} solve ${P}/split_bottom_dry.prm --set "Output/Directory=${O}/cli_dry")
-granflow_add_cli_test(NAME solver_cli_refine EXIT_CODE 0 LABEL solver
-  MATCH "converged"
+set(_ref ${O}/cli_refine/refinement.csv)
+granflow_add_number_test(NAME solver_cli_refine LABEL solver
+  CHECKS --match "converged"
+    --near csv:${_ref}:torque:0 0.06080372413 1e-3% --near csv:${_ref}:torque:1 0.06082486587 1e-3%
+    --near csv:${_ref}:R_c_half:0 0.07569461911 1e-6 --near csv:${_ref}:R_c_half:1 0.07568381124 1e-6
+    --near csv:${_ref}:W_surface:0 0.0139311788 1e-6 --near csv:${_ref}:W_surface:1 0.01392743313 1e-6
+    --same csv:${_ref}:torque:0 csv:${_ref}:torque:1 0.1%
   COMMAND ${G} refine ${P}/refinement_study.prm --levels 2 --set "Output/Directory=${O}/cli_refine"
           --set "Output/Write fields=false")
+set_tests_properties(solver_cli_refine PROPERTIES FIXTURES_SETUP solver_cli_refine)
 granflow_add_cli_test(NAME solver_cli_split_outside EXIT_CODE 2 LABEL solver
   MATCH "Geometry/Split radius"
   COMMAND ${G} solve ${P}/split_bottom_dry.prm --set "Geometry/Split radius=0.12"

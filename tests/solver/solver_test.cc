@@ -514,8 +514,14 @@ TEST(SplitBottom, OmegaProfilesFile)
 
 
 
-// Cohesion widens the band (thesis Ch. 2/4): the wet band is not narrower than the dry one.
-TEST(SplitBottom, WetBandNotNarrowerThanDry)
+// Cohesion widens the band and moves it inward (thesis Ch. 4; Table 7.3 measures it for wet
+// beads): the wet material of parameter_files/split_bottom_wet.prm (sigma = 0.02 N/m, mu_o =
+// 0.15) against the dry one. On the next finer mesh (docs/validation.md, "The thesis cell, dry
+// and wet") the band is 1.3 mm wider at H/2 and 1.6 mm wider at H, its centre 1.1 and 1.65 mm
+// further in. Asserted: at least half of each (0.6 mm wider, 0.5 mm further in), so a cohesion
+// correction without effect (f_c = 1 or Bo = 0 leaves only the small mu_o change) fails, as does
+// a sign error; below H/2 the band must still not be narrower.
+TEST(SplitBottom, CohesionWidensTheBandAndMovesItInward)
 {
   Case         dry("refinement_study.prm", {}, "dry_coarse");
   Case         wet("refinement_study.prm",
@@ -523,8 +529,16 @@ TEST(SplitBottom, WetBandNotNarrowerThanDry)
            "wet_coarse");
   SolveReport  d = dry.solve(), w = wet.solve();
   const double H = dry.parameters.geometry.filling_height;
-  for (const double z : {0.25 * H, 0.5 * H, 0.75 * H, H})
-    EXPECT_GE(interpolate_band(w.bands, z).W, interpolate_band(d.bands, z).W) << "z = " << z;
+  for (const double z : {0.5 * H, H})
+  {
+    const auto bd = interpolate_band(d.bands, z), bw = interpolate_band(w.bands, z);
+    std::cout << "z = " << z << ": W dry " << bd.W << " wet " << bw.W << ", R_c dry " << bd.R_c
+              << " wet " << bw.R_c << std::endl;
+    EXPECT_GT(bw.W - bd.W, 0.6e-3) << "z = " << z;
+    EXPECT_LT(bw.R_c - bd.R_c, -0.5e-3) << "z = " << z;
+  }
+  for (const double z : {0.25 * H, 0.75 * H})
+    EXPECT_GT(interpolate_band(w.bands, z).W, interpolate_band(d.bands, z).W) << "z = " << z;
 }
 
 
@@ -723,25 +737,42 @@ TEST(SolverParameters, GeometryValidation)
 
 
 
-// 2 ranks give the same torque and band as 1 rank (run under mpirun -np 2; trivially true on 1).
+// Under mpirun -np 2 (ctest solver_mpi_two_ranks): the distributed solve on 2 ranks gives the
+// torque and band of the same solve on one rank (MPI_COMM_SELF) to 1e-8 relative. On one rank
+// (the test ctest discovers) the world solve is the self solve, so it is compared with the stored
+// reference instead: level 0 of `granflow refine parameter_files/refinement_study.prm
+// --levels 2` (tests/solver/CMakeLists.txt, docs/validation.md): torque 1e-5 relative, band
+// 1 um.
 TEST(Mpi, TwoRanksEqualOneRank)
 {
-  const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  const unsigned int rank    = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+  const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
   // the world size in the names: ctest runs this test on 1 and on 2 ranks, possibly at once
-  const std::string ranks = std::to_string(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD));
+  const std::string ranks = std::to_string(n_ranks);
   Case              all("refinement_study.prm", {}, "mpi_world_np" + ranks);
   SolveReport       r_all = all.solve(MPI_COMM_WORLD);
+  const double      H     = all.parameters.geometry.filling_height;
+  if (n_ranks == 1)
+  {
+    EXPECT_NEAR(r_all.torques.rotating, 0.06080372412845702, 1e-5 * 0.0608);
+    EXPECT_NEAR(interpolate_band(r_all.bands, 0.5 * H).R_c, 0.07569461911496479, 1e-6);
+    EXPECT_NEAR(interpolate_band(r_all.bands, 0.5 * H).W, 0.011909909408915908, 1e-6);
+    EXPECT_NEAR(r_all.bands.back().R_c, 0.07304084713921907, 1e-6);
+    EXPECT_NEAR(r_all.bands.back().W, 0.01393117880299712, 1e-6);
+    return;
+  }
   Case self("refinement_study.prm", {}, "mpi_self_np" + ranks + "_rank" + std::to_string(rank));
   SolveReport r_self = self.solve(MPI_COMM_SELF);
   EXPECT_NEAR(
       r_all.torques.rotating, r_self.torques.rotating, 1e-8 * std::abs(r_self.torques.rotating));
+  ASSERT_EQ(r_all.bands.size(), r_self.bands.size());
   for (std::size_t k = 0; k < r_all.bands.size(); ++k)
   {
     EXPECT_NEAR(r_all.bands[k].R_c, r_self.bands[k].R_c, 1e-8 * r_self.bands[k].R_c);
     EXPECT_NEAR(r_all.bands[k].W, r_self.bands[k].W, 1e-8 * r_self.bands[k].W);
   }
-  std::cout << "ranks " << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) << ": torque "
-            << r_all.torques.rotating << " vs " << r_self.torques.rotating << std::endl;
+  std::cout << "ranks " << n_ranks << ": torque " << r_all.torques.rotating << " vs "
+            << r_self.torques.rotating << std::endl;
 }
 
 

@@ -3,7 +3,11 @@
 # (in build-mutation/, so build/ stays intact), run the tests that should notice, record which
 # went red, and restore the source. Every mutation must turn at least one test red.
 #
-#   bash scripts/mutation_check.sh [--only NAME] [--list]
+#   bash scripts/mutation_check.sh [--only REGEX] [--list]
+#
+# --only runs the mutations whose name matches REGEX (bash =~); GRANFLOW_MUTATION_TARGETS
+# (default "granflow solver_test dem_test") are the executables rebuilt, GRANFLOW_JOBS the
+# parallel build and test jobs (default 2).
 #
 # Writes build-mutation/mutation_table.md (the table of docs/testing.md) and exits 1 if a
 # mutation survived (no test failed) or a baseline test fails without mutation. The mutated
@@ -19,14 +23,14 @@ jobs=${GRANFLOW_JOBS:-2}
 mutations=(
   "r-weighted term sign|solver/swirl_solver.cc|    g[0] -= u / x[0];|    g[0] += u / x[0];|^SwirlSolver\.|^SplitBottom\.CoarseRegression"
   "factor 2 in gdot|solver/swirl_solver.cc|        const double       gdot = 0.5 * g.norm();|        const double       gdot = g.norm();|^SplitBottom\.CoarseRegression|^solver_cli_solve_dry$|^Mpi\."
-  "dropped tangential force|dem_calibration/dem/engine.cc|          fab += ft;|          // fab += ft;|^DemContact\.|^DemPeriodicWedge\."
-  "wedge image rotation|dem_calibration/dem/engine.cc|      t.s            = std::sin(a);|      t.s            = -std::sin(a);|^DemPeriodicWedge\."
+  "dropped tangential force|dem_calibration/dem/engine.cc|          fab += ft;|          // fab += ft;|^DemContact\.(Oblique|WallTorque)"
+  "wedge image rotation|dem_calibration/dem/engine.cc|      t.s            = std::sin(a);|      t.s            = -std::sin(a);|^DemPeriodicWedge\.(Crossing|Rotating|ContactAcross)"
   "torque weight r_i -> 1 (continuum)|solver/swirl_solver.cc|    const double r = volume_weight(support.at(i));|    const double r = 1.0;|^SwirlSolver\.Couette|^solver_cli_solve_dry$|^Mpi\."
-  "DEM wall torque without the spin term|dem_calibration/dem/engine.cc|      const double tz = position[i].x * force[i].y - position[i].y * force[i].x + torque[i].z;|      const double tz = position[i].x * force[i].y - position[i].y * force[i].x;|^DemContact\."
-  "liquid split at rupture (all to one side)|dem_calibration/dem/engine.cc|      const double        half[2] = {0.5 * volume, volume - 0.5 * volume};|      const double        half[2] = {volume, 0.0};|^DemLiquidMigration\."
+  "DEM wall torque without the spin term|dem_calibration/dem/engine.cc|      const double tz = position[i].x * force[i].y - position[i].y * force[i].x + torque[i].z;|      const double tz = position[i].x * force[i].y - position[i].y * force[i].x;|^DemContact\.WallTorque|^DemStaticBed\."
+  "liquid split at rupture (all to one side)|dem_calibration/dem/engine.cc|      const double        half[2] = {0.5 * volume, volume - 0.5 * volume};|      const double        half[2] = {volume, 0.0};|^DemLiquidMigration\.(Rupture|TotalLiquid)"
 )
 # the executables those tests need
-targets=(granflow solver_test dem_test)
+read -r -a targets <<<"${GRANFLOW_MUTATION_TARGETS:-granflow solver_test dem_test}"
 
 only=""
 if [ "${1:-}" = "--list" ]; then
@@ -92,7 +96,7 @@ build_targets || { echo "baseline build failed, see $build/build.log"; exit 1; }
 all_regexes=()
 for m in "${mutations[@]}"; do
   IFS='|' read -r name _ _ _ regexes <<<"$m"
-  [ -n "$only" ] && [ "$only" != "$name" ] && continue
+  [ -n "$only" ] && ! [[ "$name" =~ $only ]] && continue
   IFS='|' read -r -a regex <<<"$regexes"
   all_regexes+=("${regex[@]}")
 done
@@ -103,7 +107,7 @@ if [ -n "$baseline" ]; then
 fi
 for m in "${mutations[@]}"; do
   IFS='|' read -r name file from to regexes <<<"$m"
-  [ -n "$only" ] && [ "$only" != "$name" ] && continue
+  [ -n "$only" ] && ! [[ "$name" =~ $only ]] && continue
   IFS='|' read -r -a regex <<<"$regexes"
   echo "mutation_check: $name ($file)"
   apply "$file" "$from" "$to" || { status=1; restore; continue; }
@@ -122,7 +126,7 @@ for m in "${mutations[@]}"; do
   else
     echo "  caught by: $list"
   fi
-  echo "| $name | \`$file\` | \`$(IFS='|'; echo "${regex[*]}" | sed 's/|/ or /g')\` (${n_run:-?}) | $list |" >>"$table"
+  echo "| $name | \`$file\` | \`$(echo "$regexes" | sed 's/|/\\|/g')\` (${n_run:-?} tests) | $list |" >>"$table"
 done
 build_targets >/dev/null 2>&1 || true # leave the build of the restored source
 echo

@@ -163,28 +163,29 @@ TEST(DemContact, FrictionlessGasConservesEnergy)
   EXPECT_GT(e.n_list_builds(), 5u);
 }
 
-// The wall torque about the z axis (Engine::wall_torques, the torque.csv column) during a
-// sliding collision with a static wall particle off the axis. Two independent numbers:
-// (1) the angular-momentum balance: the time integral of the wall torque equals minus the
-//     change of the free particle's angular momentum about z, m (x v_y - y v_x) + I w_z, which
-//     is computed from its trajectory and not from the forces (tolerance 0.2%: Verlet);
-// (2) the sliding-regime impulse: normal impulse J_n = 2 m v_n (elastic), tangential impulse
-//     mu J_n, applied at the contact point x_c = X_w + r_w on the line of centres, so the wall
-//     receives the angular impulse x_c mu J_n; the drift of the contact point along y during
-//     the contact (v_t t_c / 4, ~2%) and the initial sticking (~1%) bound the tolerance, 4%.
-// The wall particle's own spin torque (r_w n x f_t) is 18% of the total here, the arm x_w the
-// rest: dropping either, or the sign of the cross product, fails both checks.
-TEST(DemContact, WallTorqueOfASlidingCollision)
+namespace
+{
+struct WallImpulse
+{
+  double impulse; ///< time integral of the static wall torque about z (N m s)
+  double dL;      ///< change of the free particle's angular momentum about z (N m s)
+  double J_n;     ///< 2 m v_n, the normal impulse of the elastic collision (N s)
+  double moving;  ///< sum of |torque| on moving wall particles (none here)
+};
+
+/** A sphere of radius `radius` hits a static wall particle of radius @p R_w centred at
+ * (@p X_w, 0, 0) with normal speed v_n along -x and tangential speed v_t along y, sliding. */
+WallImpulse sliding_wall_collision(const double X_w, const double R_w, const double mu)
 {
   Engine e(1);
   e.gravity                      = {0, 0, 0};
   e.contact.normal_damping       = 0;
   e.contact.tangential_damping   = 0;
-  e.contact.sliding_friction     = 0.1;
+  e.contact.sliding_friction     = mu;
   e.contact.tangential_stiffness = 2.0 / 7.0 * e.contact.normal_stiffness;
-  const double X_w = 0.005, vn = 0.05, vt = 0.5, mu = 0.1;
-  e.add_particle({X_w, 0, 0}, radius, particle_flags::fixed);
-  e.add_particle({X_w + 2 * radius + 1e-6, 0, 0}, radius, 0, {-vn, vt, 0});
+  const double vn = 0.05, vt = 0.5;
+  e.add_particle({X_w, 0, 0}, R_w, particle_flags::fixed);
+  e.add_particle({X_w + R_w + radius + 1e-6, 0, 0}, radius, 0, {-vn, vt, 0});
   e.set_time_step(e.smallest_collision_time() / 4000);
   const double m  = e.mass_of(e.index_of(1));
   const double I  = 0.4 * m * radius * radius;
@@ -194,25 +195,54 @@ TEST(DemContact, WallTorqueOfASlidingCollision)
     const V3         &x = e.position[b], &v = e.velocity[b];
     return m * (x.x * v.y - x.y * v.x) + I * e.angular_velocity[b].z;
   };
-  const double L0      = Lz();
-  double       impulse = 0, moving = 0;
+  const double L0 = Lz();
+  WallImpulse  w{0, 0, 2 * m * vn, 0};
   bool         touched = false;
   for (;;)
   {
     e.step();
     const auto torques = e.wall_torques();
-    impulse += torques.second * e.dt();
-    moving += std::abs(torques.first);
+    w.impulse += torques.second * e.dt();
+    w.moving += std::abs(torques.first);
     const bool contact = e.energy().contacts > 0;
     if (contact)
       touched = true;
     else if (touched)
       break;
   }
-  const double J_n = 2 * m * vn, analytic = (X_w + radius) * mu * J_n;
-  std::cout << "wall angular impulse " << impulse << " N m s, -dL = " << L0 - Lz() << ", analytic "
-            << analytic << std::endl;
-  EXPECT_NEAR(impulse, L0 - Lz(), 2e-3 * analytic);
-  EXPECT_NEAR(impulse, analytic, 0.04 * analytic);
-  EXPECT_EQ(moving, 0.0); // no rotating wall particle in this system
+  w.dL = Lz() - L0;
+  return w;
+}
+} // namespace
+
+// The wall torque about the z axis (Engine::wall_torques, the torque.csv columns) in a sliding
+// collision, two ways:
+// (1) analytic: a wall sphere of radius R_w = 1 m centred on the axis. The normal force passes
+//     through the axis; the friction mu f_n acts at the arm R_w, so the wall receives the angular
+//     impulse R_w mu J_n with J_n = 2 m v_n (elastic). 2%: the spring first sticks for a moment
+//     (the 1% of ObliqueCollisionSlidingRegime). All of it is the wall particle's spin term
+//     (its x cross f is 0): dropping that term gives 0.
+// (2) balance: a wall particle of the particles' size off the axis (x_w = 5 mm): the time
+//     integral of the wall torque equals minus the change of the free particle's angular
+//     momentum m (x v_y - y v_x) + I w_z, computed from its trajectory, not from the forces.
+//     Scale: the friction moment (x_w + r) mu J_n; 0.5% covers the contact-point convention
+//     (each torque arm is the particle radius, not the distance to the contact point: an
+//     overlap of 1.5e-5 m against the 6.1 mm arm) and the Verlet steps. Without the arm
+//     x cross f, or without the spin term (18% of the scale), the balance fails.
+TEST(DemContact, WallTorqueOfASlidingCollision)
+{
+  const double mu = 0.1;
+  const auto   a  = sliding_wall_collision(0.0, 1.0, mu);
+  std::cout << "wall on the axis: angular impulse " << a.impulse << " N m s, analytic "
+            << 1.0 * mu * a.J_n << ", -dL " << -a.dL << std::endl;
+  EXPECT_NEAR(a.impulse, 1.0 * mu * a.J_n, 0.02 * mu * a.J_n);
+  EXPECT_NEAR(a.impulse, -a.dL, 0.005 * mu * a.J_n);
+  EXPECT_EQ(a.moving, 0.0); // no rotating wall particle in these systems
+
+  const double X_w   = 0.005;
+  const auto   b     = sliding_wall_collision(X_w, radius, mu);
+  const double scale = (X_w + radius) * mu * b.J_n;
+  std::cout << "wall off the axis: angular impulse " << b.impulse << " N m s, -dL " << -b.dL
+            << ", friction moment scale " << scale << std::endl;
+  EXPECT_NEAR(b.impulse, -b.dL, 0.005 * scale);
 }

@@ -15,11 +15,13 @@ CHECKs (repeatable, all are evaluated and every failure is reported):
     --min Q BOUND           Q >= BOUND
     --same Q1 Q2 TOL        |Q1 - Q2| <= TOL (TOL ending in '%' is relative to Q2)
     --match REGEX           stdout+stderr contains REGEX
+    --file PATH             PATH exists and is not empty
 Exit 0 when the command exited with the expected code (default 0) and every check holds.
 """
 import csv
 import json
 import math
+import os
 import re
 import subprocess
 import sys
@@ -60,7 +62,7 @@ def main(argv):
         command = argv[argv.index("--") + 1:]
         argv = argv[:argv.index("--")]
     expected_exit, cwd, checks = 0, None, []
-    arity = {"--near": 3, "--max": 2, "--min": 2, "--same": 3, "--match": 1}
+    arity = {"--near": 3, "--max": 2, "--min": 2, "--same": 3, "--match": 1, "--file": 1}
     k = 0
     while k < len(argv):
         a = argv[k]
@@ -87,6 +89,9 @@ def main(argv):
             if kind == "--match":
                 ok = re.search(args[0], output, re.MULTILINE) is not None
                 text = f"output matches '{args[0]}'"
+            elif kind == "--file":
+                ok = os.path.isfile(args[0]) and os.path.getsize(args[0]) > 0
+                text = f"{args[0]} exists and is not empty"
             elif kind == "--near":
                 q, ref = value(args[0]), float(args[1])
                 tol = tolerance(args[2], ref)
@@ -101,7 +106,7 @@ def main(argv):
                 q, bound = value(args[0]), float(args[1])
                 ok = q <= bound if kind == "--max" else q >= bound
                 text = f"{args[0]} = {q:.6g} {'<=' if kind == '--max' else '>='} {bound:.6g}"
-            ok = ok and (kind == "--match" or math.isfinite(q))
+            ok = ok and (kind in ("--match", "--file") or math.isfinite(q))
         except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
             ok, text = False, f"{kind} {' '.join(args)}: {e}"
         print(("ok:   " if ok else "FAIL: ") + text)

@@ -11,10 +11,23 @@ granflow_add_cli_test(NAME compare_cli_dem EXIT_CODE 0 LABEL compare
   MATCH "compare: 7 heights, max \\|dR_c\\| = 1 mm, rms \\|dR_c\\| = 1 mm, mean relative width error = 0\\.0909"
   COMMAND ${CMAKE_BINARY_DIR}/granflow compare --continuum ${D}/continuum --dem ${D}/dem
           --experiment ${D}/surface_band.csv --out ${CMAKE_CURRENT_BINARY_DIR}/out_dem)
-granflow_add_cli_test(NAME compare_cli_outputs EXIT_CODE 0 LABEL compare
-  MATCH "comparison.csv.*comparison.json.*comparison.png"
-  COMMAND ls ${CMAKE_CURRENT_BINARY_DIR}/out_dem)
-set_tests_properties(compare_cli_outputs PROPERTIES DEPENDS compare_cli_dem)
+# The files of that run, against the hand-computed comparison of the two synthetic tables
+# (continuum R_c = 85 mm - 0.3 z, W = 2 mm + 0.15 z; DEM R_c = 86 mm - 0.3 z, W = 2.2 mm +
+# 0.165 z): 7 common heights (z = 5 ... 35 mm), dR_c = -1 mm and |dW|/W_dem = 1/11 at each.
+set(_cmp ${CMAKE_CURRENT_BINARY_DIR}/out_dem)
+granflow_add_number_test(NAME compare_cli_outputs LABEL compare
+  CHECKS --near json:${_cmp}/comparison.json:n_common_heights 7 0
+    --near json:${_cmp}/comparison.json:max_abs_dR_c_m 0.001 1e-12
+    --near json:${_cmp}/comparison.json:rms_dR_c_m 0.001 1e-12
+    --near json:${_cmp}/comparison.json:mean_relative_width_error 0.0909090909091 1e-12
+    --near csv:${_cmp}/comparison.csv:z:0 0.005 1e-9
+    --near csv:${_cmp}/comparison.csv:R_c_dem:0 0.0845 1e-9
+    --near csv:${_cmp}/comparison.csv:W_dem:0 0.003025 1e-9
+    --near csv:${_cmp}/comparison.csv:dR_c:6 -0.001 1e-9
+    --near csv:${_cmp}/comparison.csv:W_relative_error:6 0.0909090909091 1e-9
+    --file ${_cmp}/comparison.png)
+set_tests_properties(compare_cli_dem PROPERTIES FIXTURES_SETUP compare_dem)
+set_tests_properties(compare_cli_outputs PROPERTIES FIXTURES_REQUIRED compare_dem)
 granflow_add_cli_test(NAME compare_cli_needs_reference EXIT_CODE 2 LABEL compare
   MATCH "give --dem DIR and/or --experiment FILE"
   COMMAND ${CMAKE_BINARY_DIR}/granflow compare --continuum ${D}/continuum --out ${CMAKE_CURRENT_BINARY_DIR}/out_x)

@@ -16,7 +16,7 @@ packages=(
   # tests
   libgtest-dev libgmock-dev numdiff
   # plots
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy python3-h5py
 )
 if [ "${1:-}" = --benchmarks ]; then
   packages+=(lammps)

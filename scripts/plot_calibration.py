@@ -8,22 +8,25 @@ output directory of `granflow calibrate` and writes one PNG per fit: fit_softnes
 fit_mu_I.png, fit_surface.png, fit_creep.png, fit_cohesion.png, fit_mohr_coulomb.png,
 fit_band_width.png.
 """
-import csv
 import json
 import math
 import os
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import granflow_io as gio  # noqa: E402
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+plt = gio.require_matplotlib()
 
 
-def read_csv(path):
-    with open(path) as f:
-        rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
-    return {k: [float(r[k]) for r in rows] for k in (rows[0].keys() if rows else [])}
+def read_csv(path, finite=None):
+    """Numeric columns as lists; with `finite`, only the rows where that column is finite
+    (dem_shear_band.csv: heights without a band have nan and a reason)."""
+    table = gio.read_csv(path)
+    keep = [i for i in range(len(table))
+            if finite is None or math.isfinite(table[finite][i])]
+    return {k: [float(table[k][i]) for i in keep] for k in table.columns
+            if table[k].dtype.kind == "f"}
 
 
 def coefficient(cal, name):
@@ -108,7 +111,7 @@ def main(directory):
            (xs, [mc["mu"]["value"] * x + mc["c"]["value"] for x in xs]))
 
     band_file = os.path.join(directory, "dem_shear_band.csv")
-    bands = read_csv(band_file) if os.path.exists(band_file) else {}
+    bands = read_csv(band_file, finite="W") if os.path.exists(band_file) else {}
     if bands.get("z"):
         wf = cal["shear_band"]["width_fit"]["coefficients"]
         H = cal["shear_band"]["H"]

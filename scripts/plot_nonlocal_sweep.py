@@ -54,7 +54,7 @@ def solve(solver, model, H_mm, d_mm, work):
     with open(os.path.join(out, "summary.json")) as f:
         summary = json.load(f)
     with open(os.path.join(out, "shear_band.csv")) as f:
-        bands = list(csv.DictReader(f))
+        bands = list(csv.DictReader(line for line in f if not line.startswith("#")))
     return summary, bands
 
 
@@ -110,7 +110,7 @@ def plot():
     import matplotlib.pyplot as plt
 
     with open(TABLE) as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     fig, ax = plt.subplots(figsize=(6, 4.5))
     styles = {"ngf": ("o-", "C0", "nonlocal fluidity (A = 0.48)"),
               "local": ("s-", "C3", "local generalized law")}

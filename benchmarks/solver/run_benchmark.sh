@@ -40,7 +40,7 @@ run "$granflow" refine "$root/parameter_files/refinement_study.prm" --levels 4 \
   --set "Output/Directory=$out/refine" --set Output/Quiet=true > /dev/null
 python3 - "$out/refine/refinement.csv" <<'PY'
 import csv, math, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(line for line in open(sys.argv[1]) if not line.startswith("#")))
 print("%5s %9s %9s %12s %14s %9s" % ("level", "n_dofs", "wall_s", "us_per_dof", "us/(dof lnN)", "lin/step"))
 for r in rows:
     n, t = int(r["n_dofs"]), float(r["wall_time_s"])

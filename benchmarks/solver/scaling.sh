@@ -65,7 +65,8 @@ for c in cases:
     for np in ranks:
         tag = f"r{nr}_z{nz}_g{gr}_np{np}"
         s = json.load(open(f"{out}/{tag}/summary.json"))
-        conv = list(csv.DictReader(open(f"{out}/{tag}/convergence.csv")))
+        conv = list(csv.DictReader(line for line in open(f"{out}/{tag}/convergence.csv")
+                                    if not line.startswith("#")))
         mem = sum(int(open(f).read().split()[-1]) for f in glob.glob(f"{out}/{tag}.mem.*"))
         # one linear solve per nonlinear step, plus the initial Stokes solve
         steps = s["newton_iterations"] + s["picard_iterations"]

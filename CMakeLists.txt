@@ -29,6 +29,35 @@ endif()
 deal_ii_initialize_cached_variables()
 project(granflow VERSION 0.1.0 LANGUAGES CXX C)
 
+include(GNUInstallDirs)
+
+# The git commit of the sources, fixed at configure time (`granflow --version`, every
+# summary.json). CMake re-configures when the checkout moves to another commit. Outside a git
+# checkout (a release tarball) give it with -DGRANFLOW_GIT_HASH=...; the fallback is `unknown`.
+set(GRANFLOW_GIT_HASH "" CACHE STRING "git commit of the sources (empty: ask git at configure)")
+set(_granflow_git_hash "${GRANFLOW_GIT_HASH}")
+if(NOT _granflow_git_hash)
+  find_package(Git QUIET)
+  if(GIT_FOUND)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _granflow_git_hash
+      RESULT_VARIABLE _granflow_git_result OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --absolute-git-dir
+      WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _granflow_git_dir
+      OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(NOT _granflow_git_result EQUAL 0)
+      set(_granflow_git_hash "")
+    elseif(EXISTS "${_granflow_git_dir}/logs/HEAD")
+      # every commit and checkout appends to it: re-run the configure step then
+      set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${_granflow_git_dir}/logs/HEAD")
+    endif()
+  endif()
+endif()
+if(NOT _granflow_git_hash)
+  set(_granflow_git_hash "unknown")
+endif()
+set(GRANFLOW_GIT_HASH_IN_USE "${_granflow_git_hash}")
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
@@ -89,6 +118,13 @@ if(GRANFLOW_WITH_PTV)
   add_subdirectory(dem_calibration/ptv)
 endif()
 add_subdirectory(app)
+
+# `cmake --install build [--prefix DIR]`: bin/granflow, and in share/granflow/ the Python
+# scripts it calls (plots, granflow_io.py) and the parameter files. The installed granflow
+# finds its scripts relative to itself (core/build_info.cc).
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/granflow/scripts
+  USE_SOURCE_PERMISSIONS FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+install(DIRECTORY parameter_files/ DESTINATION ${CMAKE_INSTALL_DATADIR}/granflow/parameter_files)
 
 if(GRANFLOW_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,7 @@
 // `granflow compare`: continuum shear band vs DEM (and experiment), CSV + JSON + plot.
 #include "app/commands.h"
 
+#include "core/build_info.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
 #include "dem_calibration/compare/band_comparison.h"
@@ -37,21 +38,20 @@ std::string find_band_table(const std::string              &directory,
 
 
 
-// The plot is a convenience: CSV and JSON are the results; a missing Python only warns.
+// The plot is a convenience: CSV and JSON are the results; a missing Python only notes it.
 void make_plot(const CompareOptions &o, const RunDirectory &out)
 {
-  const char                 *env_dir = std::getenv("GRANFLOW_SCRIPTS_DIR");
-  const std::filesystem::path script =
-      std::filesystem::path(env_dir ? env_dir : GRANFLOW_SCRIPTS_DIR) / "plot_comparison.py";
-  const std::string python =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::string command = python + " '" + script.string() + "' --out '" + out.path() +
-                        "' --continuum '" + o.continuum_dir + "'";
+  std::vector<std::string> arguments = {"--out", out.path(), "--continuum", o.continuum_dir};
   if (!o.dem_dir.empty())
-    command += " --dem '" + o.dem_dir + "'";
-  if (std::system(command.c_str()) != 0)
-    std::cerr << "granflow compare: warning: the plot could not be made (" << command
-              << "); comparison.csv and comparison.json are complete.\n";
+  {
+    arguments.push_back("--dem");
+    arguments.push_back(o.dem_dir);
+  }
+  run_plot_script("granflow compare",
+                  "plot_comparison.py",
+                  arguments,
+                  "comparison.png",
+                  "comparison.csv and comparison.json are complete.");
 }
 
 
@@ -76,11 +76,15 @@ void run_compare(const CompareOptions &o)
   result.summary["continuum_directory"] = o.continuum_dir;
   result.summary["dem_directory"]       = o.dem_dir;
   result.summary["experiment_file"]     = o.experiment_file;
+  add_build_info(result.summary);
 
   const RunDirectory out(o.output_dir);
   out.write("comparison.csv",
-            result.table.to_string({"granflow compare: continuum vs DEM shear band (SI units: m)",
-                                    "dR_c = R_c_continuum - R_c_dem, dW = W_continuum - W_dem"}));
+            result.table.to_string(
+                {"granflow compare: continuum vs DEM shear band",
+                 "units: z, R_c_continuum, W_continuum, R_c_dem, W_dem, R_c_error_dem, "
+                 "W_error_dem, dR_c, dW [m]; W_relative_error [-]",
+                 "dR_c = R_c_continuum - R_c_dem, dW = W_continuum - W_dem"}));
   out.write("comparison.json", result.summary.dump(2) + "\n");
   std::cout << "compare: " << result.table.n_rows() << " heights";
   if (dem)

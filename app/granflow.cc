@@ -1,6 +1,7 @@
 // granflow: one executable, one subcommand per task (DESIGN section 5).
 #include "app/commands.h"
 
+#include "core/build_info.h"
 #include "core/input_error.h"
 
 #include <deal.II/base/exceptions.h>
@@ -31,6 +32,7 @@ int main(int argc, char **argv)
                "split-bottom shear cells (generalized local rheology).",
                "granflow"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", granflow::version_string(), "Print version and git hash");
   app.footer("Run 'granflow <command> --help' for the options of one command, and "
              "'granflow <command> --print-parameters' for all its parameters.\n"
              "Exit codes: 0 success, 2 bad input, 3 computation failed (e.g. not converged), "
@@ -65,6 +67,10 @@ int main(int argc, char **argv)
     return app.exit(e);
   }
   catch (const CLI::CallForAllHelp &e)
+  {
+    return app.exit(e);
+  }
+  catch (const CLI::CallForVersion &e)
   {
     return app.exit(e);
   }

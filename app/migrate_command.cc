@@ -2,6 +2,7 @@
 // granflow_migration, this file binds the command line and makes the plot.
 #include "app/commands.h"
 
+#include "core/build_info.h"
 #include "solver/migration/migration_parameters.h"
 #include "solver/migration/migration_run.h"
 
@@ -19,16 +20,11 @@ namespace
 // The PNG of x_c(t) is optional: the CSV files are complete without Python.
 void plot_front(const std::string &directory)
 {
-  const char                 *env_dir = std::getenv("GRANFLOW_SCRIPTS_DIR");
-  const std::filesystem::path script =
-      std::filesystem::path(env_dir ? env_dir : GRANFLOW_SCRIPTS_DIR) / "plot_liquid_front.py";
-  const std::string python =
-      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " '" + script.string() + "' '" + directory +
-                              "/liquid_front.csv' --out '" + directory + "/liquid_front.png'";
-  if (std::system(command.c_str()) != 0)
-    std::cerr << "granflow migrate: warning: the plot could not be made (" << command
-              << "); liquid_front.csv is complete.\n";
+  run_plot_script("granflow migrate",
+                  "plot_liquid_front.py",
+                  {directory + "/liquid_front.csv", "--out", directory + "/liquid_front.png"},
+                  "liquid_front.png",
+                  "liquid_front.csv is complete.");
 }
 } // namespace
 

@@ -8,11 +8,44 @@
 #include "solver/nonlocal/nonlocal_run.h"
 #endif
 
+#include "core/build_info.h"
+
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <filesystem>
+
 namespace granflow::app
 {
+namespace
+{
+/**
+ * @brief band.png of the run in @p run (scripts/plot_band.py), with the bands of the runs in
+ * @p others overlaid; rank 0 only. A plot never fails the run.
+ */
+void plot_band(const std::string              &who,
+               const std::string              &run,
+               const std::vector<std::string> &others,
+               const std::string              &png)
+{
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
+    return;
+  // A band.png of an earlier run must not survive as this run's picture.
+  std::error_code ec;
+  std::filesystem::remove(png, ec);
+  std::vector<std::string> arguments = {"--out", png};
+  for (const auto &o : others)
+  {
+    arguments.push_back("--compare");
+    arguments.push_back(o);
+  }
+  arguments.push_back(run);
+  run_plot_script(who, "plot_band.py", arguments, "band.png", "the result files are complete.");
+}
+} // namespace
+
+
+
 void declare_solve_parameters(dealii::ParameterHandler &prm)
 {
 #ifdef GRANFLOW_WITH_NONLOCAL
@@ -43,20 +76,18 @@ void add_solver_commands(CLI::App &app)
           solver::SolverParameters parameters;
           parameters.parse_parameters(prm);
           // Cell = planar: the linear split-bottom cell of Ch. 6 (solver/planar_run.h).
+          const std::string &directory = parameters.output.directory;
           if (parameters.cell == solver::SolverParameters::Cell::planar)
-          {
             solver::solve_planar_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
-            return;
-          }
 #ifdef GRANFLOW_WITH_NONLOCAL
-          if (parameters.rheology.is_nonlocal())
-          {
+          else if (parameters.rheology.is_nonlocal())
             solver::nonlocal::solve_split_bottom_nonlocal(
                 parameters, prm, options->input, MPI_COMM_WORLD);
-            return;
-          }
 #endif
-          solver::solve_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
+          else
+            solver::solve_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
+          if (parameters.output.plot)
+            plot_band("granflow solve", directory, {}, directory + "/band.png");
         });
   }
   {
@@ -76,7 +107,21 @@ void add_solver_commands(CLI::App &app)
             return;
           solver::SolverParameters parameters;
           parameters.parse_parameters(prm);
-          solver::refine_split_bottom(parameters, prm, options->input, *levels, MPI_COMM_WORLD);
+          const auto reports =
+              solver::refine_split_bottom(parameters, prm, options->input, *levels, MPI_COMM_WORLD);
+          if (parameters.output.plot && !reports.empty())
+          {
+            // The finest level with the band of every coarser level over it.
+            const auto level = [&](const std::size_t k)
+            { return parameters.output.directory + "/level_" + std::to_string(k); };
+            std::vector<std::string> coarser;
+            for (std::size_t k = 0; k + 1 < reports.size(); ++k)
+              coarser.push_back(level(k));
+            plot_band("granflow refine",
+                      level(reports.size() - 1),
+                      coarser,
+                      parameters.output.directory + "/band.png");
+          }
         });
   }
 }

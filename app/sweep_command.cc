@@ -2,17 +2,19 @@
 // a child process so a failed point (non-convergence, crash) is recorded and the sweep goes on.
 #include "app/commands.h"
 
+#include "core/build_info.h"
 #include "core/child_process.h"
 #include "core/csv_table.h"
 #include "core/input_error.h"
+#include "core/progress.h"
 #include "core/run_directory.h"
-#include "dem_calibration/compare/band_table.h"
 #include "solver/solver_parameters.h"
 
 #include <deal.II/base/parameter_handler.h>
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -73,7 +75,6 @@ void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
     throw InputError("--values: give at least one value (comma separated).");
 
   // Validate every case before the first solve: a typo must not cost a sweep.
-  std::vector<double> filling_heights;
   for (const auto &value : sweep.values)
   {
     dealii::ParameterHandler prm;
@@ -82,7 +83,6 @@ void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
     apply_override(prm, sweep.parameter + "=" + value);
     solver::SolverParameters p;
     p.parse_parameters(prm);
-    filling_heights.push_back(p.geometry.filling_height);
   }
 
   const RunDirectory       out(sweep.output_dir);
@@ -97,7 +97,8 @@ void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
                                   "newton_iterations",
                                   "wall_time_s"});
   std::vector<std::string> folders;
-  const double             nan = std::numeric_limits<double>::quiet_NaN();
+  const double             nan   = std::numeric_limits<double>::quiet_NaN();
+  const auto               start = std::chrono::steady_clock::now();
   for (std::size_t k = 0; k < sweep.values.size(); ++k)
   {
     const std::string &value  = sweep.values[k];
@@ -123,21 +124,36 @@ void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
         torque                 = summary.value("torque_rotating_Nm", nan);
         newton                 = summary.value("newton_iterations", nan);
         wall                   = summary.value("wall_time_s", nan);
-        const auto band        = compare::BandTable::read(case_dir + "/shear_band.csv");
-        R_s                    = band.R_c.back();
-        W_s                    = band.W.back();
-        R_h                    = band.R_c_at(0.5 * filling_heights[k]);
-        W_h                    = band.W_at(0.5 * filling_heights[k]);
+        // NaN where the solve found no band (summary null, shear_band.csv `reason`).
+        const auto number = [&](const char *key) {
+          return summary.contains(key) && summary[key].is_number() ? summary[key].get<double>()
+                                                                   : nan;
+        };
+        R_s = number("R_c_surface_m");
+        W_s = number("W_surface_m");
+        R_h = number("R_c_mid_height_m");
+        W_h = number("W_mid_height_m");
+        if (!summary.contains("R_c_surface_m")) // planar cell: x_c
+        {
+          R_s = number("x_c_surface_m");
+          R_h = number("x_c_mid_height_m");
+        }
       }
       catch (const std::exception &e)
       {
         converged = false;
         std::cout << "(unreadable results: " << e.what() << ") ";
       }
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::size_t left = sweep.values.size() - k - 1;
     std::cout << (converged ? "converged"
                             : "FAILED (exit code " + std::to_string(code) + ", see " + folder +
                                   "/solve.log)")
-              << "\n";
+              << " | elapsed " << format_duration(elapsed);
+    if (left > 0)
+      std::cout << " | ETA " << format_duration(elapsed / (k + 1) * left);
+    std::cout << std::endl;
     double numeric_value = nan;
     try
     {
@@ -157,12 +173,22 @@ void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
                    newton,
                    wall});
     // Rewritten after every point: an interrupted sweep keeps what it has.
-    std::vector<std::string> comments = {"granflow sweep over '" + sweep.parameter + "'",
-                                         "lengths in m, torque in N m (full cell), time in s"};
+    std::vector<std::string> comments = {
+        "granflow sweep over '" + sweep.parameter + "' (" + version_string() + ")",
+        "units: value [unit of the parameter]; converged [-] (1 or 0); exit_code [-]; "
+        "R_c_surface, W_surface, R_c_half, W_half [m] (nan: no band); torque_rotating_Nm [N m] "
+        "(full cell); newton_iterations [-]; wall_time_s [s]"};
     for (std::size_t i = 0; i < folders.size(); ++i)
       comments.push_back("row " + std::to_string(i + 1) + ": " + folders[i]);
     out.write("sweep.csv", table.to_string(comments));
   }
+  std::error_code ec;
+  std::filesystem::remove(out.file("sweep.png"), ec); // not the picture of an earlier sweep
+  run_plot_script("granflow sweep",
+                  "plot_sweep.py",
+                  {out.path()},
+                  "sweep.png",
+                  "sweep.csv and the runs are complete.");
 }
 } // namespace
 

@@ -2,6 +2,7 @@
 
 #include "core/input_error.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <iostream>
 #include <sys/wait.h>
@@ -9,6 +10,48 @@
 
 namespace granflow
 {
+int run_process(const std::string              &who,
+                const std::vector<std::string> &command,
+                const std::string              &log_file)
+{
+  if (command.empty())
+    throw ComputationError(who + ": no command to run.");
+  std::vector<std::string> args = command;
+  // Buffered output would otherwise be written twice, once by each process.
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = ::fork();
+  if (pid < 0)
+    throw ComputationError(who + ": fork failed; cannot run " + command.front() + ".");
+  if (pid == 0)
+  {
+    if (!log_file.empty())
+    {
+      std::FILE *log = std::fopen(log_file.c_str(), "w");
+      if (log)
+      {
+        ::dup2(fileno(log), STDOUT_FILENO);
+        ::dup2(fileno(log), STDERR_FILENO);
+      }
+    }
+    std::vector<char *> argv;
+    for (auto &a : args)
+      argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execvp(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR)
+  {
+  }
+  if (WIFEXITED(status))
+    return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+
+
 int run_solve_process(const std::string              &who,
                       const std::string              &executable,
                       const std::string              &parameter_file,
@@ -21,31 +64,6 @@ int run_solve_process(const std::string              &who,
     args.push_back("--set");
     args.push_back(o);
   }
-  // Buffered output would otherwise be written twice, once by each process.
-  std::cout.flush();
-  std::cerr.flush();
-  const pid_t pid = ::fork();
-  if (pid < 0)
-    throw ComputationError(who + ": fork failed; cannot run granflow solve.");
-  if (pid == 0)
-  {
-    std::FILE *log = std::fopen(log_file.c_str(), "w");
-    if (log)
-    {
-      ::dup2(fileno(log), STDOUT_FILENO);
-      ::dup2(fileno(log), STDERR_FILENO);
-    }
-    std::vector<char *> argv;
-    for (auto &a : args)
-      argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  if (WIFEXITED(status))
-    return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  return run_process(who, args, log_file);
 }
 } // namespace granflow

@@ -6,6 +6,19 @@
 namespace granflow
 {
 /**
+ * @brief Run @p command (program and arguments; the program is looked up on PATH unless it is a
+ * path) in a child process (fork + execvp) and wait for it. With a non-empty @p log_file its
+ * stdout and stderr go there; otherwise the child shares the caller's.
+ * @return the child's exit code, or 128 + signal number when it was killed; 127 when execvp failed.
+ * @throws ComputationError when the child process cannot be created (message starts with `who`).
+ */
+int run_process(const std::string              &who,
+                const std::vector<std::string> &command,
+                const std::string              &log_file);
+
+
+
+/**
  * @brief Run `executable solve parameter_file --set o ...` in a child process (fork + execv),
  * its stdout and stderr redirected to log_file; waits for it.
  *

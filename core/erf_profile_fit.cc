@@ -124,4 +124,43 @@ ErfProfileFit fit_erf_profile(const std::vector<double> &r,
   gsl_set_error_handler(old_handler);
   return fit;
 }
+
+
+
+std::string band_fit_rejection(const ErfProfileFit       &fit,
+                               const std::vector<double> &x,
+                               const std::vector<double> &y,
+                               const double               lo,
+                               const double               hi,
+                               const double               min_step,
+                               const unsigned int         min_plateau_samples)
+{
+  // Not `converged` itself: with its tight tolerances the trust region may stop without progress
+  // at a good fit; the plateau checks below test the fit against the data instead.
+  if (!std::isfinite(fit.R_c) || !std::isfinite(fit.W) || !std::isfinite(fit.A) ||
+      !std::isfinite(fit.B) || fit.W == 0.0)
+    return "no_fit";
+  if (fit.R_c < lo || fit.R_c > hi)
+    return "centre_outside_cell";
+  const double step = 2.0 * std::abs(fit.B);
+  if (!(step >= min_step))
+    return "no_step";
+  // Distance from the centre towards the fast side, in units of W.
+  const double direction = fit.B > 0.0 ? 1.0 : -1.0;
+  const double W         = std::abs(fit.W);
+  unsigned int slow = 0, fast = 0;
+  for (std::size_t j = 0; j < x.size() && j < y.size(); ++j)
+  {
+    const double s = direction * (x[j] - fit.R_c) / W;
+    if (s <= -1.0 && std::abs(y[j] - (fit.A - std::abs(fit.B))) <= 0.25 * step)
+      ++slow;
+    else if (s >= 1.0 && std::abs(y[j] - (fit.A + std::abs(fit.B))) <= 0.25 * step)
+      ++fast;
+  }
+  if (slow < min_plateau_samples)
+    return "no_static_plateau";
+  if (fast < min_plateau_samples)
+    return "no_rotating_plateau";
+  return "";
+}
 } // namespace granflow

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <string>
 #include <vector>
 
 namespace granflow
@@ -37,4 +38,27 @@ struct ErfProfileFit
 ErfProfileFit fit_erf_profile(const std::vector<double> &r,
                               const std::vector<double> &omega,
                               int                        max_iterations = 200);
+
+
+
+/**
+ * @brief The band-fit sanity rule: is @p fit of the samples (@p x, @p y) a shear band inside the
+ * cell [@p lo, @p hi]? Returns "" when it is, else why not (one token, the `reason` column of
+ * shear_band.csv and dem_shear_band.csv):
+ * - `no_fit`: the fit gave non-finite values (or W = 0);
+ * - `centre_outside_cell`: R_c < lo or R_c > hi;
+ * - `no_step`: the step between the plateaus, 2|B|, is below @p min_step (the profiles are
+ *   normalized so that the walls differ by 1);
+ * - `no_static_plateau` / `no_rotating_plateau`: fewer than @p min_plateau_samples samples lie
+ *   beyond R_c - W on the slow side (resp. R_c + W on the fast side) within a quarter of the
+ *   step of the fitted level A -+ |B| there: the band leans on a wall or the fit spans a
+ *   boundary layer, not a band between a static and a rotating plateau.
+ */
+std::string band_fit_rejection(const ErfProfileFit       &fit,
+                               const std::vector<double> &x,
+                               const std::vector<double> &y,
+                               double                     lo,
+                               double                     hi,
+                               double                     min_step            = 0.25,
+                               unsigned int               min_plateau_samples = 2);
 } // namespace granflow

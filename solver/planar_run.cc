@@ -1,5 +1,6 @@
 #include "solver/planar_run.h"
 
+#include "core/build_info.h"
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
@@ -130,7 +131,10 @@ private:
 std::string convergence_csv(const SolveStatistics &stats)
 {
   std::ostringstream out;
-  out << "stage,strain_rate_floor,iteration,kind,residual,step_length,linear_iterations,time_s\n"
+  out << "# units: stage, iteration [-]; strain_rate_floor [1/s]; kind [-] (newtonian, picard "
+         "or newton); residual [-] (residual ratio before the step); step_length [-]; "
+         "linear_iterations [-]; time_s [s] (wall time since the start of the solve)\n"
+      << "stage,strain_rate_floor,iteration,kind,residual,step_length,linear_iterations,time_s\n"
       << std::setprecision(8);
   for (const auto &r : stats.history)
     out << r.stage << ',' << r.strain_rate_floor << ',' << r.iteration << ',' << r.kind << ','
@@ -274,13 +278,8 @@ std::vector<ShearBandRow> extract_planar_shear_bands(const DoFHandler<2>        
       gdot[j]              = 0.5 * grads[m].norm(); // Eq. 2.4, planar
       row.gdot_max         = std::max(row.gdot_max, gdot[j]);
     }
-    const ErfProfileFit fit = fit_erf_profile(xs, u);
-    row.A                   = fit.A;
-    row.B                   = fit.B;
-    row.R_c                 = fit.R_c;
-    row.W                   = std::abs(fit.W);
-    row.fit_rms             = fit.rms;
-    row.fit_ok              = fit.converged && std::abs(row.R_c) < half;
+    if (!apply_band_rule(row, fit_erf_profile(xs, u), xs, u, -half, half))
+      continue;
 
     const double s  = std::clamp((row.R_c - xs[0]) / (xs[1] - xs[0]), 0.0, n_across - 1.000001);
     const auto   j0 = static_cast<unsigned int>(s);
@@ -315,7 +314,7 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
     {
       const std::string name = entry.path().filename().string();
       if (name == "summary.json" || name == "shear_band.csv" || name == "convergence.csv" ||
-          name == "failed_convergence.csv" || name.rfind("solution", 0) == 0)
+          name == "failed_convergence.csv" || name == "band.png" || name.rfind("solution", 0) == 0)
         std::filesystem::remove(entry.path());
     }
     dir.record_parameters(input, prm);
@@ -367,7 +366,8 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
   if (rank == 0)
   {
     dir.write("convergence.csv", convergence_csv(report.statistics));
-    dir.write("shear_band.csv", shear_bands_csv(report.bands));
+    dir.write("shear_band.csv",
+              shear_bands_csv(report.bands, "band centre x_c, 0 at the split; A, B fit v_y / v"));
     const auto     mid     = interpolate_band(report.bands, 0.5 * H);
     const auto    &surface = report.bands.back();
     const auto    &st      = report.statistics;
@@ -405,6 +405,7 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
     j["W_mid_height_m"]                            = mid.W;
     j["x_c_surface_m"]                             = surface.R_c;
     j["W_surface_m"]                               = surface.W;
+    j["heights_without_band"]                      = heights_without_band(report.bands);
     j["shear_band_csv_R_c"]                        = "band centre x_c [m] (0 = split)";
 #ifdef GRANFLOW_LA_PETSC
     j["linear_algebra"] = "PETSc";
@@ -412,6 +413,7 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
     j["linear_algebra"] = "Trilinos";
 #endif
     j["linear_solver"] = parameters.linear.type;
+    add_build_info(j);
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");
   }
@@ -419,10 +421,13 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
   pcout << "granflow solve: planar converged in " << report.statistics.newton_iterations
         << " Newton steps, wall force " << report.torques.rotating << " N/m (imbalance "
         << report.torques.relative_imbalance()
-        << "), x_c(H/2) = " << interpolate_band(report.bands, 0.5 * H).R_c
-        << " m, W(H/2) = " << interpolate_band(report.bands, 0.5 * H).W
-        << " m, W(H) = " << report.bands.back().W << " m, " << report.wall_time << " s"
-        << std::endl;
+        << "), x_c(H/2) = " << band_length_text(interpolate_band(report.bands, 0.5 * H).R_c)
+        << ", W(H/2) = " << band_length_text(interpolate_band(report.bands, 0.5 * H).W)
+        << ", W(H) = " << band_length_text(report.bands.back().W) << ", " << report.wall_time
+        << " s" << std::endl;
+  if (const unsigned int n = heights_without_band(report.bands); n > 0)
+    pcout << "granflow solve: no band at " << n << " of " << report.bands.size()
+          << " heights (reason column of shear_band.csv)" << std::endl;
   return report;
 }
 } // namespace granflow::solver

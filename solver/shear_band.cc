@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace granflow::solver
@@ -62,13 +63,8 @@ std::vector<ShearBandRow> extract_shear_bands(const DoFHandler<2>               
       gdot[j]              = 0.5 * std::hypot(grads[m][0] - values[m] / r, grads[m][1]); // Eq. 2.4
       row.gdot_max         = std::max(row.gdot_max, gdot[j]);
     }
-    const ErfProfileFit fit = fit_erf_profile(radii, omega);
-    row.A                   = fit.A;
-    row.B                   = fit.B;
-    row.R_c                 = fit.R_c;
-    row.W                   = std::abs(fit.W);
-    row.fit_rms             = fit.rms;
-    row.fit_ok              = fit.converged && row.R_c > R_i && row.R_c < R_o;
+    if (!apply_band_rule(row, fit_erf_profile(radii, omega), radii, omega, R_i, R_o))
+      continue;
 
     // Strain rate at the centre, linearly interpolated between samples.
     const double s =
@@ -82,13 +78,70 @@ std::vector<ShearBandRow> extract_shear_bands(const DoFHandler<2>               
 
 
 
-std::string shear_bands_csv(const std::vector<ShearBandRow> &rows)
+bool apply_band_rule(ShearBandRow              &row,
+                     const ErfProfileFit       &fit,
+                     const std::vector<double> &x,
+                     const std::vector<double> &y,
+                     const double               lo,
+                     const double               hi)
+{
+  row.A             = fit.A;
+  row.B             = fit.B;
+  row.R_c           = fit.R_c;
+  row.W             = std::abs(fit.W);
+  row.fit_rms       = fit.rms;
+  row.fit_converged = fit.converged;
+  row.reason        = band_fit_rejection(fit, x, y, lo, hi);
+  row.fit_ok        = row.reason.empty();
+  if (!row.fit_ok)
+  {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    row.R_c = row.W = row.A = row.B = row.I_centre = nan;
+  }
+  return row.fit_ok;
+}
+
+
+
+std::vector<double> field_heights(const double H, const unsigned int n)
+{
+  std::vector<double> z(n + 1);
+  for (unsigned int k = 0; k <= n; ++k)
+    z[k] = H * k / n;
+  return z;
+}
+
+
+
+unsigned int heights_without_band(const std::vector<ShearBandRow> &rows)
+{
+  return std::count_if(rows.begin(), rows.end(), [](const auto &r) { return !r.fit_ok; });
+}
+
+
+
+std::string band_length_text(const double value)
+{
+  if (!std::isfinite(value))
+    return "no band";
+  std::ostringstream s;
+  s << value << " m";
+  return s.str();
+}
+
+
+
+std::string shear_bands_csv(const std::vector<ShearBandRow> &rows, const std::string &centre_name)
 {
   std::ostringstream out;
-  out << "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms\n" << std::setprecision(10);
+  out << "# units: z [m]; R_c [m] (" << centre_name
+      << "); W [m]; A, B [-]; gdot_max [1/s]; p [Pa]; I_centre [-]; fit_rms [-]; reason [-] "
+         "(empty: a band; else why there is none at this height, R_c to I_centre are nan)\n"
+      << "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,reason\n"
+      << std::setprecision(10);
   for (const auto &r : rows)
     out << r.z << ',' << r.R_c << ',' << r.W << ',' << r.A << ',' << r.B << ',' << r.gdot_max << ','
-        << r.p << ',' << r.I_centre << ',' << r.fit_rms << '\n';
+        << r.p << ',' << r.I_centre << ',' << r.fit_rms << ',' << r.reason << '\n';
   return out.str();
 }
 
@@ -119,7 +172,7 @@ std::string omega_profiles_csv(const DoFHandler<2>       &dof_handler,
     throw ComputationError("omega profiles: some sample points lie outside the mesh.");
 
   std::ostringstream out;
-  out << "# omega = u_theta / r [rad/s] at heights z [m] and radii r [m]\n"
+  out << "# units: z [m]; r [m]; omega [rad/s] (omega = u_theta / r)\n"
       << "z,r,omega\n"
       << std::setprecision(10);
   for (std::size_t m = 0; m < points.size(); ++m)
@@ -143,6 +196,8 @@ ShearBandRow interpolate_band(const std::vector<ShearBandRow> &rows, const doubl
       r.z            = z;
       r.R_c          = rows[k].R_c + t * (rows[k + 1].R_c - rows[k].R_c);
       r.W            = rows[k].W + t * (rows[k + 1].W - rows[k].W);
+      r.fit_ok       = rows[k].fit_ok && rows[k + 1].fit_ok;
+      r.reason       = rows[k].fit_ok ? rows[k + 1].reason : rows[k].reason;
       return r;
     }
   return rows.back();

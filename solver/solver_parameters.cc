@@ -333,6 +333,12 @@ void OutputParameters::declare_parameters(dealii::ParameterHandler &prm)
                       Bool(),
                       "No per-iteration output on the terminal (convergence.csv is written "
                       "anyway).");
+    prm.declare_entry("Plot",
+                      str(d.plot),
+                      Bool(),
+                      "granflow solve and refine write band.png (omega in r-z with the band, "
+                      "R_c(z), W(z)); needs python3 with matplotlib, skipped with a notice "
+                      "otherwise. The environment variable GRANFLOW_PLOTS=0 also turns it off.");
   }
   prm.leave_subsection();
 }
@@ -349,6 +355,7 @@ void OutputParameters::parse_parameters(dealii::ParameterHandler &prm)
     write_fields   = prm.get_bool("Write fields");
     write_hdf5     = prm.get_bool("Write HDF5");
     quiet          = prm.get_bool("Quiet");
+    plot           = prm.get_bool("Plot");
   }
   prm.leave_subsection();
   if (directory.empty())

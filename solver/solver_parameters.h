@@ -101,6 +101,7 @@ struct OutputParameters
   bool         write_fields   = true;
   bool         write_hdf5     = true;
   bool         quiet          = false; ///< no per-iteration terminal output
+  bool         plot           = true;  ///< band.png (needs python3 + matplotlib)
 
   static void declare_parameters(dealii::ParameterHandler &prm);
   void        parse_parameters(dealii::ParameterHandler &prm);

@@ -1,6 +1,8 @@
 #include "solver/split_bottom_run.h"
 
+#include "core/build_info.h"
 #include "core/input_error.h"
+#include "core/progress.h"
 #include "core/run_directory.h"
 #include "solver/full_solver.h"
 #include "solver/planar_run.h"
@@ -15,9 +17,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <set>
@@ -179,7 +183,10 @@ private:
 std::string convergence_csv(const SolveStatistics &stats)
 {
   std::ostringstream out;
-  out << "stage,strain_rate_floor,iteration,kind,residual,step_length,linear_iterations,time_s\n"
+  out << "# units: stage, iteration [-]; strain_rate_floor [1/s]; kind [-] (newtonian, picard "
+         "or newton); residual [-] (residual ratio before the step); step_length [-]; "
+         "linear_iterations [-]; time_s [s] (wall time since the start of the solve)\n"
+      << "stage,strain_rate_floor,iteration,kind,residual,step_length,linear_iterations,time_s\n"
       << std::setprecision(8);
   for (const auto &r : stats.history)
     out << r.stage << ',' << r.strain_rate_floor << ',' << r.iteration << ',' << r.kind << ','
@@ -197,8 +204,8 @@ void remove_old_results(const RunDirectory &dir, const MPI_Comm comm)
     {
       const std::string name = entry.path().filename().string();
       if (name == "summary.json" || name == "shear_band.csv" || name == "convergence.csv" ||
-          name == "omega_profiles.csv" || name == "failed_convergence.csv" ||
-          name.rfind("solution", 0) == 0)
+          name == "omega_profiles.csv" || name == "omega_field.csv" ||
+          name == "failed_convergence.csv" || name == "band.png" || name.rfind("solution", 0) == 0)
         std::filesystem::remove(entry.path());
     }
   MPI_Barrier(comm);
@@ -491,6 +498,9 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
                                                         geo,
                                                         {0.0, 0.25 * H, 0.5 * H, H},
                                                         parameters.output.radial_samples);
+  // omega on a regular r-z grid (for band.png and quick looks without ParaView).
+  const std::string omega_field = omega_profiles_csv(
+      band_dofs, mapping, band_field, geo, field_heights(H), parameters.output.radial_samples);
   if (parameters.output.write_fields)
   {
     const RheologyFields fields(final_viscosity, rh, *pressure, f);
@@ -507,6 +517,7 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     dir.write("convergence.csv", convergence_csv(report.statistics));
     dir.write("shear_band.csv", shear_bands_csv(report.bands));
     dir.write("omega_profiles.csv", omega_profiles);
+    dir.write("omega_field.csv", omega_field);
     const auto     mid     = interpolate_band(report.bands, 0.5 * H);
     const auto    &surface = report.bands.back();
     const auto    &st      = report.statistics;
@@ -536,6 +547,12 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     j["volume_fraction_iterations"]        = report.pressure_iterations;
     j["strain_rate_floor_per_s"]           = rh.regularization.strain_rate_floor;
     j["rotation_frequency_rps"]            = f;
+    j["inner_radius_m"]                    = geo.inner_radius;
+    j["split_radius_m"]                    = geo.split_radius;
+    j["outer_radius_m"]                    = geo.outer_radius;
+    j["filling_height_m"]                  = H;
+    j["shear_band_heights"]                = report.bands.size();
+    j["heights_without_band"]              = heights_without_band(report.bands);
     j["R_c_mid_height_m"]                  = mid.R_c;
     j["W_mid_height_m"]                    = mid.W;
     j["R_c_surface_m"]                     = surface.R_c;
@@ -546,6 +563,7 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     j["linear_algebra"] = "Trilinos";
 #endif
     j["linear_solver"] = parameters.linear.type;
+    add_build_info(j);
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");
   }
@@ -553,9 +571,12 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   pcout << "granflow solve: converged in " << report.statistics.newton_iterations
         << " Newton steps, torque " << report.torques.rotating << " N m (imbalance "
         << report.torques.relative_imbalance()
-        << "), R_c(H/2) = " << interpolate_band(report.bands, 0.5 * H).R_c
-        << " m, R_c(H) = " << report.bands.back().R_c << " m, " << report.wall_time << " s"
-        << std::endl;
+        << "), R_c(H/2) = " << band_length_text(interpolate_band(report.bands, 0.5 * H).R_c)
+        << ", R_c(H) = " << band_length_text(report.bands.back().R_c) << ", " << report.wall_time
+        << " s" << std::endl;
+  if (const unsigned int n = heights_without_band(report.bands); n > 0)
+    pcout << "granflow solve: no band at " << n << " of " << report.bands.size()
+          << " heights (reason column of shear_band.csv)" << std::endl;
   return report;
 }
 
@@ -576,12 +597,35 @@ std::vector<SolveReport> refine_split_bottom(const SolverParameters &parameters,
     dir.record_parameters(input, prm);
   }
   std::vector<SolveReport> reports;
+  const bool               root = Utilities::MPI::this_mpi_process(comm) == 0;
+  const Progress           progress("refine", levels, "levels");
   for (unsigned int level = 0; level < levels; ++level)
   {
     SolverParameters p = parameters;
     p.mesh.global_refinements += level;
     p.output.directory = dir.file("level_" + std::to_string(level));
     reports.push_back(solve_split_bottom(p, prm, input, comm));
+    // One line per level (a level takes seconds to hours, so no in-place redraw). A global
+    // refinement multiplies the unknowns by 4 and, observed, the time by about as much:
+    // the ETA extrapolates the last level's time with the growth seen so far.
+    if (root)
+    {
+      const double last   = reports.back().wall_time;
+      double       growth = 4.0;
+      if (reports.size() >= 2 && reports[reports.size() - 2].wall_time > 0.0)
+        growth = std::clamp(last / reports[reports.size() - 2].wall_time, 1.0, 16.0);
+      double eta = 0.0, t = last;
+      for (unsigned int k = level + 1; k < levels; ++k)
+        eta += (t *= growth);
+      std::ostringstream line;
+      line << "refine: level " << level + 1 << " / " << levels << " done (" << reports.back().n_dofs
+           << " DoFs, " << format_duration(last) << ") | elapsed "
+           << format_duration(progress.elapsed());
+      if (level + 1 < levels)
+        line << " | ETA " << format_duration(eta) << " (each level ~" << std::setprecision(2)
+             << growth << "x the previous)";
+      std::cerr << line.str() << std::endl;
+    }
   }
 
   const double H     = parameters.geometry.filling_height;
@@ -602,7 +646,11 @@ std::vector<SolveReport> refine_split_bottom(const SolverParameters &parameters,
   auto w_mid  = [H](const SolveReport &r) { return interpolate_band(r.bands, 0.5 * H).W; };
 
   std::ostringstream out;
-  out << "level,n_cells,n_dofs,h_min,newton_iterations,linear_iterations_per_step,wall_time_s,"
+  out << "# units: level, n_cells, n_dofs, newton_iterations, linear_iterations_per_step [-]; "
+         "h_min [m]; wall_time_s [s]; torque [N m] (rotating boundary, full cell); R_c_*, W_* "
+         "[m] (at H/4, H/2, 3H/4 and the surface; nan: no band); *_order [-] (observed order, "
+         "empty below level 2)\n"
+      << "level,n_cells,n_dofs,h_min,newton_iterations,linear_iterations_per_step,wall_time_s,"
          "torque,R_c_quarter,W_quarter,R_c_half,W_half,R_c_three_quarter,W_three_quarter,"
          "R_c_surface,W_surface,torque_order,R_c_half_order,W_half_order\n"
       << std::setprecision(10);

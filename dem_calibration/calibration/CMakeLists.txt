@@ -16,8 +16,6 @@ add_library(granflow_calibration STATIC
 target_include_directories(granflow_calibration PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granflow_calibration granflow_dem granflow_rheology granflow_compare granflow_core GSL::gsl
   nlohmann_json::nlohmann_json)
-target_compile_definitions(granflow_calibration PRIVATE
-  GRANFLOW_PLOT_SCRIPT="${CMAKE_SOURCE_DIR}/scripts/plot_calibration.py")
 deal_ii_setup_target(granflow_calibration)
 
 set(GRANFLOW_CALIBRATION_COMMAND_SOURCES ${CMAKE_SOURCE_DIR}/app/calibration_commands.cc

@@ -1,5 +1,6 @@
 #include "dem_calibration/calibration/calibration_run.h"
 
+#include "core/build_info.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
 
@@ -17,9 +18,6 @@
 #include <sstream>
 #include <sys/stat.h>
 
-#ifndef GRANFLOW_PLOT_SCRIPT
-#define GRANFLOW_PLOT_SCRIPT "scripts/plot_calibration.py"
-#endif
 
 namespace granflow::calibration
 {
@@ -226,7 +224,8 @@ void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry("Plot script",
                       "",
                       FileName(),
-                      "Plot script; empty: scripts/plot_calibration.py of the source tree.");
+                      "Plot script; empty: plot_calibration.py of granflow's scripts (the installed ones, or "
+                      "scripts/ of the source tree; GRANFLOW_SCRIPTS_DIR overrides)."));
   }
   prm.leave_subsection();
 }
@@ -418,8 +417,9 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
       par.band_r_max > par.band_r_min ? par.band_r_min : grid.at("r_min").get<double>();
   const double r_max =
       par.band_r_max > par.band_r_min ? par.band_r_max : grid.at("r_max").get<double>();
-  result.bands =
-      extract_dem_shear_bands(band->table, r_min, r_max, par.fits.selection.min_volume_fraction);
+  std::vector<DemBandRow> without_band;
+  result.bands = extract_dem_shear_bands(
+      band->table, r_min, r_max, par.fits.selection.min_volume_fraction, &without_band);
   const double z_lo = par.band_z_max > par.band_z_min ? par.band_z_min : 0.0;
   const double z_hi = par.band_z_max > par.band_z_min ? par.band_z_max : H;
   result.width_fit  = fit_width_profile(result.bands, H, z_lo, z_hi, par.fits.options);
@@ -427,7 +427,12 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
   // Outputs.
   RunDirectory dir(par.output_directory);
   dir.record_parameters(input, prm);
-  dir.write("dem_shear_band.csv", dem_shear_band_csv(result.bands));
+  {
+    std::vector<DemBandRow> all = result.bands;
+    all.insert(all.end(), without_band.begin(), without_band.end());
+    dir.write("dem_shear_band.csv", dem_shear_band_csv(all));
+  }
+  result.heights_without_band = without_band.size();
   // omega in the CG table is scaled by the rotation rate; older cg summaries do not carry it.
   const auto &band_geometry = band->summary.at("geometry");
   if (band_geometry.contains("rotation_frequency"))
@@ -443,7 +448,10 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
   dir.write("calibrated_rheology.prm", calibrated_rheology_prm(result.rheology, result.material));
 
   std::ostringstream data;
-  data << "r,z,I,p_star,pg_star,Bo,mu,p,tau,gdot,gdot_ratio,phi,wet,run,centre\n"
+  data << "# units: r, z [m]; I, p_star, pg_star, Bo, mu [-]; p, tau [Pa]; gdot [1/s]; gdot_ratio "
+          "[-] (gdot / gdot_max at z); phi [-]; wet [-] (1: a wet run); run [-] (index of the "
+          "run); centre [-] (1: in the band-centre selection)\n"
+       << "r,z,I,p_star,pg_star,Bo,mu,p,tau,gdot,gdot_ratio,phi,wet,run,centre\n"
        << std::setprecision(10);
   for (const auto *v : {&dry, &wet})
     for (const auto &q : *v)
@@ -523,11 +531,13 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
   for (const auto &f : result.rheology.fits)
     j["fits"].push_back(fit_json(f));
   j["shear_band"] = {{"rows", result.bands.size()},
+                     {"heights_without_band", result.heights_without_band},
                      {"H", H},
                      {"width_fit", fit_json(result.width_fit)},
                      {"thesis_beta", 0.6}};
   if (result.has_nonlocal_fit)
     j["nonlocal_fit"] = nonlocal_fit_json(result.nonlocal_fit, par.nonlocal_fit);
+  add_build_info(j);
   dir.write("calibration.json", j.dump(2) + "\n");
 
   std::cout << "calibrate: " << dry.size() << " dry and " << wet.size()
@@ -551,8 +561,9 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
 
   if (par.plot)
   {
-    const std::string script = par.plot_script.empty() ? GRANFLOW_PLOT_SCRIPT : par.plot_script;
-    struct stat       st;
+    const std::string script =
+        par.plot_script.empty() ? scripts_directory() + "/plot_calibration.py" : par.plot_script;
+    struct stat st;
     if (::stat(par.python.c_str(), &st) != 0 || ::stat(script.c_str(), &st) != 0)
       std::cerr << "calibrate: warning: plots skipped (" << par.python << " or " << script
                 << " not found); CSV and JSON are written." << std::endl;

@@ -45,11 +45,14 @@ struct CalibrationRunResult
 {
   CalibrationResult       rheology;
   std::vector<DemBandRow> bands;
-  FitReport               width_fit;
-  rheology::Material      material;
-  std::size_t             n_dry_points = 0, n_wet_points = 0;
-  bool                    has_nonlocal_fit = false;
-  NonlocalWidthFitOutput  nonlocal_fit; ///< the A fit (if Nonlocal fit/Enabled)
+  /// heights of the band run without a band (band-fit sanity rule; their rows in
+  /// dem_shear_band.csv carry the reason)
+  std::size_t            heights_without_band = 0;
+  FitReport              width_fit;
+  rheology::Material     material;
+  std::size_t            n_dry_points = 0, n_wet_points = 0;
+  bool                   has_nonlocal_fit = false;
+  NonlocalWidthFitOutput nonlocal_fit; ///< the A fit (if Nonlocal fit/Enabled)
 };
 
 /**

@@ -1,7 +1,9 @@
 #include "dem_calibration/calibration/cg_run.h"
 
+#include "core/build_info.h"
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
+#include "core/progress.h"
 #include "core/run_directory.h"
 #include "dem_calibration/calibration/liquid_front.h"
 
@@ -447,7 +449,9 @@ WindowFields window_fields(const CGFields &f, const double time)
 std::string liquid_series_csv(const std::vector<WindowFields> &windows)
 {
   std::ostringstream out;
-  out << "# liquid content per time window (planar average over y): t = mean shear time of the "
+  out << "# units: t [s]; x, z [m]; Q, liquid_films, liquid_bridges, liquid_carried [m^3/m^3]; "
+         "phi [-]; number_density [1/m^3]; omega [-] (u_y / v_y); snapshots [-]\n"
+      << "# liquid content per time window (planar average over y): t = mean shear time of the "
          "window [s], x, z [m],\n# Q = liquid_films + liquid_bridges [m^3 liquid / m^3], phi "
          "[-], number_density [1/m^3], omega = u_y / v_y [-];\n# liquid_carried: films and half of "
          "each bridge at the particle centres [m^3 / m^3]\n"
@@ -563,7 +567,8 @@ bool band_fit(const CGFields &f, const unsigned int kz, ErfProfileFit &fit)
 std::string planar_band_csv(const CGFields &f)
 {
   std::ostringstream out;
-  out << "# erf fit omega = A + B erf((x - R_c)/W) of the time-averaged u_y / v_y per grid "
+  out << "# units: z, R_c, W [m]; A, B, fit_rms [-]\n"
+      << "# erf fit omega = A + B erf((x - R_c)/W) of the time-averaged u_y / v_y per grid "
          "row (Eq. 2.28 in x; halves at -+1/2, so B = 1/2); R_c (band centre x), W [m]; readable "
          "as Shear band file of granflow migrate\n"
       << "z,R_c,W,A,B,fit_rms\n"
@@ -588,12 +593,15 @@ LiquidFrontTables liquid_front_tables(const std::vector<WindowFields> &windows,
   const double       centre          = options.band_centre;
   const bool         reference_field = options.reference_field;
   std::ostringstream out, profiles;
-  profiles << "# Q along x at the front heights per window, as Eq. 6.2 sees it (Q - Q_0(x) + mean "
+  profiles << "# units: t [s]; z, x [m]; Q [m^3/m^3]\n"
+           << "# Q along x at the front heights per window, as Eq. 6.2 sees it (Q - Q_0(x) + mean "
               "Q_0 with the initial-field reference); the columns of granflow migrate's "
               "liquid_profiles.csv\n"
            << "t,z,x,Q\n"
            << std::setprecision(10);
-  out << "# Eq. 6.2 on the coarse-grained DEM liquid content per time window; x_c, x_peak as "
+  out << "# units: t, t_reference [s]; z, band_centre, W, x_c_left, x_c_right, x_peak_left, "
+         "x_peak_right [m]; Q_max, Q_min, Q_0 [m^3/m^3]\n"
+      << "# Eq. 6.2 on the coarse-grained DEM liquid content per time window; x_c, x_peak as "
          "distances from band_centre [m]; W of the time-averaged velocity profile (erf fit, "
          "interpolated to z); Q_0 = "
       << (reference_field ? "Q(x, z) of the reference window (t_reference)"
@@ -707,9 +715,19 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
     windows.push_back(window_fields(window_cg->fields(), window_time / window_cg->n_snapshots()));
     window_cg.reset();
   };
-  auto consume = [&](const dem::Snapshot &s)
+  // Granflow snapshots are counted up front (ETA); imported dumps stream (count and rate only).
+  std::vector<std::string> files;
+  if (parameters.format == CGRunParameters::Format::granflow)
+    files = expand_file_patterns(parameters.snapshot_files);
+  Progress progress("cg", static_cast<double>(files.size()), "snapshots read");
+  auto     consume = [&](const dem::Snapshot &s)
   {
     ++result.snapshots_read;
+    {
+      std::ostringstream detail;
+      detail << in_window << " averaged, t = " << s.shear_time << " s";
+      progress.update(result.snapshots_read, detail.str());
+    }
     // A snapshot written at a nominal time k * interval carries the time of its step, which
     // the summed time steps leave a few microseconds off (e.g. 2.4999988 s for 2.5 s): widen
     // the window by 1e-5 s, far below any snapshot interval, so such a snapshot at an edge
@@ -744,16 +762,12 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
       window_cg->add(s);
       window_time += s.shear_time;
     }
-    if (in_window % 50 == 0)
-      std::cout << "cg: " << in_window << " snapshots averaged (t = " << s.shear_time << " s)"
-                << std::endl;
   };
 
   switch (parameters.format)
   {
     case CGRunParameters::Format::granflow:
     {
-      const auto files = expand_file_patterns(parameters.snapshot_files);
       if (files.empty())
       {
         std::string list;
@@ -778,6 +792,7 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
                      ", " + number(parameters.end_time) +
                      "] s ('Input/Start time', 'Input/End "
                      "time').");
+  progress.finish(std::to_string(in_window) + " averaged");
   close_window();
   result.fields = cg->fields();
 
@@ -838,6 +853,7 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   j["material"]           = {{"contact_stiffness", s.material.contact_stiffness},
                              {"surface_tension", s.material.surface_tension},
                              {"contact_angle_deg", parameters.contact_angle_deg}};
+  add_build_info(j);
   dir.write("cg_summary.json", j.dump(2) + "\n");
   std::cout << "cg: averaged " << result.fields.n_snapshots << " of " << result.snapshots_read
             << " snapshots onto " << s.grid.n_r << " x " << s.grid.n_z << " nodes; wrote "

@@ -569,7 +569,8 @@ NonlocalWidthFitOutput run_nonlocal_width_fit(const NonlocalFitParameters   &par
 std::string nonlocal_width_fit_csv(const NonlocalWidthFitOutput &o)
 {
   std::ostringstream s;
-  s << "# DEM band widths and the NGF continuum at the fitted A = " << std::setprecision(6)
+  s << "# units: z, W_DEM, sigma_W, W_NGF, W_NGF_solver [m]; normalized_residual [-]\n"
+    << "# DEM band widths and the NGF continuum at the fitted A = " << std::setprecision(6)
     << o.fit.A << " (W_NGF includes the kernel correction; W_NGF_solver is the solver's own)\n"
     << "z,W_DEM,sigma_W,W_NGF,W_NGF_solver,normalized_residual\n"
     << std::setprecision(10);

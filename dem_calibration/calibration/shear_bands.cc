@@ -58,10 +58,11 @@ void erf_fit_errors(const std::vector<double> &r, const ErfProfileFit &fit, DemB
 
 
 
-std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &t,
-                                                const double   r_min,
-                                                const double   r_max,
-                                                const double   min_phi)
+std::vector<DemBandRow> extract_dem_shear_bands(const CGTable           &t,
+                                                const double             r_min,
+                                                const double             r_max,
+                                                const double             min_phi,
+                                                std::vector<DemBandRow> *without_band)
 {
   const auto &r = t["r"], &z = t["z"], &omega = t["omega"], &phi = t["phi"], &gdot = t["gdot"],
              &p = t["p"], &I = t["I"];
@@ -87,8 +88,27 @@ std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &t,
       continue;
     const ErfProfileFit fit = fit_erf_profile(row.r, row.omega);
     const double        W   = std::abs(fit.W);
-    if (!fit.converged || fit.R_c < r_min || fit.R_c > r_max || !(W < r_max - r_min))
+    std::string         reason =
+        fit.converged ? band_fit_rejection(fit, row.r, row.omega, r_min, r_max) : "no_fit";
+    if (reason.empty() && !(W < r_max - r_min))
+      reason = "width_exceeds_cell";
+    if (!reason.empty())
+    {
+      if (without_band)
+      {
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        DemBandRow   b;
+        b.z   = height;
+        b.R_c = b.W = b.A = b.B = b.p = b.I_centre = b.R_c_error = b.W_error = nan;
+        for (double g : row.gdot)
+          if (std::isfinite(g))
+            b.gdot_max = std::max(b.gdot_max, g);
+        b.fit_rms = fit.rms;
+        b.reason  = reason;
+        without_band->push_back(b);
+      }
       continue;
+    }
     DemBandRow b;
     b.z   = height;
     b.R_c = fit.R_c;
@@ -111,12 +131,20 @@ std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &t,
 
 std::string dem_shear_band_csv(const std::vector<DemBandRow> &rows)
 {
+  std::vector<DemBandRow> sorted = rows;
+  std::stable_sort(
+      sorted.begin(), sorted.end(), [](const auto &a, const auto &b) { return a.z < b.z; });
   std::ostringstream out;
-  out << "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error\n" << std::setprecision(10);
-  for (const auto &b : rows)
+  out << "# units: z [m]; R_c [m] (band centre); W [m]; A, B [-]; gdot_max [1/s]; p [Pa]; "
+         "I_centre [-]; fit_rms [-]; R_c_error, W_error [m] (standard errors of the erf fit); "
+         "reason [-] (empty: a band; else why there is none at this height, its fit values are "
+         "nan)\n"
+      << "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error,reason\n"
+      << std::setprecision(10);
+  for (const auto &b : sorted)
     out << b.z << ',' << b.R_c << ',' << b.W << ',' << b.A << ',' << b.B << ',' << b.gdot_max << ','
         << b.p << ',' << b.I_centre << ',' << b.fit_rms << ',' << b.R_c_error << ',' << b.W_error
-        << '\n';
+        << ',' << b.reason << '\n';
   return out.str();
 }
 
@@ -143,7 +171,7 @@ std::string dem_omega_profiles_csv(const CGTable                 &t,
   }
   const auto        &r = t["r"], &z = t["z"], &omega = t["omega"], &phi = t["phi"];
   std::ostringstream out;
-  out << "# omega = u_theta / r [rad/s] at heights z [m] and radii r [m] (coarse-grained DEM)\n"
+  out << "# units: z [m]; r [m]; omega [rad/s] (omega = u_theta / r, coarse-grained DEM)\n"
       << "z,r,omega\n"
       << std::setprecision(10);
   for (std::size_t h = 0; h < heights.size(); ++h)

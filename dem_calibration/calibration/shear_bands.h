@@ -14,23 +14,30 @@ struct DemBandRow
   double z = 0, R_c = 0, W = 0, A = 0, B = 0, gdot_max = 0, p = 0, I_centre = 0, fit_rms = 0;
   /** @brief Standard errors of R_c and W: sqrt(diag((J^T J)^-1) chi^2/(n - 4)) of the erf fit. */
   double R_c_error = 0, W_error = 0;
+  /** @brief Why there is no band at this height (core band_fit_rejection()); "" for a band. */
+  std::string reason;
 };
 
 /**
  * @brief Per height of the coarse-grained table: fit omega(r) = A + B erf((r - R_c)/W) over the
  * nodes with r in [r_min, r_max] and phi >= min_volume_fraction (core fit_erf_profile); gdot_max
- * is the largest strain rate of the row, p and I_centre are interpolated at R_c. Rows with
- * fewer than 5 nodes, a failed fit, R_c outside [r_min, r_max] or W > r_max - r_min are left
- * out.
+ * is the largest strain rate of the row, p and I_centre are interpolated at R_c. Heights with
+ * fewer than 5 nodes are skipped. A fit that fails the band-fit sanity rule (core
+ * band_fit_rejection(): centre outside [r_min, r_max], no step, no static or rotating
+ * plateau) or has W > r_max - r_min (`width_exceeds_cell`) is no band: such heights are left
+ * out of the result and, when @p without_band is given, appended there with the reason and NaN
+ * for R_c, W, A, B, p, I_centre and the errors.
  */
-std::vector<DemBandRow> extract_dem_shear_bands(const CGTable &table,
-                                                double         r_min,
-                                                double         r_max,
-                                                double         min_volume_fraction);
+std::vector<DemBandRow> extract_dem_shear_bands(const CGTable           &table,
+                                                double                   r_min,
+                                                double                   r_max,
+                                                double                   min_volume_fraction,
+                                                std::vector<DemBandRow> *without_band = nullptr);
 
 /**
- * @brief CSV with the header `z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error` (the
- * columns of shear_band.csv plus the standard errors of the erf fit).
+ * @brief CSV with a `# units:` line and the header
+ * `z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error,reason` (the columns of
+ * shear_band.csv plus the standard errors of the erf fit), rows sorted by z.
  */
 std::string dem_shear_band_csv(const std::vector<DemBandRow> &rows);
 

@@ -1,5 +1,6 @@
 #include "dem_calibration/ptv/analysis.h"
 
+#include "core/build_info.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
 #include "dem_calibration/ptv/tracking.h"
@@ -154,7 +155,11 @@ std::string surface_band_csv(const PtvResult &result, const PtvParameters &param
   // d f_e = f / a^2 d a
   const double       f_e_error = f * result.amplitude_error / (m.amplitude * m.amplitude);
   std::ostringstream out;
-  out << "source,model,H,f,R_c,R_c_error,W,W_error,slip,slip_error,f_e,f_e_error,x_c,x_c_error,y_c,"
+  out << "# units: source, model [-]; H [m] (nan: not given); f, f_e, f_e_error [rev/s]; R_c, "
+         "R_c_error, W, W_error [m]; slip, slip_error [-]; x_c, x_c_error, y_c, y_c_error [m] "
+         "(centre of rotation, physical frame); n_tracks, n_samples, n_bins [-]; "
+         "reduced_chi2, fit_rms [-]\n"
+      << "source,model,H,f,R_c,R_c_error,W,W_error,slip,slip_error,f_e,f_e_error,x_c,x_c_error,y_c,"
          "y_c_error,n_tracks,n_samples,n_bins,reduced_chi2,fit_rms\n";
   out << parameters.source_label << ',' << (result.fit.slip_fitted ? "eq7.6" : "eq7.3") << ','
       << (parameters.filling_height > 0.0 ? number(parameters.filling_height) : "nan") << ','
@@ -178,7 +183,9 @@ void write_results(const RunDirectory  &directory,
 
   {
     std::ostringstream out;
-    out << "r,omega,omega_err,n_samples,omega_fit\n";
+    out << "# units: r [m]; omega, omega_err, omega_fit [-] (u_theta / (2 pi r f)); n_samples "
+           "[-]\n"
+        << "r,omega,omega_err,n_samples,omega_fit\n";
     for (std::size_t i = 0; i < result.profile.r.size(); ++i)
       out << number(result.profile.r[i]) << ',' << number(result.profile.omega[i]) << ','
           << number(result.profile.error[i]) << ',' << result.profile.n_samples[i] << ','
@@ -189,7 +196,9 @@ void write_results(const RunDirectory  &directory,
   {
     // Coarse-grained field, nodes with data only (zero density = no tracer nearby).
     std::ostringstream out;
-    out << "x,y,density,u_x,u_y,r,u_theta,omega\n";
+    out << "# units: x, y, r [m]; density [-] (kernel-weighted tracer count); u_x, u_y, u_theta "
+           "[m/s]; omega [-] (u_theta / (2 pi r f))\n"
+        << "x,y,density,u_x,u_y,r,u_theta,omega\n";
     const auto &g = result.grid;
     for (std::size_t j = 0; j < g.ny; ++j)
       for (std::size_t i = 0; i < g.nx; ++i)
@@ -255,6 +264,7 @@ void write_results(const RunDirectory  &directory,
                              {"profile_points", result.fit.n_points},
                              {"iterations", result.fit.iterations},
                              {"profile_source", parameters.profile_from_grid ? "grid" : "tracers"}};
+  add_build_info(j);
   directory.write("summary.json", j.dump(2) + "\n");
 }
 } // namespace granflow::ptv

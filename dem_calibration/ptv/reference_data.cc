@@ -16,7 +16,14 @@ std::vector<ReferenceSurfaceBand> read_reference_surface_bands(const std::string
   if (!in)
     throw InputError("Cannot open reference table '" + path + "'.");
   std::string line;
-  if (!std::getline(in, line))
+  std::size_t line_number = 0;
+  bool        header      = false;
+  while (!header && std::getline(in, line))
+  {
+    ++line_number; // '#' lines (e.g. units) and blank lines before the header are comments
+    header = line.find_first_not_of(" \t\r") != std::string::npos && line[0] != '#';
+  }
+  if (!header)
     throw InputError("Reference table '" + path + "' is empty.");
   std::map<std::string, std::size_t> column;
   const auto                         names = detail::split_csv_line(line);
@@ -35,7 +42,6 @@ std::vector<ReferenceSurfaceBand> read_reference_surface_bands(const std::string
       throw InputError("Reference table '" + path + "' has no column '" + c + "'.");
 
   std::vector<ReferenceSurfaceBand> bands;
-  std::size_t                       line_number = 1;
   while (std::getline(in, line))
   {
     ++line_number;

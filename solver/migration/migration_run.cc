@@ -5,6 +5,7 @@
 #include "solver/migration/shear_rate_profile.h"
 #include "solver/split_bottom_run.h"
 
+#include "core/build_info.h"
 #include "core/csv_table.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
@@ -79,7 +80,7 @@ std::vector<BandSlice> solve_flow(MigrationParameters &p, double &frequency)
   frequency = flow.rotation_frequency;
   std::vector<BandSlice> rows;
   for (const auto &b : report.bands)
-    if (b.fit_ok && b.W > 0 && std::isfinite(b.R_c))
+    if (b.fit_ok && b.fit_converged && b.W > 0 && std::isfinite(b.R_c))
       rows.push_back({b.z, b.R_c, b.W, std::abs(b.B)});
   if (rows.empty())
     throw ComputationError("the flow solve produced no shear band fit to drive the migration.");
@@ -121,6 +122,19 @@ std::string pvd(const std::vector<std::pair<double, std::string>> &records)
 
 
 
+namespace
+{
+const std::vector<std::string> profiles_comments = {
+    "units: t [s]; z [m]; x [m] (r in the ring cell); Q [m^3/m^3]",
+    "Q along x (r) at the front heights z, every output time t; the samples of Eq. 6.2."};
+const std::vector<std::string> conservation_comments = {
+    "units: t [s]; total_liquid [m^2] (planar: int Q dx dz per unit depth) or [m^3] (ring: int "
+    "Q r dr dz per radian), summed over the 1D problems with Reduction = 1d [m or m^2]; "
+    "relative_change [-]"};
+} // namespace
+
+
+
 std::string liquid_front_csv(const std::vector<FrontRecord> &rows)
 {
   CsvTable table({"t",
@@ -145,8 +159,9 @@ std::string liquid_front_csv(const std::vector<FrontRecord> &rows)
                    r.front.Q_max,
                    r.front.Q_min});
   return table.to_string(
-      {"granflow migrate: liquid front per height and time. SI units: t [s], z, band_centre, W, "
-       "x_* [m], Q [-].",
+      {"granflow migrate: liquid front per height and time",
+       "units: t [s]; z, band_centre, W, x_c_left, x_c_right, x_peak_left, x_peak_right [m]; "
+       "Q_max, Q_min [m^3/m^3]",
        "x_c_*: Eq. 6.2 centroid of max(Q - Q_0, 0), distance from the band centre on the left "
        "(x < centre) and right side; x_peak_*: distance of the largest Q; nan where Q <= Q_0."});
 }
@@ -305,8 +320,8 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
     if (!(worst <= p.conservation_tolerance))
     {
       out.write("liquid_front.csv", liquid_front_csv(report.fronts));
-      out.write("liquid_profiles.csv", profiles.to_string());
-      out.write("conservation.csv", conservation.to_string());
+      out.write("liquid_profiles.csv", profiles.to_string(profiles_comments));
+      out.write("conservation.csv", conservation.to_string(conservation_comments));
       throw ComputationError("total liquid not conserved: relative change " + number(worst, 3) +
                              " at t = " + number(t) +
                              " s exceeds 'Migration/Conservation "
@@ -327,13 +342,8 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
     report.final_total += pr->total_liquid();
 
   out.write("liquid_front.csv", liquid_front_csv(report.fronts));
-  out.write("liquid_profiles.csv",
-            profiles.to_string({"Q [m^3/m^3] along x (r) [m] at the front heights z [m], every "
-                                "output time t [s]; the samples of Eq. 6.2."}));
-  out.write("conservation.csv",
-            conservation.to_string({"total liquid: int Q dx dz per unit depth [m^2] (planar), "
-                                    "int Q r dr dz per radian [m^3] (ring); sum over the 1D "
-                                    "problems [m or m^2] with Reduction = 1d."}));
+  out.write("liquid_profiles.csv", profiles.to_string(profiles_comments));
+  out.write("conservation.csv", conservation.to_string(conservation_comments));
 
   // Drift only, planar, 1D, prescribed band: the numerical solution against Eq. 6.13.
   nlohmann::json drift_json;
@@ -357,7 +367,9 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
       }
     }
     report.drift_analytic_error = worst;
-    out.write("drift_analytic.csv", drift.to_string());
+    out.write("drift_analytic.csv",
+              drift.to_string({"units: t [s]; z, x [m]; Q, Q_eq_6_13 [m^3/m^3] (numerical and "
+                               "Eq. 6.13)"}));
     drift_json["max_relative_error"] = worst;
   }
 
@@ -428,6 +440,7 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
     heights.push_back(j);
   }
   summary["heights"] = heights;
+  add_build_info(summary);
   out.write("summary.json", summary.dump(2) + "\n");
   return report;
 }

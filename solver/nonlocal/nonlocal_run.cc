@@ -1,5 +1,6 @@
 #include "solver/nonlocal/nonlocal_run.h"
 
+#include "core/build_info.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
 #include "solver/shear_band.h"
@@ -84,7 +85,10 @@ private:
 std::string convergence_csv(const NonlocalStatistics &stats)
 {
   std::ostringstream out;
-  out << "stage,amplitude,friction_floor,iteration,kind,residual,residual_u,residual_g,step_length,"
+  out << "# units: stage, iteration [-]; amplitude [-] (nonlocal A of the stage); friction_floor "
+         "[-] (delta_0); kind [-]; residual, residual_u, residual_g [-] (residual ratios); "
+         "step_length, damping [-]; time_s [s] (wall time since the start of the solve)\n"
+      << "stage,amplitude,friction_floor,iteration,kind,residual,residual_u,residual_g,step_length,"
          "damping,time_s\n"
       << std::setprecision(8);
   for (const auto &r : stats.history)
@@ -103,7 +107,8 @@ void remove_old_results(const RunDirectory &dir, const MPI_Comm comm)
     {
       const std::string name = entry.path().filename().string();
       if (name == "summary.json" || name == "shear_band.csv" || name == "convergence.csv" ||
-          name == "failed_convergence.csv" || name.rfind("solution", 0) == 0)
+          name == "failed_convergence.csv" || name == "omega_field.csv" || name == "band.png" ||
+          name.rfind("solution", 0) == 0)
         std::filesystem::remove(entry.path());
     }
   MPI_Barrier(comm);
@@ -316,6 +321,12 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
                                      parameters.output.radial_samples,
                                      p_lith,
                                      local_viscosity);
+  const std::string omega_field                  = omega_profiles_csv(scalar_dofs,
+                                                     solver.mapping(),
+                                                     u_theta,
+                                                     geo,
+                                                     field_heights(H),
+                                                     parameters.output.radial_samples);
   if (parameters.output.write_fields)
     write_fields(solver, rh.material, f, dir, parameters.output.write_hdf5, comm);
   report.wall_time = timer.wall_time();
@@ -326,6 +337,7 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
   {
     dir.write("convergence.csv", convergence_csv(stats));
     dir.write("shear_band.csv", shear_bands_csv(report.bands));
+    dir.write("omega_field.csv", omega_field);
     nlohmann::json j;
     j["converged"]                        = stats.converged;
     j["mode"]                             = "swirl";
@@ -352,6 +364,11 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
     j["fluidity_floor_per_s"]             = nonlocal.fluidity_floor;
     j["rotation_frequency_rps"]           = f;
     j["filling_height_m"]                 = H;
+    j["inner_radius_m"]                   = geo.inner_radius;
+    j["split_radius_m"]                   = geo.split_radius;
+    j["outer_radius_m"]                   = geo.outer_radius;
+    j["shear_band_heights"]               = report.bands.size();
+    j["heights_without_band"]             = heights_without_band(report.bands);
     j["R_c_mid_height_m"]                 = mid.R_c;
     j["W_mid_height_m"]                   = mid.W;
     j["R_c_surface_m"]                    = surface.R_c;
@@ -362,6 +379,7 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
     j["linear_algebra"] = "Trilinos";
 #endif
     j["linear_solver"] = "direct";
+    add_build_info(j);
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");
   }
@@ -369,8 +387,12 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
   pcout << "granflow solve: nonlocal converged in " << stats.newton_iterations << " Newton steps (+"
         << stats.staggered_iterations << " staggered), torque " << report.torques.rotating
         << " N m (imbalance " << report.torques.relative_imbalance()
-        << "), R_c(H) = " << surface.R_c << " m, W(H) = " << surface.W << " m, " << report.wall_time
-        << " s" << std::endl;
+        << "), R_c(H) = " << band_length_text(surface.R_c)
+        << ", W(H) = " << band_length_text(surface.W) << ", " << report.wall_time << " s"
+        << std::endl;
+  if (const unsigned int n = heights_without_band(report.bands); n > 0)
+    pcout << "granflow solve: no band at " << n << " of " << report.bands.size()
+          << " heights (reason column of shear_band.csv)" << std::endl;
   return report;
 }
 } // namespace granflow::solver::nonlocal

@@ -79,3 +79,4 @@ granflow_add_cli_test(NAME calibration_nonlocal_fit_bounds_inverted EXIT_CODE 2 
 granflow_add_cli_test(NAME calibration_nonlocal_fit_missing_file EXIT_CODE 2 LABEL calibration
   MATCH "'Nonlocal fit/Continuum parameter file' = '${B}/no_such.prm': no such file"
   COMMAND ${G} calibrate ${NGF_PRM} --set "Nonlocal fit/Continuum parameter file=${B}/no_such.prm")
+granflow_tests_without_plots()

@@ -307,7 +307,30 @@ TEST(ShearBands, ErfFitAndWidthProfileRecovered)
   const FitReport w = fit_width_profile(rows, H, 0.0, H);
   EXPECT_NEAR(w["W_top"].value, W_top, 1e-9);
   EXPECT_NEAR(w["beta"].value, beta, 1e-7);
-  EXPECT_EQ(dem_shear_band_csv(rows).substr(0, 39), "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms");
+  const std::string csv = dem_shear_band_csv(rows);
+  EXPECT_EQ(csv.substr(0, 9), "# units: ");
+  EXPECT_NE(csv.find("\nz,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error,reason\n"),
+            std::string::npos);
+}
+
+
+
+// The band-fit sanity rule on the DEM side: with the fit range cut to r in [0.03, 0.05], the
+// bands (R_c = 0.085 - 0.3 z >= 0.073 m) lie outside it at every height: no band, each with
+// its reason, none in the result.
+TEST(DemShearBands, BandOutsideTheRangeIsNoBand)
+{
+  std::vector<DemBandRow> none;
+  const auto rows = extract_dem_shear_bands(band_table(0.04, 0.012, 0.6), 0.03, 0.05, 0.3, &none);
+  EXPECT_TRUE(rows.empty());
+  ASSERT_EQ(none.size(), 20u);
+  for (const auto &b : none)
+  {
+    EXPECT_FALSE(b.reason.empty()) << "z = " << b.z;
+    EXPECT_TRUE(std::isnan(b.R_c) && std::isnan(b.W)) << "z = " << b.z;
+  }
+  const std::string csv = dem_shear_band_csv(none);
+  EXPECT_NE(csv.find(",nan,nan,"), std::string::npos);
 }
 
 

@@ -95,3 +95,4 @@ granflow_add_cli_test(NAME cli_rheology_nonlocal_local_part EXIT_CODE 0 LABEL cl
 granflow_add_cli_test(NAME cli_bad_nonlocal_friction EXIT_CODE 2 LABEL cli
   MATCH "'Rheology/Nonlocal/mu_2' = 0\\.3 is out of range: it must exceed 'mu_s' = 0\\.3819"
   COMMAND ${G} rheology --set "Rheology/Nonlocal/mu_2=0.3" --I 0.01 --p-star 0 --pg-star 1 --Bo 0)
+granflow_tests_without_plots()

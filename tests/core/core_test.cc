@@ -1,13 +1,18 @@
 // Tests of input handling and atomic output (core/).
 #include "core/atomic_file.h"
+#include "core/build_info.h"
+#include "core/erf_profile_fit.h"
 #include "core/input_error.h"
 #include "core/parameter_input.h"
+#include "core/progress.h"
 #include "core/run_directory.h"
 
 #include <deal.II/base/parameter_handler.h>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -198,4 +203,83 @@ TEST(ParameterInput, IncludeIsRelativeToTheIncludingFile)
   dealii::ParameterHandler prm2;
   declare(prm2);
   EXPECT_THROW(read_parameters(prm2, {(dir / "cycle.prm").string(), {}}), InputError);
+}
+
+
+
+namespace
+{
+// omega(r) = A + B erf((r - R_c)/W) on n uniform radii in [lo, hi], and the exact fit.
+struct Profile
+{
+  std::vector<double> r, omega;
+  ErfProfileFit       fit;
+};
+
+Profile erf_profile(const double A, const double B, const double R_c, const double W)
+{
+  Profile p;
+  for (int j = 0; j < 60; ++j)
+  {
+    p.r.push_back(0.0147 + (0.110 - 0.0147) * j / 59.0);
+    p.omega.push_back(A + B * std::erf((p.r.back() - R_c) / W));
+  }
+  p.fit.A         = A;
+  p.fit.B         = B;
+  p.fit.R_c       = R_c;
+  p.fit.W         = W;
+  p.fit.converged = true;
+  return p;
+}
+} // namespace
+
+
+
+// The band-fit sanity rule: a band with both plateaus inside the cell passes; a centre outside
+// the cell, a band leaning on a wall, a vanishing step and a failed fit are "no band".
+TEST(BandFitRule, AcceptsABandAndNamesWhyOthersAreNone)
+{
+  const double lo = 0.0147, hi = 0.110;
+  auto         band = erf_profile(0.5, 0.5, 0.07, 0.008);
+  EXPECT_EQ(band_fit_rejection(band.fit, band.r, band.omega, lo, hi), "");
+  // The same profile decreasing with r (B < 0): the static side is the outer one.
+  auto mirrored = erf_profile(0.5, -0.5, 0.07, 0.008);
+  EXPECT_EQ(band_fit_rejection(mirrored.fit, mirrored.r, mirrored.omega, lo, hi), "");
+
+  auto outside = erf_profile(0.5, 0.5, -0.0663, 0.05);
+  EXPECT_EQ(band_fit_rejection(outside.fit, outside.r, outside.omega, lo, hi),
+            "centre_outside_cell");
+  // Everything rotates but a boundary layer at the static inner wall.
+  auto wall = erf_profile(0.5, 0.5, lo + 0.001, 0.002);
+  EXPECT_EQ(band_fit_rejection(wall.fit, wall.r, wall.omega, lo, hi), "no_static_plateau");
+  auto outer_wall = erf_profile(0.5, 0.5, hi - 0.001, 0.002);
+  EXPECT_EQ(band_fit_rejection(outer_wall.fit, outer_wall.r, outer_wall.omega, lo, hi),
+            "no_rotating_plateau");
+  auto flat = erf_profile(0.95, 0.05, 0.06, 0.01);
+  EXPECT_EQ(band_fit_rejection(flat.fit, flat.r, flat.omega, lo, hi), "no_step");
+  band.fit.R_c = std::nan("");
+  EXPECT_EQ(band_fit_rejection(band.fit, band.r, band.omega, lo, hi), "no_fit");
+}
+
+
+
+TEST(BuildInfo, VersionAndHashInSummaries)
+{
+  EXPECT_FALSE(version().empty());
+  EXPECT_FALSE(git_hash().empty());
+  EXPECT_EQ(version_string(), "granflow " + version() + " (git " + git_hash() + ")");
+  nlohmann::json j;
+  add_build_info(j);
+  EXPECT_EQ(j["granflow_version"], version());
+  EXPECT_EQ(j["git_hash"], git_hash());
+}
+
+
+
+TEST(Progress, DurationsForPeople)
+{
+  EXPECT_EQ(format_duration(42.4), "42 s");
+  EXPECT_EQ(format_duration(200), "3 min 20 s");
+  EXPECT_EQ(format_duration(7500), "2 h 05 min");
+  EXPECT_EQ(format_duration(-1), "?");
 }

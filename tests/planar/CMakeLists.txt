@@ -39,3 +39,4 @@ if(TARGET granflow_migration)
             --set "Shear band/Flow parameter file=${P}/split_bottom_planar.prm"
             --set "Output/Directory=${O}/bad")
 endif()
+granflow_tests_without_plots()

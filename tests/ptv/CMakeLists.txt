@@ -71,3 +71,4 @@ granflow_add_cli_test(NAME ptv_cli_dry_template_runs EXIT_CODE 0 LABEL ptv
   COMMAND ${G} ptv ${CMAKE_SOURCE_DIR}/parameter_files/ptv_dry_experiment.prm
           --set "Input/Detections file=${D}/synthetic_detections.csv"
           --set "Output/Directory=${OUT}/ptv_dry_template")
+granflow_tests_without_plots()

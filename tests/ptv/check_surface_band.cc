@@ -32,7 +32,15 @@ int main(int argc, char **argv)
   }
   std::ifstream in(argv[1]);
   std::string   header, row;
-  if (!std::getline(in, header) || !std::getline(in, row))
+  // '#' lines (units) are comments
+  const auto next = [&in](std::string &line)
+  {
+    while (std::getline(in, line))
+      if (!line.empty() && line[0] != '#')
+        return true;
+    return false;
+  };
+  if (!next(header) || !next(row))
   {
     std::cerr << "cannot read header and one row from " << argv[1] << "\n";
     return 1;

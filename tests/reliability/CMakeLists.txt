@@ -32,8 +32,12 @@ add_test(NAME reliability_solve_not_converged
 add_test(NAME reliability_solve_deterministic_1_rank
   COMMAND ${PY} ${S}/run_twice.py ${O}/deterministic_1 --dir-entry Output/Directory
           --files shear_band.csv -- ${G} solve ${P}/split_bottom_dry.prm ${COARSE})
+# A 5 m deep bed: the band leaves the cell; those heights are "no band", never a number.
+add_test(NAME reliability_solve_band_outside_cell
+  COMMAND bash ${S}/no_band.sh ${G} ${P}/split_bottom_dry.prm ${O}/no_band ${COARSE})
 set(_reliability_tests reliability_bad_input reliability_solve_killed_keeps_results
-  reliability_solve_not_converged reliability_solve_deterministic_1_rank)
+  reliability_solve_not_converged reliability_solve_deterministic_1_rank
+  reliability_solve_band_outside_cell)
 find_program(GRANFLOW_RELIABILITY_MPIEXEC NAMES mpirun mpiexec)
 if(GRANFLOW_RELIABILITY_MPIEXEC)
   add_test(NAME reliability_solve_deterministic_2_ranks
@@ -56,3 +60,4 @@ if(GRANFLOW_WITH_DEM)
   list(APPEND _reliability_tests reliability_dem_deterministic_2_threads)
 endif()
 set_tests_properties(${_reliability_tests} PROPERTIES LABELS reliability TIMEOUT 300)
+granflow_tests_without_plots()

@@ -57,3 +57,4 @@ granflow_add_cli_test(NAME solver_cli_not_converged EXIT_CODE 3 LABEL solver
   MATCH "did not converge.*Try"
   COMMAND ${G} solve ${P}/refinement_study.prm --set "Nonlinear solver/Maximum iterations=1"
           --set "Output/Directory=${O}/not_converged_cli")
+granflow_tests_without_plots()

@@ -21,7 +21,7 @@ add_test(NAME sweep_failed_point
           --values 1,50 --out ${O}/failed_point ${COARSE})
 add_test(NAME sweep_failed_point_table
   COMMAND ${GRANFLOW_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.py
-          ${O}/failed_point/sweep.csv 2 01)
+          ${O}/failed_point/sweep.csv 2 01 --png)
 set_tests_properties(sweep_failed_point_table PROPERTIES DEPENDS sweep_failed_point)
 
 granflow_add_cli_test(NAME sweep_bad_value EXIT_CODE 2 LABEL sweep
@@ -33,3 +33,4 @@ granflow_add_cli_test(NAME sweep_unknown_parameter EXIT_CODE 2 LABEL sweep
   COMMAND ${G} sweep ${P}/split_bottom_dry.prm --param "Geometry/Height" --values 0.02 --out ${O}/bad)
 set_tests_properties(sweep_filling_height sweep_filling_height_table sweep_failed_point
   sweep_failed_point_table PROPERTIES LABELS sweep)
+granflow_tests_without_plots(sweep_failed_point)

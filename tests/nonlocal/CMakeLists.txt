@@ -45,3 +45,4 @@ if(GRANFLOW_NONLOCAL_MPIEXEC)
   set_tests_properties(nonlocal_prm_solve_two_ranks PROPERTIES TIMEOUT 120 PROCESSORS 2
     FIXTURES_REQUIRED nonlocal_one_rank)
 endif()
+granflow_tests_without_plots()

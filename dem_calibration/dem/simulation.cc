@@ -3,6 +3,7 @@
 #include "dem_calibration/dem/lammps_export.h"
 
 #include "core/atomic_file.h"
+#include "core/build_info.h"
 #include "core/input_error.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -1200,6 +1201,7 @@ std::string DemRun::run(const bool show_progress)
   j["neighbour_list_builds"]          = e.n_list_builds();
   j["snapshots"]                      = snapshot_count;
   j["lost_particles"]                 = lost_particles;
+  add_build_info(j);
   const std::string text              = j.dump(2) + "\n";
   write_file_atomically(directory + "/summary.json", text);
   return text;

@@ -390,9 +390,16 @@ class Report:
                                  "fit describes a partial step and the band numbers below are not a "
                                  "like-for-like comparison)" if ratio > 0.2 else " (static inner "
                                                                                  "region, a split-bottom band)")]
+        # the wedge the DEM run had (its parameters.prm), not today's parameter file's
+        wedge_note = "DEM wedge"
+        if run_dir and os.path.exists(os.path.join(run_dir, "parameters.prm")):
+            for line in open(os.path.join(run_dir, "parameters.prm")):
+                words = line.split()
+                if words[:3] == ["set", "Wedge", "angle"] and len(words) >= 5:
+                    wedge_note = words[4] + " deg wedge"
         self.out(f"## Continuum vs DEM ({label}, the fast calibration cell)", "",
                  "The DEM calibration cell (R_i = 30 mm, R_s = 85 mm, R_o = 110 mm, H = 30 mm, "
-                 "0.2 rev/s, 15 deg wedge, thesis material; `parameter_files/" + dem_run + ") "
+                 "0.2 rev/s, " + wedge_note + ", thesis material; `parameter_files/" + dem_run + ") "
                  "and the continuum solve of the same cell with " + continuum + ".", "",
                  f"- heights in common: {s['n_common_heights']}",
                  f"- max |dR_c| = {s['max_abs_dR_c_m'] * 1e3:.2f} mm, "

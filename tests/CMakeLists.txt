@@ -25,7 +25,10 @@ endfunction()
 
 # Run a command and assert numbers from its output or its files (tests/check_numbers.py):
 # granflow_add_number_test(NAME name [LABEL l] [EXIT_CODE n] CHECKS checks... [COMMAND args...])
-find_program(GRANFLOW_TEST_PYTHON NAMES python3 REQUIRED)
+find_program(GRANFLOW_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GRANFLOW_TEST_PYTHON)
+  find_program(GRANFLOW_TEST_PYTHON NAMES python3 REQUIRED)
+endif()
 function(granflow_add_number_test)
   cmake_parse_arguments(T "" "NAME;EXIT_CODE;LABEL" "CHECKS;COMMAND" ${ARGN})
   if(NOT DEFINED T_EXIT_CODE)

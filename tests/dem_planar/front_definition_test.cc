@@ -45,13 +45,17 @@ TEST(PlanarLiquidFront, DemAndContinuumUseTheSameEquation62)
   // ... its peak where d/du [(2u^2 - 1) e^{-u^2}] = 0, u^2 = 3/2 (Sec. 6.4: x_c(t -> 0) =
   // sqrt(1.5) W), Q_max = 1 + 2 e^{-3/2}, Q_min = 0 at u = 0: each implementation against the
   // analytic numbers, not only against the other.
-  const auto a = granflow::calibration::liquid_front_eq62(x, Q, 0, 1);
-  const auto b = granflow::migration::liquid_front(x, Q, 0, 1);
-  for (const auto &f : {a.left, a.right, b.left, b.right})
+  const auto a           = granflow::calibration::liquid_front_eq62(x, Q, 0, 1);
+  const auto b           = granflow::migration::liquid_front(x, Q, 0, 1);
+  const auto expect_lobe = [W](const double centroid, const double peak)
   {
-    EXPECT_NEAR(std::abs(f.centroid) / W, std::sqrt(2.0), 1e-4);
-    EXPECT_NEAR(std::abs(f.peak) / W, std::sqrt(1.5), 1e-3);
-  }
+    EXPECT_NEAR(std::abs(centroid) / W, std::sqrt(2.0), 1e-4);
+    EXPECT_NEAR(std::abs(peak) / W, std::sqrt(1.5), 1e-3);
+  };
+  expect_lobe(a.left.centroid, a.left.peak);
+  expect_lobe(a.right.centroid, a.right.peak);
+  expect_lobe(b.left.centroid, b.left.peak);
+  expect_lobe(b.right.centroid, b.right.peak);
   for (const double q_max : {a.Q_max, b.Q_max})
     EXPECT_NEAR(q_max, 1 + 2 * std::exp(-1.5), 1e-5);
   for (const double q_min : {a.Q_min, b.Q_min})

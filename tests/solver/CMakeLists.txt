@@ -30,6 +30,23 @@ if(GRANFLOW_MPIEXEC)
             --set "Output/Quiet=true" --set "Output/Write fields=false")
   set_tests_properties(solver_cli_solve_two_ranks PROPERTIES TIMEOUT 120 PROCESSORS 2
     FIXTURES_REQUIRED solver_cli_refine)
+  # Full mode (u_r, u_theta, u_z, p) through the command line on 2 ranks: at 0.01 rev/s the
+  # secondary flow is negligible, so torque and band are those of the swirl solve (level 0
+  # above) within 1% (as SplitBottom.SwirlAndFullModesAgree on one rank), and the wall torques
+  # balance (the convective flux of angular momentum through the walls is zero).
+  set(_full ${CMAKE_CURRENT_BINARY_DIR}/output/cli_full_two_ranks/summary.json)
+  granflow_add_number_test(NAME solver_cli_full_mode_two_ranks LABEL solver
+    CHECKS --near json:${_full}:mpi_ranks 2 0 --match "full mode"
+      --max json:${_full}:torque_relative_imbalance 1e-3
+      --same json:${_full}:torque_rotating_Nm json:${_one}:torque_rotating_Nm 1%
+      --same json:${_full}:R_c_mid_height_m json:${_one}:R_c_mid_height_m 1%
+      --same json:${_full}:W_mid_height_m json:${_one}:W_mid_height_m 1%
+    COMMAND ${GRANFLOW_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+            ${CMAKE_BINARY_DIR}/granflow solve ${CMAKE_SOURCE_DIR}/parameter_files/refinement_study.prm
+            --set "Mode=full" --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/cli_full_two_ranks"
+            --set "Output/Write fields=false")
+  set_tests_properties(solver_cli_full_mode_two_ranks PROPERTIES TIMEOUT 300 PROCESSORS 2
+    FIXTURES_REQUIRED solver_cli_refine)
 endif()
 
 # Command line: the main job runs; bad input exits 2 naming the parameter; no convergence exits 3.

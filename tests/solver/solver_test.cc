@@ -346,8 +346,10 @@ TEST(SplitBottom, RheologyJacobianMatchesFiniteDifference)
 // Full mode (u_r, u_theta, u_z, p_dyn) with the same Carreau law plus inertia (rho = 1200 at
 // 0.5 rev/s, so the centrifugal, Coriolis and convective terms are not negligible) and a
 // lithostatic pressure: the assembled Newton matrix equals the finite-difference derivative of
-// the residual (the swirl check above, mirrored). A dropped or mis-signed term of the
-// linearization gives a relative difference of order 1e-2 or more.
+// the residual (the swirl check above, mirrored). The check holds at any state, so it is made
+// after a few Newton steps whether or not they converged (this test is not about convergence;
+// at 0.2 rev/s the split-bottom full-mode Newton stalls, see docs/testing.md). A dropped or
+// mis-signed term of the linearization gives a relative difference of order 1e-2 or more.
 TEST(FullSolver, JacobianMatchesFiniteDifference)
 {
   CellGeometry   g;
@@ -359,6 +361,7 @@ TEST(FullSolver, JacobianMatchesFiniteDifference)
   n.picard_iterations        = 2;
   n.continuation_start_floor = 0.0;
   n.tolerance                = 1e-10;
+  n.max_iterations           = 4;
   LinearSolverParameters l;
   l.relative_tolerance = 1e-12;
   FullSolver   solver(MPI_COMM_WORLD, g, m, n, l, true);
@@ -384,7 +387,14 @@ TEST(FullSolver, JacobianMatchesFiniteDifference)
   solver.set_pressure([&](const double z) { return 9.81 * 1200 * (0.04 - z); }, false);
   solver.set_density(1200.0);
   solver.make_mesh();
-  solver.solve();
+  try
+  {
+    solver.solve();
+  }
+  catch (const ComputationError &e)
+  {
+    std::cout << "(not converged in 4 Newton steps, as allowed here: " << e.what() << ")\n";
+  }
   const double fd = solver.jacobian_check(1e-4, 1e-6);
   std::cout << "full-mode Jacobian vs finite difference: relative difference " << fd << std::endl;
   EXPECT_LT(fd, 1e-6);

@@ -10,11 +10,11 @@
 #   d/2 and the split-to-inner-wall distance; the outer material faster than the inner;
 # - the continuum solve with the calibrated block: the band centre moves inward with height,
 #   R_s > R_c(H/2) > R_c(H) > R_s (1 - (H/R_s)^(5/2)) - 5 mm (5/2 law, thesis Eq. 7.4: 30.8 mm).
-# What the tiny DEM cell shows (600 particles, 0.25 s of averaging, inner wall 1.7 d from the
-# band): its centre sits at 28.6-29.5 mm, about 6 mm inside the split and inside the 5/2-law
-# value, and moves slightly *outward* with height. A split-bottom band does not do that; the
-# inner wall and the short average are the likely cause. That is recorded here, not asserted
-# away: the DEM checks are the ones the physics guarantees in any cell, not the 5/2 law.
+# What the tiny DEM cell showed in an earlier recorded run (600 particles, 0.25 s of averaging,
+# inner wall 1.7 d from the band): its centre at 28.6-29.5 mm, 6 mm inside the split and inside
+# the 5/2-law value, moving slightly *outward* with height. A split-bottom band does not do
+# that; the inner wall and the short average are the likely cause. That is recorded here, not
+# asserted away: the DEM checks are the ones the physics guarantees in any cell.
 cmake_minimum_required(VERSION 3.19) # string(JSON)
 
 set(R_i 0.020)

@@ -286,8 +286,17 @@ TEST(PlanarMigration, SolvedFlowConservesAndStartsAtSqrtOnePointFiveW)
   std::cout << "max relative change of the total liquid " << report.max_conservation_error << "\n";
   EXPECT_LT(report.max_conservation_error, 1e-12);
 
+  // The solved band itself against a stored reference (the numbers of `granflow solve
+  // parameter_files/split_bottom_planar.prm --set "Mesh/Radial cells=32" --set "Mesh/Vertical
+  // cells=10" --set "Mesh/Global refinements=0"`): W(H/2) = 3.2728 mm to 1 um, the wall force
+  // 0.346927 N/m to 1e-5. Without it the peak check below holds for whatever band the solve
+  // gives, since the profile it drives is built from that same fitted W.
+  EXPECT_NEAR(
+      interpolate_band(flow.bands, 0.5 * c.parameters.planar.height).W, 3.272843518099694e-3, 1e-6);
+  EXPECT_NEAR(flow.torques.rotating, 0.3469272154683273, 1e-5 * 0.3469272154683273);
+
   // x_c(t -> 0) (Sec. 6.4): the first peak at sqrt(1.5) W in the 1D problem (Eq. 6.3) at
-  // z = H/2, W from the planar solve's erf fit.
+  // z = H/2 on that band: a check of the migration solver's t -> 0 limit on a solved profile.
   std::vector<BandSlice> rows;
   for (const auto &b : flow.bands)
     rows.push_back({b.z, b.R_c, b.W, std::abs(b.B)});

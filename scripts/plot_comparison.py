@@ -12,10 +12,10 @@ import math
 import os
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import granflow_io as gio  # noqa: E402
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+plt = gio.require_matplotlib()  # exit code 75 without matplotlib: granflow notes it, no failure
 
 
 def read_csv(path):

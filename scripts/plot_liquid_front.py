@@ -9,12 +9,13 @@ Solid: x_c on the right (x > centre, r > R_c) side; dash-dot: the left side when
 import argparse
 import csv
 import math
+import os
 import sys
 
-import matplotlib
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import granflow_io as gio  # noqa: E402
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+plt = gio.require_matplotlib()  # exit code 75 without matplotlib: granflow notes it, no failure
 
 
 def read_rows(path):

@@ -224,8 +224,9 @@ void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry("Plot script",
                       "",
                       FileName(),
-                      "Plot script; empty: plot_calibration.py of granflow's scripts (the installed ones, or "
-                      "scripts/ of the source tree; GRANFLOW_SCRIPTS_DIR overrides)."));
+                      "Plot script; empty: plot_calibration.py of granflow's scripts (the "
+                      "installed ones, or scripts/ of the source tree; GRANFLOW_SCRIPTS_DIR "
+                      "overrides).");
   }
   prm.leave_subsection();
 }

@@ -32,9 +32,11 @@ add_test(NAME reliability_solve_not_converged
 add_test(NAME reliability_solve_deterministic_1_rank
   COMMAND ${PY} ${S}/run_twice.py ${O}/deterministic_1 --dir-entry Output/Directory
           --files shear_band.csv -- ${G} solve ${P}/split_bottom_dry.prm ${COARSE})
-# A 5 m deep bed: the band leaves the cell; those heights are "no band", never a number.
+# A 5 m deep bed (the issue's exact case, on the file's own mesh): the band leaves the cell;
+# those heights are "no band", never a number.
 add_test(NAME reliability_solve_band_outside_cell
-  COMMAND bash ${S}/no_band.sh ${G} ${P}/split_bottom_dry.prm ${O}/no_band ${COARSE})
+  COMMAND bash ${S}/no_band.sh ${G} ${P}/split_bottom_dry.prm ${O}/no_band
+          --set "Output/Quiet=true" --set "Output/Write fields=false")
 set(_reliability_tests reliability_bad_input reliability_solve_killed_keeps_results
   reliability_solve_not_converged reliability_solve_deterministic_1_rank
   reliability_solve_band_outside_cell)

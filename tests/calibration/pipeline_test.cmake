@@ -66,7 +66,7 @@ endforeach()
 # the 10 printed digits.
 execute_process(COMMAND python3 -c "
 import csv, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
+rows = list(csv.DictReader(line for line in open(sys.argv[1]) if not line.startswith('#')))
 bad = [r for r in rows for a, b in (('torque_rotating', 'torque_rotating_full_cell'),
        ('torque_static', 'torque_static_full_cell'))
        if abs(float(r[b]) - 12 * float(r[a])) > 1e-8 * abs(float(r[b]))]

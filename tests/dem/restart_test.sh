@@ -62,7 +62,7 @@ fi
 cmp -s short/summary.json short_summary.json || { echo "the summary of the finished run was replaced"; status=1; }
 "$bin" dem "$prm" "${common[@]}" --set "DEM/Output directory=short" --restart short \
   > extend.log 2>&1 || { echo "extension failed"; cat extend.log; exit 1; }
-grep -q "extending the run from 0.06" extend.log || { echo "no extension message"; cat extend.log; status=1; }
+grep -q "extending the run from 0.0[0-9]* s to 0.12 s of shear" extend.log || { echo "no extension message"; cat extend.log; status=1; }
 for f in energy.csv torque.csv $(cd full && ls snapshots/*.h5); do
   if ! cmp -s "full/$f" "short/$f"; then
     echo "DIFFERENT after extension: $f"

@@ -36,7 +36,7 @@ add_test(NAME reliability_solve_deterministic_1_rank
 # those heights are "no band", never a number.
 add_test(NAME reliability_solve_band_outside_cell
   COMMAND bash ${S}/no_band.sh ${G} ${P}/split_bottom_dry.prm ${O}/no_band
-          --set "Output/Quiet=true" --set "Output/Write fields=false")
+          --set "Output/Write fields=false")
 set(_reliability_tests reliability_bad_input reliability_solve_killed_keeps_results
   reliability_solve_not_converged reliability_solve_deterministic_1_rank
   reliability_solve_band_outside_cell)

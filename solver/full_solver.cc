@@ -874,7 +874,9 @@ double FullSolver::jacobian_check(const double floor, const double epsilon) cons
   LA::MPI::BlockVector point(owned_partitioning, relevant_partitioning, mpi_communicator);
   LA::MPI::BlockVector r_plus(owned_partitioning, mpi_communicator),
       r_minus(owned_partitioning, mpi_communicator);
-  const double h = epsilon * std::max(present_solution.linfty_norm(), 1e-300);
+  // Step relative to the velocity (block 0): p_dyn in Pa is orders of magnitude larger and
+  // would make the step, and the truncation error where gdot is small, that much larger.
+  const double h = epsilon * std::max(present_solution.block(0).linfty_norm(), 1e-300);
   owned          = present_solution;
   owned.add(h, direction);
   point = owned;

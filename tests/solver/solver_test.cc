@@ -397,10 +397,10 @@ TEST(FullSolver, JacobianMatchesFiniteDifference)
   }
   const double fd = solver.jacobian_check(1e-4, 1e-6);
   std::cout << "full-mode Jacobian vs finite difference: relative difference " << fd << std::endl;
-  // 1e-3: a missing or mis-signed convective, hoop or viscosity-derivative term is expected at
-  // 1e-2 or more of the matrix here (not measured). With the step scaled by the whole solution,
-  // p_dyn included, the truncation error alone was 1.1e-4; the step is now relative to u.
-  EXPECT_LT(fd, 1e-3);
+  // Measured 7.9e-7 with the step relative to u (1.1e-4 when it was scaled by the whole
+  // solution, p_dyn included). 1e-5: a missing or mis-signed convective, hoop or
+  // viscosity-derivative term is expected at 1e-2 or more of the matrix.
+  EXPECT_LT(fd, 1e-5);
 }
 
 

@@ -15,7 +15,6 @@ Writes WORK/NAME.json, WORK/NAME.md and WORK/NAME.png (--name, default compariso
 A run directory holding in.granflow is a LAMMPS run (its cg_lammps.prm is used), otherwise a
 granflow dem output directory."""
 import argparse
-import csv
 import json
 import math
 import os
@@ -24,26 +23,13 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from granflow_io import read_csv as read_table  # noqa: E402  (CSV with '#' lines, by column)
+
 try:
     import h5py
 except ImportError:  # pragma: no cover - the install script installs python3-h5py
     h5py = None
-
-
-def read_table(path):
-    """A CSV with '#' comment lines, columns by name (floats, nan kept)."""
-    with open(path) as f:
-        rows = [line for line in f if line.strip() and not line.startswith("#")]
-    reader = csv.reader(rows)
-    names = next(reader)
-    data = {n: [] for n in names}
-    for row in reader:
-        for n, v in zip(names, row):
-            try:
-                data[n].append(float(v))
-            except ValueError:
-                data[n].append(float("nan"))
-    return {n: np.array(v) for n, v in data.items()}
 
 
 def is_lammps(directory):

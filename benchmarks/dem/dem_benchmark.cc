@@ -59,9 +59,7 @@ int main(int argc, char **argv)
          << zlo - 0.005 << " " << zhi + 0.02 << " zlo zhi\n\nAtoms # sphere\n\n";
     for (std::size_t i = 0; i < settle.size(); ++i)
     {
-      const int type = !(settle.flags[i] & particle_flags::fixed)     ? 1
-                       : (settle.flags[i] & particle_flags::rotating) ? 3
-                                                                      : 2;
+      const int type = particle_flags::lammps_type(settle.flags[i]);
       const V3 &x    = settle.position[i];
       data << i + 1 << " " << type << " " << 2 * settle.radius[i] << " " << p.density << " " << x.x
            << " " << x.y << " " << x.z << "\n";

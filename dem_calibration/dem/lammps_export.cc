@@ -22,19 +22,6 @@ std::string number(const double x)
 
 
 
-int atom_type(const std::uint8_t f)
-{
-  if (!(f & particle_flags::fixed))
-    return 1;
-  if (f & particle_flags::counter_moving)
-    return 4;
-  if (f & particle_flags::rotating)
-    return 3;
-  return 2;
-}
-
-
-
 std::uint64_t steps_of(const double interval, const double dt)
 {
   return std::max<std::uint64_t>(1, std::llround(interval / dt));
@@ -105,8 +92,8 @@ std::string write_lammps_export(const Engine               &e,
     const double r       = e.radius[i];
     const double density = e.mass_of(i) / (4.0 / 3.0 * M_PI * r * r * r);
     const V3    &x       = e.position[i];
-    data << e.id[i] + 1 << ' ' << atom_type(e.flags[i]) << ' ' << number(2 * r) << ' '
-         << number(density) << ' ' << number(x.x) << ' ' << number(x.y) << ' ' << number(x.z)
+    data << e.id[i] + 1 << ' ' << particle_flags::lammps_type(e.flags[i]) << ' ' << number(2 * r)
+         << ' ' << number(density) << ' ' << number(x.x) << ' ' << number(x.y) << ' ' << number(x.z)
          << " 0 0 0\n";
   }
   data << "\nVelocities\n\n";

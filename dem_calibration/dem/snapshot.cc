@@ -364,10 +364,7 @@ void write_snapshot_text_dump(const std::string &path, const Snapshot &s)
   for (std::size_t i = 0; i < n; ++i)
   {
     const std::uint8_t f    = s.flags[i];
-    const int          type = !(f & particle_flags::fixed)           ? 1
-                              : (f & particle_flags::counter_moving) ? 4
-                              : (f & particle_flags::rotating)       ? 3
-                                                                     : 2;
+    const int          type = particle_flags::lammps_type(f);
     const Vec3        &x = s.position[i], &v = s.velocity[i], &w = s.angular_velocity[i];
     const Vec3        &m = s.mean_velocity.empty() ? v : s.mean_velocity[i];
     out << s.id[i] + 1 << ' ' << type << ' ' << x[0] << ' ' << x[1] << ' ' << x[2] << ' ' << v[0]

@@ -20,6 +20,13 @@ constexpr std::uint8_t rotating = 2;
 /** @brief A wall particle on the counter-moving part of the planar split-bottom cell (the half
  * x < 0 with its side wall), translated at WallMotion::counter_velocity. */
 constexpr std::uint8_t counter_moving = 4;
+
+/** @brief The LAMMPS atom type of a particle with these flags, as the LAMMPS export and the text
+ * dumps write it: 1 free, 2 static wall, 3 moving wall, 4 counter-moving wall. */
+constexpr int lammps_type(const std::uint8_t flags)
+{
+  return !(flags & fixed) ? 1 : (flags & counter_moving) ? 4 : (flags & rotating) ? 3 : 2;
+}
 } // namespace particle_flags
 
 /**

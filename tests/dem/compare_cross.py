@@ -10,23 +10,16 @@
 - omega(r, z) = u_theta/(2 pi r f) of the time-averaged velocities at the same nodes: mean
   absolute difference <= 0.005, largest <= 0.03 (seen 0.0011 and 0.0063);
 - the LAMMPS dumps carried time-averaged velocities into cg (cg_summary.json)."""
-import csv
 import json
 import os
 import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "scripts"))
+from granflow_io import read_csv as table  # noqa: E402
+
 work = sys.argv[1]
-
-
-def table(path):
-    with open(path) as f:
-        rows = [line for line in f if line.strip() and not line.startswith("#")]
-    r = csv.reader(rows)
-    names = next(r)
-    data = np.array([[float(x) for x in row] for row in r])
-    return {n: data[:, k] for k, n in enumerate(names)}
 
 
 failures = []

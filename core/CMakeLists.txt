@@ -4,6 +4,7 @@ add_library(granflow_core STATIC
   atomic_file.cc
   child_process.cc
   parameter_input.cc
+  parameter_helpers.cc
   run_directory.cc
   csv_table.cc
   erf_profile_fit.cc

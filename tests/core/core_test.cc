@@ -3,6 +3,7 @@
 #include "core/build_info.h"
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "core/parameter_input.h"
 #include "core/progress.h"
 #include "core/run_directory.h"
@@ -282,4 +283,54 @@ TEST(Progress, DurationsForPeople)
   EXPECT_EQ(format_duration(200), "3 min 20 s");
   EXPECT_EQ(format_duration(7500), "2 h 05 min");
   EXPECT_EQ(format_duration(-1), "?");
+}
+
+
+
+namespace
+{
+enum class Colour
+{
+  red,
+  green
+};
+const std::vector<std::pair<std::string, Colour>> colour_names = {{"red", Colour::red},
+                                                                  {"green", Colour::green}};
+} // namespace
+
+TEST(ParameterHelpers, EnumNamesAreExactAndUnknownNamesAreErrors)
+{
+  EXPECT_EQ(parse_enum("Look/Colour", "green", colour_names), Colour::green);
+  EXPECT_EQ(enum_name(Colour::red, colour_names), "red");
+  EXPECT_EQ(selection_of(colour_names), "red|green");
+  try
+  {
+    parse_enum("Look/Colour", "Green", colour_names);
+    FAIL() << "an unknown name must not fall back to a default";
+  }
+  catch (const InputError &e)
+  {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("'Look/Colour'"), std::string::npos) << m;
+    EXPECT_NE(m.find("red | green"), std::string::npos) << m;
+  }
+}
+
+TEST(ParameterHelpers, RangeErrorsNameEntryAndValue)
+{
+  EXPECT_EQ(number_string(0.1), "0.1");
+  EXPECT_EQ(number_string(1.0 / 3.0, 4), "0.3333");
+  EXPECT_NO_THROW(require_positive("Geometry/Inner radius", 0.02));
+  for (const double bad : {0.0, -1.0, std::nan(""), HUGE_VAL})
+    EXPECT_THROW(require_positive("Geometry/Inner radius", bad), InputError);
+  try
+  {
+    throw_out_of_range("Geometry/Inner radius", -2.5, "it must be > 0");
+  }
+  catch (const InputError &e)
+  {
+    EXPECT_STREQ(e.what(),
+                 "Parameter 'Geometry/Inner radius' = -2.5 is out of range: it must be > 0.");
+  }
+  EXPECT_EQ(split_list("a, b,,c"), (std::vector<std::string>{"a", "b", "c"}));
 }

@@ -14,13 +14,18 @@ void add_calibration_commands(CLI::App &app)
   auto *cg = app.add_subcommand(
       "cg",
       "Coarse-grain DEM snapshots (granflow HDF5, LAMMPS/LIGGGHTS dumps or MercuryDPM output) "
-      "onto an r-z grid, time-averaged; writes cg_fields.csv, cg_fields.vtk, cg_summary.json.");
+      "onto an r-z grid, time-averaged; writes cg_fields.csv, cg_fields.vti, cg_summary.json.");
   auto cg_options = add_parameter_options(*cg, /*file_required=*/true);
   cg->callback(
       [cg_options]()
       {
         dealii::ParameterHandler prm;
-        if (!prepare_parameters(*cg_options, prm, calibration::CGRunParameters::declare_parameters))
+        if (!prepare_parameters(*cg_options,
+                                prm,
+                                calibration::CGRunParameters::declare_parameters,
+                                {{"Input/Snapshot files", PathKind::input},
+                                 {"Input/Particle file", PathKind::input},
+                                 {"Input/Contact file", PathKind::input}}))
           return;
         calibration::CGRunParameters parameters;
         parameters.parse_parameters(prm);
@@ -37,8 +42,13 @@ void add_calibration_commands(CLI::App &app)
       [calibrate_options]()
       {
         dealii::ParameterHandler prm;
-        if (!prepare_parameters(
-                *calibrate_options, prm, calibration::CalibrationParameters::declare_parameters))
+        if (!prepare_parameters(*calibrate_options,
+                                prm,
+                                calibration::CalibrationParameters::declare_parameters,
+                                {{"Input/Dry runs", PathKind::input_list},
+                                 {"Input/Wet runs", PathKind::input_list},
+                                 {"Input/Band run", PathKind::input},
+                                 {"Nonlocal fit/Continuum parameter file", PathKind::input}}))
           return;
         calibration::CalibrationParameters parameters;
         parameters.parse_parameters(prm);

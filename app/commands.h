@@ -1,5 +1,6 @@
 #pragma once
 
+#include "core/input_paths.h"
 #include "core/parameter_input.h"
 
 #include <CLI/CLI.hpp>
@@ -38,12 +39,15 @@ std::shared_ptr<ParameterOptions> add_parameter_options(CLI::App &command, bool 
 
 /**
  * @brief The common flow of a parameter-driven command: declare, then either print all
- * parameters (and return false) or read file + overrides (and return true).
+ * parameters (and return false) or read file + overrides, make the relative input paths of
+ * @p input_paths absolute by the rule of core/input_paths.h (relative to the parameter file;
+ * to the working directory when given with --set), and return true.
  * Input errors are thrown as granflow::InputError.
  */
 bool prepare_parameters(const ParameterOptions                                &options,
                         dealii::ParameterHandler                              &prm,
-                        const std::function<void(dealii::ParameterHandler &)> &declare);
+                        const std::function<void(dealii::ParameterHandler &)> &declare,
+                        const std::vector<PathEntry>                          &input_paths = {});
 
 
 

@@ -2,6 +2,7 @@
 // the split-bottom cell (or a periodic box).
 #include "app/commands.h"
 
+#include "core/build_info.h"
 #include "core/run_directory.h"
 #include "dem_calibration/dem/simulation.h"
 
@@ -16,7 +17,8 @@ void add_dem_commands(CLI::App &app)
   CLI::App *dem = app.add_subcommand(
       "dem",
       "DEM simulation of the split-bottom ring shear cell: pouring, relaxing, shearing. "
-      "Writes summary.json, energy.csv, torque.csv, snapshots/*.h5 and checkpoint/.");
+      "Writes summary.json, energy.csv, torque.csv, snapshots/*.h5, checkpoint/ and "
+      "energy.png, torque.png.");
   auto options = add_parameter_options(*dem, true);
   auto restart = std::make_shared<std::string>();
   dem->add_option("--restart",
@@ -65,6 +67,12 @@ void add_dem_commands(CLI::App &app)
           return;
         }
         std::cout << run.run(true);
+        // energy.png / torque.png: did the pour settle, is the shear steady? (never fails the run)
+        run_plot_script("granflow dem",
+                        "plot_dem.py",
+                        {directory.path()},
+                        "energy.png, torque.png",
+                        "the result files are complete.");
       });
 }
 } // namespace granflow::app

@@ -43,7 +43,11 @@ void add_migrate_command(CLI::App &app)
       [options]()
       {
         dealii::ParameterHandler prm;
-        if (!prepare_parameters(*options, prm, migration::MigrationParameters::declare_parameters))
+        if (!prepare_parameters(*options,
+                                prm,
+                                migration::MigrationParameters::declare_parameters,
+                                {{"Shear band/Shear band file", PathKind::input},
+                                 {"Shear band/Flow parameter file", PathKind::input}}))
           return;
         migration::MigrationParameters parameters;
         parameters.parse_parameters(prm);

@@ -35,7 +35,8 @@ std::shared_ptr<ParameterOptions> add_parameter_options(CLI::App &command, const
 
 bool prepare_parameters(const ParameterOptions                                &options,
                         dealii::ParameterHandler                              &prm,
-                        const std::function<void(dealii::ParameterHandler &)> &declare)
+                        const std::function<void(dealii::ParameterHandler &)> &declare,
+                        const std::vector<PathEntry>                          &input_paths)
 {
   declare(prm);
   if (options.print_parameters)
@@ -48,6 +49,7 @@ bool prepare_parameters(const ParameterOptions                                &o
     throw InputError("a parameter file is required (granflow <command> FILE.prm); "
                      "see --print-parameters for all entries.");
   read_parameters(prm, options.input);
+  resolve_input_paths(prm, options.input, input_paths);
   return true;
 }
 } // namespace granflow::app

@@ -10,7 +10,6 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -19,17 +18,6 @@ namespace granflow::app
 {
 namespace
 {
-// Relative input paths are relative to the parameter file, so a .prm travels with its data.
-std::string resolve_input_path(const std::string &path, const ParameterInput &input)
-{
-  const std::filesystem::path p(path);
-  if (p.is_absolute() || input.parameter_file.empty())
-    return p.string();
-  return (std::filesystem::path(input.parameter_file).parent_path() / p).string();
-}
-
-
-
 void generate_synthetic(const ptv::PtvParameters &parameters, const std::string &output)
 {
   const auto        &s    = parameters.synthetic;
@@ -66,7 +54,10 @@ void generate_synthetic(const ptv::PtvParameters &parameters, const std::string 
 void run_ptv(const ParameterOptions &options, const std::string &synthetic_output)
 {
   dealii::ParameterHandler prm;
-  if (!prepare_parameters(options, prm, ptv::PtvParameters::declare_parameters))
+  if (!prepare_parameters(options,
+                          prm,
+                          ptv::PtvParameters::declare_parameters,
+                          {{"Input/Detections file", PathKind::input}}))
     return;
   ptv::PtvParameters parameters;
   parameters.parse_parameters(prm);
@@ -77,8 +68,7 @@ void run_ptv(const ParameterOptions &options, const std::string &synthetic_outpu
     return;
   }
 
-  const auto path       = resolve_input_path(parameters.detections_file, options.input);
-  const auto detections = ptv::read_detections_csv(path);
+  const auto detections = ptv::read_detections_csv(parameters.detections_file);
   const auto result     = ptv::analyse_detections(detections, parameters);
 
   RunDirectory directory(parameters.output_directory);

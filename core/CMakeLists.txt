@@ -5,6 +5,7 @@ add_library(granflow_core STATIC
   child_process.cc
   parameter_input.cc
   parameter_helpers.cc
+  input_paths.cc
   run_directory.cc
   csv_table.cc
   erf_profile_fit.cc

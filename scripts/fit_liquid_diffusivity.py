@@ -12,7 +12,7 @@ at the split, velocity jump v_y, Q_0 the DEM initial liquid content. D_liq is fi
 (Levenberg-Marquardt, scipy.optimize.least_squares, forward-difference Jacobian); its standard
 error is sqrt(s^2 / (J^T J)) with s^2 = SSR / (n - 1), J = d residual / d D_liq.
 
-  /usr/bin/python3 scripts/fit_liquid_diffusivity.py --dem cg_planar --granflow build/granflow \
+  /usr/bin/python3 scripts/fit_liquid_diffusivity.py --dem output/cg_planar --granflow build/granflow \
       --migrate parameter_files/migrate_planar.prm --out fit_liquid
 
 Profiles: DEM liquid_profiles.csv (granflow cg: the rows Eq. 6.2 sees, t, z, x, Q) against the

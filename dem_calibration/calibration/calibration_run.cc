@@ -214,7 +214,10 @@ void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
 
   prm.enter_subsection("Output");
   {
-    prm.declare_entry("Directory", "calibration_output", FileName(), "Output directory.");
+    prm.declare_entry("Directory",
+                      CalibrationParameters().output_directory,
+                      FileName(),
+                      "Output directory (relative to the working directory).");
     prm.declare_entry("Plot",
                       "true",
                       Bool(),

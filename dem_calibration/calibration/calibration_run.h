@@ -28,7 +28,7 @@ struct CalibrationParameters
   FitSettings              fits;
   double                   band_r_min = 0, band_r_max = 0; ///< max <= min: the grid range
   double                   band_z_min = 0, band_z_max = 0; ///< W(z) fit range; max <= min: (0, H]
-  std::string              output_directory = "calibration_output";
+  std::string              output_directory = "output/calibrate";
   bool                     plot             = true;
   std::string              python           = "/usr/bin/python3";
   std::string              plot_script;

@@ -222,7 +222,8 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry("Write vtk",
                       "true",
                       Bool(),
-                      "Also write cg_fields.vtk (legacy VTK, readable by ParaView).");
+                      "Also write cg_fields.vti (VTK XML image data for ParaView; undefined values "
+                      "stay NaN).");
   }
   prm.leave_subsection();
 
@@ -572,8 +573,9 @@ std::vector<double> folded(const std::vector<double> &x, const std::vector<doubl
 
 
 
-// The erf fit of omega(x) of grid row kz (nodes with phi > 0.3); false if it fails.
-bool band_fit(const CGFields &f, const unsigned int kz, ErfProfileFit &fit)
+// The erf fit of omega(x) of grid row kz (nodes with phi > 0.3) under the band-fit rule of
+// shear_band.csv: "" when it is a band inside the cell, else the reason (band_fit_rejection).
+std::string band_fit(const CGFields &f, const unsigned int kz, ErfProfileFit &fit)
 {
   std::vector<double> x, omega;
   for (unsigned int kx = 0; kx < f.grid.n_r; ++kx)
@@ -586,16 +588,18 @@ bool band_fit(const CGFields &f, const unsigned int kz, ErfProfileFit &fit)
     }
   }
   if (x.size() < 5)
-    return false;
+    return "no_fit";
   try
   {
     fit = fit_erf_profile(x, omega);
   }
   catch (const std::exception &)
   {
-    return false;
+    return "no_fit";
   }
-  return fit.converged && fit.W > 0 && fit.W < x.back() - x.front();
+  if (!fit.converged || !(fit.W > 0) || !(fit.W < x.back() - x.front()))
+    return "no_fit";
+  return band_fit_rejection(fit, x, omega, f.grid.r_min, f.grid.r_max);
 }
 } // namespace
 
@@ -604,18 +608,22 @@ bool band_fit(const CGFields &f, const unsigned int kz, ErfProfileFit &fit)
 std::string planar_band_csv(const CGFields &f)
 {
   std::ostringstream out;
-  out << "# units: z, R_c, W [m]; A, B, fit_rms [-]\n"
+  out << "# units: z, R_c, W [m]; A, B, fit_rms [-]; reason [-]\n"
       << "# erf fit omega = A + B erf((x - R_c)/W) of the time-averaged u_y / v_y per grid "
-         "row (Eq. 2.28 in x; halves at -+1/2, so B = 1/2); R_c (band centre x), W [m]; readable "
-         "as Shear band file of granflow migrate\n"
-      << "z,R_c,W,A,B,fit_rms\n"
+         "row (Eq. 2.28 in x; halves at -+1/2, so B = 1/2); R_c (band centre x), W [m]; rows "
+         "without a band (the rule of shear_band.csv) have nan and the reason; readable as Shear "
+         "band file of granflow migrate\n"
+      << "z,R_c,W,A,B,fit_rms,reason\n"
       << std::setprecision(10);
   for (unsigned int kz = 0; kz < f.grid.n_z; ++kz)
   {
-    ErfProfileFit fit;
-    if (band_fit(f, kz, fit))
-      out << f.grid.z(kz) << ',' << fit.R_c << ',' << fit.W << ',' << fit.A << ',' << fit.B << ','
-          << fit.rms << '\n';
+    ErfProfileFit     fit;
+    const std::string reason = band_fit(f, kz, fit);
+    out << f.grid.z(kz) << ',';
+    if (reason.empty())
+      out << fit.R_c << ',' << fit.W << ',' << fit.A << ',' << fit.B << ',' << fit.rms << ",\n";
+    else
+      out << "nan,nan,nan,nan,nan," << reason << '\n';
   }
   return out.str();
 }
@@ -662,7 +670,7 @@ LiquidFrontTables liquid_front_tables(const std::vector<WindowFields> &windows,
   for (unsigned int kz = 0; kz < averaged.grid.n_z; ++kz)
   {
     ErfProfileFit fit;
-    if (band_fit(averaged, kz, fit))
+    if (band_fit(averaged, kz, fit).empty())
     {
       zw.push_back(averaged.grid.z(kz));
       ww.push_back(fit.W);
@@ -837,7 +845,7 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   dir.record_parameters(input, prm);
   dir.write("cg_fields.csv", cg_fields_csv(result.fields));
   if (parameters.write_vtk)
-    dir.write("cg_fields.vtk", cg_fields_vtk(result.fields));
+    dir.write("cg_fields.vti", cg_fields_vti(result.fields));
   if (result.fields.planar)
     dir.write("planar_band.csv", planar_band_csv(result.fields));
   if (!windows.empty())

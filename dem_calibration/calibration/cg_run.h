@@ -47,7 +47,7 @@ struct CGRunParameters
 
   double contact_stiffness = 120.0, surface_tension = 0.0, contact_angle_deg = 20.0;
 
-  std::string output_directory = "cg_output";
+  std::string output_directory = "output/cg";
   bool        write_vtk        = true;
 
   /** @name Liquid content over time (planar cell, Sec. 6.3) */
@@ -133,7 +133,7 @@ LiquidFrontTables liquid_front_tables(const std::vector<WindowFields> &windows,
 
 /**
  * @brief Coarse-grain the snapshots selected by @p parameters (those with shear time in
- * [start, end]) and write cg_fields.csv, cg_fields.vtk, cg_summary.json (geometry, settings,
+ * [start, end]) and write cg_fields.csv, cg_fields.vti, cg_summary.json (geometry, settings,
  * totals) and the parameter record into the output directory.
  * @throws granflow::InputError if no file matches or no snapshot lies in the window.
  */

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -537,33 +539,83 @@ std::string cg_fields_csv(const CGFields &fields)
 
 
 
-std::string cg_fields_vtk(const CGFields &fields)
+namespace
+{
+// RFC 4648 base64 of @p bytes.
+std::string base64(const std::vector<unsigned char> &bytes)
+{
+  static const char *alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string        out;
+  out.reserve(4 * ((bytes.size() + 2) / 3));
+  for (std::size_t i = 0; i < bytes.size(); i += 3)
+  {
+    const std::size_t   n = std::min<std::size_t>(3, bytes.size() - i);
+    const std::uint32_t w = (std::uint32_t(bytes[i]) << 16) |
+                            (n > 1 ? std::uint32_t(bytes[i + 1]) << 8 : 0u) |
+                            (n > 2 ? std::uint32_t(bytes[i + 2]) : 0u);
+    out += alphabet[(w >> 18) & 63];
+    out += alphabet[(w >> 12) & 63];
+    out += n > 1 ? alphabet[(w >> 6) & 63] : '=';
+    out += n > 2 ? alphabet[w & 63] : '=';
+  }
+  return out;
+}
+
+
+
+// One inline binary DataArray: a UInt32 byte count, then the values, base64-encoded together.
+void write_data_array(std::ostream              &out,
+                      const std::string         &name,
+                      const unsigned int         components,
+                      const std::vector<double> &values)
+{
+  static_assert(sizeof(double) == 8, "Float64 arrays need 8-byte doubles");
+  const std::uint32_t        n_bytes = static_cast<std::uint32_t>(values.size() * sizeof(double));
+  std::vector<unsigned char> bytes(sizeof n_bytes + n_bytes);
+  std::memcpy(bytes.data(), &n_bytes, sizeof n_bytes);
+  std::memcpy(bytes.data() + sizeof n_bytes, values.data(), n_bytes);
+  out << "        <DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\""
+      << components << "\" format=\"binary\">\n          " << base64(bytes)
+      << "\n        </DataArray>\n";
+}
+} // namespace
+
+
+
+std::string cg_fields_vti(const CGFields &fields)
 {
   const Grid        &g = fields.grid;
   std::ostringstream out;
-  out << "# vtk DataFile Version 3.0\n"
-      << "granflow coarse-grained fields in the r-z plane (x = r, y = z)\n"
-      << "ASCII\nDATASET STRUCTURED_POINTS\n"
-      << "DIMENSIONS " << g.n_r << ' ' << g.n_z << " 1\n"
-      << std::setprecision(10) << "ORIGIN " << g.r_min << ' ' << g.z_min << " 0\n"
-      << "SPACING " << g.dr() << ' ' << g.dz() << " 1\n"
-      << "POINT_DATA " << g.size() << '\n';
-  const auto                       names = cg_field_names(fields.planar);
+  std::ostringstream extent;
+  extent << "0 " << g.n_r - 1 << " 0 " << g.n_z - 1 << " 0 0";
+  out << std::setprecision(12)
+      << "<?xml version=\"1.0\"?>\n"
+         "<!-- granflow coarse-grained fields in the r-z plane (x = r, y = z); undefined values "
+         "are NaN -->\n"
+         "<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+         "header_type=\"UInt32\">\n"
+      << "  <ImageData WholeExtent=\"" << extent.str() << "\" Origin=\"" << g.r_min << ' '
+      << g.z_min << " 0\" Spacing=\"" << g.dr() << ' ' << g.dz() << " 1\">\n"
+      << "    <Piece Extent=\"" << extent.str() << "\">\n"
+      << "      <PointData Vectors=\"velocity\">\n";
+  const auto          names = cg_field_names(fields.planar);
+  std::vector<double> velocity;
+  velocity.reserve(3 * fields.nodes.size());
+  for (const CGNode &n : fields.nodes) // (v_r, v_z, v_theta): in the plane first
+    velocity.insert(velocity.end(), {n.velocity[0], n.velocity[2], n.velocity[1]});
+  write_data_array(out, "velocity", 3, velocity);
   std::vector<std::vector<double>> values;
   values.reserve(fields.nodes.size());
   for (const CGNode &n : fields.nodes)
     values.push_back(node_values(n));
-  auto finite = [](double x) { return std::isfinite(x) ? x : 0.0; };
-  out << "VECTORS velocity double\n";
-  for (const CGNode &n : fields.nodes)
-    out << finite(n.velocity[0]) << ' ' << finite(n.velocity[2]) << ' ' << finite(n.velocity[1])
-        << '\n';
   for (std::size_t k = 2; k < names.size(); ++k)
   {
-    out << "SCALARS " << names[k] << " double 1\nLOOKUP_TABLE default\n";
-    for (const auto &v : values)
-      out << finite(v[k]) << '\n';
+    std::vector<double> column(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i)
+      column[i] = values[i][k];
+    write_data_array(out, names[k], 1, column);
   }
+  out << "      </PointData>\n    </Piece>\n  </ImageData>\n</VTKFile>\n";
   return out.str();
 }
 } // namespace granflow::calibration

@@ -200,9 +200,12 @@ private:
 /** @brief cg_fields.csv: header comment with units, a header row of names, one row per node. */
 std::string cg_fields_csv(const CGFields &fields);
 
-/** @brief A legacy-VTK STRUCTURED_POINTS file of the r-z plane (NaN written as 0, see `valid`).
+/**
+ * @brief cg_fields.vti: a VTK XML ImageData file of the r-z plane (x = r, y = z), every field as
+ * raw little-endian Float64 in base64, so undefined values stay NaN (ParaView shows them in its
+ * NaN colour) instead of becoming numbers.
  */
-std::string cg_fields_vtk(const CGFields &fields);
+std::string cg_fields_vti(const CGFields &fields);
 
 /** @brief Names of the columns of cg_fields.csv, in order; @p planar: Cartesian names (x, u_x,
  * u_y, sigma_xx, ..., omega = u_y / v_y). */

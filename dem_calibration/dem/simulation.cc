@@ -51,7 +51,7 @@ void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("DEM");
   prm.declare_entry("Output directory",
-                    "output-dem",
+                    "output/dem",
                     dealii::Patterns::Anything(),
                     "Directory for summary.json, energy.csv, torque.csv, snapshots/, checkpoint/.");
   prm.declare_entry("End time",

@@ -21,7 +21,7 @@ namespace granflow::dem
 struct DemParameters
 {
   // run control
-  std::string   output_directory        = "output-dem";
+  std::string   output_directory        = "output/dem";
   double        end_time                = 1.0; ///< duration of shearing after preparation (s)
   unsigned int  threads                 = 2;
   std::uint64_t seed                    = 1;

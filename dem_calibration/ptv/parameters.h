@@ -55,7 +55,7 @@ struct PtvParameters
   int    max_iterations     = 200;
 
   // Output
-  std::string output_directory = "ptv_output";
+  std::string output_directory = "output/ptv";
   std::string source_label     = "ptv";
 
   // Synthetic (--generate-synthetic); frame rate, pixel size, y axis and f from above

@@ -135,9 +135,11 @@ set_tests_properties(calibration_calibrate_different_materials PROPERTIES
 granflow_add_cli_test(NAME calibration_calibrate_no_runs EXIT_CODE 2 LABEL calibration
   MATCH "Dry runs" COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm --set "Input/Dry runs=")
 
-# End to end: granflow dem (tiny cell) -> cg -> calibrate (-> solve with the calibrated block).
+# End to end, with the shipped files' default paths: granflow dem (tiny cell) -> cg -> calibrate
+# (-> solve with the calibrated block -> compare).
 add_test(NAME calibration_pipeline
   COMMAND ${CMAKE_COMMAND} -DGRANFLOW=${G} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DPYTHON=${GRANFLOW_TEST_PYTHON}
     -DWORK=${B}/pipeline -DWITH_SOLVER=${GRANFLOW_WITH_SOLVER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/pipeline_test.cmake)
 set_tests_properties(calibration_pipeline PROPERTIES LABELS "calibration;pipeline" TIMEOUT 600)

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <random>
 
 using namespace granflow;
@@ -290,4 +293,83 @@ TEST(CoarseGraining, ContactStressVolumeIntegral)
     const double expected = wall ? -0.5 * fb : -fb; // contact point at the middle of the branch
     EXPECT_NEAR(integral, expected, 1e-4 * std::abs(expected)) << (wall ? "wall" : "pair");
   }
+}
+
+
+
+namespace
+{
+// The bytes of a base64 text (RFC 4648), for reading the DataArrays back.
+std::vector<unsigned char> from_base64(const std::string &text)
+{
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<unsigned char> out;
+  unsigned int               bits = 0, n_bits = 0;
+  for (const char c : text)
+  {
+    const auto k = alphabet.find(c);
+    if (k == std::string::npos)
+      continue; // '=' padding and whitespace
+    bits = (bits << 6) | static_cast<unsigned int>(k);
+    n_bits += 6;
+    if (n_bits >= 8)
+    {
+      n_bits -= 8;
+      out.push_back(static_cast<unsigned char>((bits >> n_bits) & 0xFF));
+    }
+  }
+  return out;
+}
+
+
+
+// The Float64 values of the DataArray named @p name in a .vti text.
+std::vector<double> vti_array(const std::string &vti, const std::string &name)
+{
+  const auto tag = vti.find("Name=\"" + name + "\"");
+  EXPECT_NE(tag, std::string::npos) << name;
+  const auto    begin   = vti.find('>', tag) + 1;
+  const auto    end     = vti.find("</DataArray>", begin);
+  const auto    bytes   = from_base64(vti.substr(begin, end - begin));
+  std::uint32_t n_bytes = 0;
+  std::memcpy(&n_bytes, bytes.data(), sizeof n_bytes);
+  EXPECT_EQ(bytes.size(), sizeof n_bytes + n_bytes) << name;
+  std::vector<double> values(n_bytes / sizeof(double));
+  std::memcpy(values.data(), bytes.data() + sizeof n_bytes, n_bytes);
+  return values;
+}
+} // namespace
+
+// cg_fields.vti keeps every value exactly, and an undefined value stays NaN (the legacy VTK file
+// it replaces wrote 0, indistinguishable from a real zero stress).
+TEST(CoarseGraining, VtiKeepsValuesAndNaN)
+{
+  CGFields f;
+  f.grid.n_r   = 3;
+  f.grid.n_z   = 2;
+  f.grid.r_min = 0.02;
+  f.grid.r_max = 0.04;
+  f.grid.z_max = 0.01;
+  f.nodes.resize(6);
+  for (std::size_t i = 0; i < f.nodes.size(); ++i)
+  {
+    f.nodes[i].valid    = true;
+    f.nodes[i].friction = 0.1 + i / 3.0;
+    f.nodes[i].velocity = {{1e-3 * i, -2e-3 * i, 0.5 + i}};
+  }
+  f.nodes[4].friction   = std::numeric_limits<double>::quiet_NaN();
+  const std::string vti = cg_fields_vti(f);
+  EXPECT_NE(vti.find("WholeExtent=\"0 2 0 1 0 0\""), std::string::npos);
+  const auto mu = vti_array(vti, "mu");
+  ASSERT_EQ(mu.size(), 6u);
+  for (std::size_t i = 0; i < mu.size(); ++i)
+    if (i == 4)
+      EXPECT_TRUE(std::isnan(mu[i]));
+    else
+      EXPECT_EQ(mu[i], 0.1 + i / 3.0);       // bit for bit
+  const auto v = vti_array(vti, "velocity"); // (u_r, u_z, u_theta): the r-z plane first
+  ASSERT_EQ(v.size(), 18u);
+  EXPECT_EQ(v[3 * 5 + 0], 5e-3);
+  EXPECT_EQ(v[3 * 5 + 1], 0.5 + 5);
+  EXPECT_EQ(v[3 * 5 + 2], -1e-2);
 }

@@ -1,6 +1,9 @@
-# End-to-end pipeline on the tiny DEM cell: granflow dem -> granflow cg -> granflow calibrate
-# (-> granflow solve with the calibrated Rheology block when the solver is built).
-#   cmake -DGRANFLOW=... -DSOURCE_DIR=... -DWORK=... -DWITH_SOLVER=ON|OFF -P pipeline_test.cmake
+# End-to-end pipeline on the tiny DEM cell, run as a user runs it from the repository root with
+# the shipped parameter files and their default paths (no --set, no edited file):
+# granflow dem -> cg -> calibrate (-> solve with the calibrated Rheology block -> compare, when
+# the solver is built). WORK gets a copy of parameter_files/, so outputs land in WORK/output/.
+#   cmake -DGRANFLOW=... -DSOURCE_DIR=... -DWORK=... -DPYTHON=python3-with-numpy -DWITH_SOLVER=ON|OFF
+#         -P pipeline_test.cmake
 # Asserts:
 # - DEM: torque.csv's full-cell columns are 360/phi_w = 12 times the wedge's (every row);
 # - calibration.json: >= 100 critical-state points, >= 2 coefficients determined, mu_o and mu_inf
@@ -52,12 +55,13 @@ endfunction()
 
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
+file(COPY ${SOURCE_DIR}/parameter_files DESTINATION ${WORK})
+set(OUT ${WORK}/output)
 
 # 1. DEM: the tiny cell, 0.5 s of shear at 0.2 rev/s, a snapshot every 0.05 s
-run_step("granflow dem" ${GRANFLOW} dem ${SOURCE_DIR}/parameter_files/dem_split_bottom_tiny.prm
-  --set "DEM/Output directory=dem" --set "DEM/Output/Progress interval=1000")
+run_step("granflow dem" ${GRANFLOW} dem parameter_files/dem_split_bottom_tiny.prm)
 foreach(f summary.json energy.csv torque.csv snapshots/snapshot_000010.h5)
-  if(NOT EXISTS ${WORK}/dem/${f})
+  if(NOT EXISTS ${OUT}/dem_split_bottom_tiny/${f})
     message(FATAL_ERROR "granflow dem did not write ${f}")
   endif()
 endforeach()
@@ -71,27 +75,24 @@ bad = [r for r in rows for a, b in (('torque_rotating', 'torque_rotating_full_ce
        ('torque_static', 'torque_static_full_cell'))
        if abs(float(r[b]) - 12 * float(r[a])) > 1e-8 * abs(float(r[b]))]
 print(len(rows), 'rows', len(bad), 'not 12 x the wedge torque', bad[:2])
-sys.exit(1 if bad or not rows else 0)" ${WORK}/dem/torque.csv
+sys.exit(1 if bad or not rows else 0)" ${OUT}/dem_split_bottom_tiny/torque.csv
   RESULT_VARIABLE torque_bad OUTPUT_VARIABLE torque_out ERROR_VARIABLE torque_out)
 message(STATUS "  torque.csv: ${torque_out}")
 if(torque_bad)
   message(FATAL_ERROR "torque.csv: the full-cell torque is not 360/phi_w x the wedge torque")
 endif()
 
-# 2. CG over the second half of the shear (the band is established after ~0.1 s)
-run_step("granflow cg" ${GRANFLOW} cg ${SOURCE_DIR}/parameter_files/cg_split_bottom.prm
-  "--set" "Input/Snapshot files=dem/snapshots/snapshot_*.h5" "--set" "Input/Start time=0.25"
-  "--set" "Output/Directory=cg" "--set" "Output/Write vtk=false")
+# 2. CG over the second half of the shear (cg_tiny.prm: the band is established after ~0.1 s)
+run_step("granflow cg" ${GRANFLOW} cg parameter_files/cg_tiny.prm)
+# cg_fields.vti: VTK XML image with the CSV's values, undefined nodes NaN (not 0)
+run_step("cg_fields.vti check" ${PYTHON} ${SOURCE_DIR}/tests/calibration/vti_check.py
+  ${OUT}/cg_tiny)
 
-# 3. Calibration with the Sec. 2.2.4 selection shrunk to the tiny cell: 2 d from both cylinder
-#    walls and from the free surface, 1 d from the bottom
-run_step("granflow calibrate" ${GRANFLOW} calibrate
-  ${SOURCE_DIR}/parameter_files/calibrate_split_bottom.prm
-  "--set" "Input/Dry runs=cg" "--set" "Output/Directory=calibration" "--set" "Output/Plot=false"
-  "--set" "Selection/r min=0.0244" "--set" "Selection/r max=0.0406"
-  "--set" "Selection/z min=0.002" "--set" "Selection/z max=0.0106")
+# 3. Calibration with the Sec. 2.2.4 selection shrunk to the tiny cell (calibrate_tiny.prm)
+run_step("granflow calibrate" ${GRANFLOW} calibrate parameter_files/calibrate_tiny.prm)
+set(CAL ${OUT}/calibrate_tiny)
 
-file(READ ${WORK}/calibration/calibration.json json)
+file(READ ${CAL}/calibration.json json)
 string(JSON n_coefficients LENGTH "${json}" coefficients)
 if(n_coefficients LESS 10)
   message(FATAL_ERROR "calibration.json has only ${n_coefficients} coefficients")
@@ -125,11 +126,11 @@ require_in_range("mu_o" "${mu_o}" 0.01 1.0)
 require_in_range("mu_inf" "${mu_inf}" 0.01 1.0)
 
 # DEM band at three heights (quarter, half, three quarters of H)
-file(STRINGS ${WORK}/calibration/dem_shear_band.csv units REGEX "^# units: ")
+file(STRINGS ${CAL}/dem_shear_band.csv units REGEX "^# units: ")
 if(NOT units)
   message(FATAL_ERROR "dem_shear_band.csv has no '# units:' line")
 endif()
-file(STRINGS ${WORK}/calibration/dem_shear_band.csv rows REGEX "^[^#]")
+file(STRINGS ${CAL}/dem_shear_band.csv rows REGEX "^[^#]")
 list(GET rows 0 header)
 if(NOT header STREQUAL "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error,reason")
   message(FATAL_ERROR "dem_shear_band.csv header '${header}'")
@@ -156,34 +157,11 @@ foreach(fraction 25 50 75)
   require_in_range("DEM band amplitude B(z = ${z})" "${B}" 0.15 1.0)
 endforeach()
 
-# 4. Continuum solve of the same cell with the calibrated block
+# 4. Continuum solve of the same cell with the calibrated block (split_bottom_tiny.prm includes
+#    output/calibrate_tiny/calibrated_rheology.prm), then the comparison with the DEM band
 if(WITH_SOLVER)
-  file(WRITE ${WORK}/solve.prm
-"# the dry split-bottom solve with the calibrated rheology, in the tiny DEM cell
-include ${SOURCE_DIR}/parameter_files/split_bottom_dry.prm
-include calibration/calibrated_rheology.prm
-subsection Geometry
-  set Inner radius   = ${R_i}
-  set Outer radius   = ${R_o}
-  set Split radius   = 0.035
-  set Filling height = ${H}
-end
-subsection Operating conditions
-  set Rotation frequency = 0.2
-end
-subsection Mesh
-  set Radial cells       = 24
-  set Vertical cells     = 10
-  set Global refinements = 0
-  set Split refinements  = 2
-end
-subsection Output
-  set Directory          = solve
-  set Shear band heights = 30
-end
-")
-  run_step("granflow solve" ${GRANFLOW} solve solve.prm)
-  file(READ ${WORK}/solve/summary.json summary)
+  run_step("granflow solve" ${GRANFLOW} solve parameter_files/split_bottom_tiny.prm)
+  file(READ ${OUT}/split_bottom_tiny/summary.json summary)
   string(JSON converged GET "${summary}" converged)
   if(NOT converged)
     message(FATAL_ERROR "the calibrated solve did not converge")
@@ -196,5 +174,13 @@ end
   require_in_range("continuum R_c(H/2)" "${R_c}" ${R_c_top} ${R_s})
   require_in_range("continuum R_c(H)" "${R_c_top}" 0.0258 ${R_c}) # 5/2 law - 5 mm
   require_in_range("continuum W(H/2)" "${W}" ${W_low} ${W_high})
+
+  run_step("granflow compare" ${GRANFLOW} compare --continuum output/split_bottom_tiny
+    --dem output/calibrate_tiny --out output/compare_tiny --no-plot)
+  file(READ ${OUT}/compare_tiny/comparison.json comparison)
+  string(JSON max_dR_c GET "${comparison}" max_abs_dR_c_m)
+  message(STATUS "  compare: max |dR_c| = ${max_dR_c} m")
+  # both bands lie between the inner wall and the split: they differ by less than R_s - R_i
+  require_in_range("compare max |dR_c|" "${max_dR_c}" 0 0.015)
 endif()
 message(STATUS "pipeline ok")

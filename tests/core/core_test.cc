@@ -3,6 +3,7 @@
 #include "core/build_info.h"
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
+#include "core/input_paths.h"
 #include "core/parameter_helpers.h"
 #include "core/parameter_input.h"
 #include "core/progress.h"
@@ -333,4 +334,55 @@ TEST(ParameterHelpers, RangeErrorsNameEntryAndValue)
                  "Parameter 'Geometry/Inner radius' = -2.5 is out of range: it must be > 0.");
   }
   EXPECT_EQ(split_list("a, b,,c"), (std::vector<std::string>{"a", "b", "c"}));
+}
+
+
+
+// One rule for every command: relative input paths in a parameter file are relative to that
+// file's folder, the same entry given with --set to the working directory; lists item by item.
+TEST(InputPaths, RelativeToTheParameterFileOrToTheShellForSet)
+{
+  const auto dir = fresh_directory("input_paths");
+  std::filesystem::create_directories(dir / "files");
+  std::ofstream(dir / "files" / "cg.prm")
+      << "subsection Input\n  set Snapshot files = ../output/run/snapshots/*.h5\n"
+         "  set Runs = ../output/a, /data/b,, c\n  set Spare = \nend\n";
+  const auto declare_paths = [](dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Input");
+    prm.declare_entry("Snapshot files", "", dealii::Patterns::Anything());
+    prm.declare_entry("Runs", "", dealii::Patterns::Anything());
+    prm.declare_entry("Spare", "", dealii::Patterns::Anything());
+    prm.leave_subsection();
+  };
+  const std::vector<PathEntry> entries = {{"Input/Snapshot files", PathKind::input},
+                                          {"Input/Runs", PathKind::input_list},
+                                          {"Input/Spare", PathKind::input}};
+  const std::string folder = std::filesystem::absolute(dir / "files").lexically_normal().string();
+  const std::string root   = std::filesystem::absolute(dir).lexically_normal().string();
+  {
+    dealii::ParameterHandler prm;
+    declare_paths(prm);
+    const ParameterInput input{(dir / "files" / "cg.prm").string(), {}};
+    read_parameters(prm, input);
+    resolve_input_paths(prm, input, entries);
+    prm.enter_subsection("Input");
+    EXPECT_EQ(prm.get("Snapshot files"), root + "/output/run/snapshots/*.h5");
+    EXPECT_EQ(prm.get("Runs"), root + "/output/a,/data/b," + folder + "/c");
+    EXPECT_EQ(prm.get("Spare"), ""); // empty stays empty: "not given"
+    prm.leave_subsection();
+  }
+  {
+    dealii::ParameterHandler prm;
+    declare_paths(prm);
+    const ParameterInput input{(dir / "files" / "cg.prm").string(),
+                               {"Input/Snapshot files=mine/*.h5"}};
+    read_parameters(prm, input);
+    resolve_input_paths(prm, input, entries);
+    prm.enter_subsection("Input");
+    EXPECT_EQ(prm.get("Snapshot files"),
+              (std::filesystem::current_path() / "mine/*.h5").lexically_normal().string());
+    EXPECT_EQ(prm.get("Runs"), root + "/output/a,/data/b," + folder + "/c"); // not overridden
+    prm.leave_subsection();
+  }
 }

@@ -54,3 +54,6 @@ add_test(NAME dem_lammps_cross_check
     ${GRANFLOW_LMP} ${CMAKE_SOURCE_DIR}/parameter_files/dem_split_bottom_tiny.prm
     ${CMAKE_CURRENT_BINARY_DIR}/lammps_cross_work)
 set_tests_properties(dem_lammps_cross_check PROPERTIES LABELS dem TIMEOUT 600 PROCESSORS 2)
+
+# Plots cost a Python start each: only the parameter-file run checks energy.png / torque.png.
+granflow_tests_without_plots(dem_dry_parameter_file_runs)

@@ -31,5 +31,10 @@ grep -q '"particles": 1[0-9][0-9][0-9][0-9],' dry/summary.json \
 for f in energy.csv torque.csv; do
   grep -q "^# units: t, shear_time \[s\]" "dry/$f" || { echo "$f has no units line"; status=1; }
 done
+# energy.png and torque.png (scripts/plot_dem.py; matplotlib is installed with the dependencies)
+for f in energy.png torque.png; do
+  [ "$(head -c 8 "dry/$f" 2>/dev/null | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] \
+    || { echo "granflow dem did not draw $f"; grep -i notice run.log; status=1; }
+done
 [ $status -eq 0 ] && echo "dem_split_bottom_dry.prm runs and writes all outputs"
 exit $status

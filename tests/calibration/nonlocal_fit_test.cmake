@@ -40,6 +40,7 @@ run_step("granflow solve (A = 0.6)" ${GRANFLOW} solve ${P}
 run_step("make_ngf_band_cg" ${GENERATOR} truth/shear_band.csv 0.0011 ngf_cg)
 run_step("granflow calibrate (Nonlocal fit)" ${GRANFLOW} calibrate
   ${SOURCE_DIR}/tests/calibration/data/calibrate_ngf_synthetic.prm
+  --set "Input/Dry runs=ngf_cg" # written here: relative to the working directory with --set
   --set "Nonlocal fit/Continuum parameter file=${P}")
 message(STATUS "${step_output}")
 

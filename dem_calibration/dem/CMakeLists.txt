@@ -1,6 +1,7 @@
 # granflow_dem: the DEM engine (plain C++17 + threads); deal.II only for parameter binding and
 # for the HDF5 library it was built with (snapshots use the HDF5 C API).
 add_library(granflow_dem STATIC
+  checkpoint_fields.cc
   engine.cc
   lammps_export.cc
   simulation.cc

@@ -1,6 +1,9 @@
 #include "dem_calibration/dem/engine.h"
 
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
+#include "dem_calibration/dem/checkpoint_fields.h"
+#include "dem_calibration/dem/force_loop.h"
 
 #include <algorithm>
 #include <cstring>
@@ -655,195 +658,16 @@ void Engine::build_lists()
 
 
 
-void Engine::compute_forces(const unsigned int thread,
-                            const std::size_t  begin,
-                            const std::size_t  end)
-{
-  std::vector<V3> &F = thread_force[thread];
-  std::vector<V3> &T = thread_torque[thread];
-  std::fill(F.begin(), F.end(), V3{});
-  std::fill(T.begin(), T.end(), V3{});
-  ThreadSums &sum   = sums[thread];
-  sum.elastic       = 0;
-  sum.contacts      = 0;
-  sum.bridges       = 0;
-  sum.bridge_liquid = 0;
-  sum.formations.clear();
-  sum.ruptures.clear();
-  sum.rupture_volumes.clear();
-
-  const ContactParameters &C          = contact;
-  const double             k          = C.normal_stiffness;
-  const double             gamma      = C.normal_damping;
-  const double             kt         = C.tangential_stiffness;
-  const double             gt         = C.tangential_damping;
-  const double             mu         = C.sliding_friction;
-  const double             dt         = time_step;
-  const bool               tangential = kt > 0;
-  const double             inv_kt     = tangential ? 1 / kt : 0;
-  const AdhesionModel      model      = C.adhesion;
-  const bool               migration  = C.liquid_migration && model == AdhesionModel::willett;
-  // Willett: f_max = 2 pi r_eff sigma cos(theta) (DESIGN 3.5); rupture S_c = (1 + theta/2) V^(1/3)
-  const double willett_force  = 2 * M_PI * C.surface_tension * std::cos(C.contact_angle);
-  const double rupture_factor = 1 + C.contact_angle / 2;
-  const double lin_force      = C.linear_max_force;
-  const double lin_k          = C.linear_adhesive_stiffness;
-  const double lin_rupture    = lin_k > 0 ? lin_force / lin_k : 0;
-  const auto  &transforms     = periodicity.transforms;
-
-  const V3     *x  = position.data();
-  const V3     *v  = velocity.data();
-  const V3     *w  = angular_velocity.data();
-  const double *R  = radius.data();
-  Pair         *pp = pairs.data();
-
-  for (std::size_t a = begin; a < end; ++a)
-  {
-    const V3     xa = x[a], va = v[a], wa = w[a];
-    const double ra = R[a];
-    V3           fa, ta;
-    for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
-    {
-      Pair               &p       = pp[q];
-      const std::uint32_t b       = p.j;
-      const bool          shifted = p.image != Periodicity::identity;
-      V3                  xb      = x[b];
-      if (shifted)
-        xb = transforms[p.image].apply(xb);
-      const V3     d  = xb - xa;
-      const double r2 = dot(d, d);
-      const double rb = R[b];
-      const double rs = ra + rb;
-      if (r2 >= rs * rs && !(p.state & wet))
-      {
-        if (p.state)
-        {
-          p.state  = 0;
-          p.spring = {};
-        }
-        continue;
-      }
-      const double r     = std::sqrt(r2);
-      const V3     n     = (1 / r) * d; // from a to b
-      const double delta = rs - r;
-      V3           fab; // force on a by b
-      double       adhesion = 0;
-      if (delta > 0)
-      {
-        V3 vb = v[b], wb = w[b];
-        if (shifted)
-        {
-          vb = transforms[p.image].rotate(vb);
-          wb = transforms[p.image].rotate(wb);
-        }
-        const V3     dv = va - vb;
-        const double vn = dot(dv, n);             // rate of overlap
-        const double fn = k * delta + gamma * vn; // Eq. 4.8
-        fab             = (-fn) * n;
-        double elastic  = 0.5 * k * delta * delta;
-        if (tangential)
-        {
-          const V3 vrel = dv + cross(ra * wa + rb * wb, n);
-          const V3 vt   = vrel - dot(vrel, n) * n;
-          V3       xi   = p.spring;
-          xi -= dot(xi, n) * n; // keep the spring in the tangent plane
-          xi += dt * vt;
-          V3           ft    = (-kt) * xi - gt * vt;
-          const double limit = mu * std::max(fn, 0.0);
-          const double ft2   = dot(ft, ft);
-          if (ft2 > limit * limit)
-          {
-            ft = (ft2 > 0 ? limit / std::sqrt(ft2) : 0.0) * ft; // Coulomb sliding
-            xi = (-inv_kt) * (ft + gt * vt);
-          }
-          p.spring = xi;
-          elastic += 0.5 * kt * dot(xi, xi);
-          fab += ft;
-          const V3 nxf = cross(n, ft);
-          ta += ra * nxf;
-          const V3 tb = rb * nxf;
-          T[b] += shifted ? transforms[p.image].rotate_back(tb) : tb;
-        }
-        p.state |= touching;
-        sum.elastic += elastic;
-        ++sum.contacts;
-        // Adhesion while touching: bridges form at contact and pull with f_max.
-        if (model == AdhesionModel::willett)
-        {
-          if (p.state & wet)
-            adhesion = willett_force * 2 * ra * rb / rs;
-          else if (migration)
-            sum.formations.push_back(q);
-          else
-          {
-            p.state |= wet;
-            p.bridge = C.bridge_volume;
-            adhesion = willett_force * 2 * ra * rb / rs;
-          }
-        }
-        else if (model == AdhesionModel::linear)
-        {
-          p.state |= wet;
-          adhesion = lin_force; // Eq. 4.9
-        }
-      }
-      else
-      {
-        // a bridge across a gap S = -delta
-        if (p.state & touching)
-        {
-          p.state &= ~touching;
-          p.spring = {};
-        }
-        const double S = -delta;
-        if (model == AdhesionModel::willett)
-        {
-          const double vol = p.bridge;
-          if (S >= rupture_factor * std::cbrt(vol)) // Eq. 5.3
-          {
-            p.state &= ~wet;
-            p.bridge = 0;
-            if (migration)
-            {
-              sum.ruptures.push_back(q);
-              sum.rupture_volumes.push_back(vol);
-            }
-          }
-          else
-          {
-            const double reff = 2 * ra * rb / rs;
-            const double s    = S * std::sqrt(reff / vol);
-            adhesion          = willett_force * reff / (1 + 1.05 * s + 2.5 * s * s); // Eq. 5.1
-          }
-        }
-        else if (model == AdhesionModel::linear)
-        {
-          if (S >= lin_rupture) // Eq. 4.16
-            p.state &= ~wet;
-          else
-            adhesion = lin_force - lin_k * S; // Eq. 4.15 with delta = -S
-        }
-      }
-      if (p.state & wet)
-      {
-        ++sum.bridges;
-        sum.bridge_liquid += p.bridge;
-      }
-      fab += adhesion * n;
-      pair_force[q] = fab;
-      fa += fab;
-      F[b] -= shifted ? transforms[p.image].rotate_back(fab) : fab;
-    }
-    F[a] += fa;
-    T[a] += ta;
-  }
-}
-
-
-
 void Engine::compute_all_forces()
 {
-  parallel([&](unsigned int t) { compute_forces(t, partition[t], partition[t + 1]); });
+  if (custom_force_pass)
+  {
+    parallel(custom_force_pass);
+    return;
+  }
+  // the laws are chosen once per pass; the pass is the loop instantiated for them
+  const ForceLoop::Pass pass = ForceLoop::select(contact);
+  parallel([&](unsigned int t) { pass(*this, t, partition[t], partition[t + 1]); });
 }
 
 
@@ -866,10 +690,10 @@ void Engine::process_liquid_events()
   for (unsigned int t = 0; t < n_threads; ++t)
   {
     const ThreadSums &s = sums[t];
-    for (std::size_t e = 0; e < s.ruptures.size(); ++e)
+    for (std::size_t e = 0; e < s.bridge_events.ruptures.size(); ++e)
     {
-      const std::uint32_t q       = s.ruptures[e];
-      const double        volume  = s.rupture_volumes[e];
+      const std::uint32_t q       = s.bridge_events.ruptures[e];
+      const double        volume  = s.bridge_events.rupture_volumes[e];
       const double        half[2] = {0.5 * volume, volume - 0.5 * volume};
       const std::uint32_t ends[2] = {pair_owner[q], pairs[q].j};
       ++events.ruptures;
@@ -901,7 +725,7 @@ void Engine::process_liquid_events()
   // Formations (Eq. 5.4): V_b = min(V_f^i + V_f^j, V_max), the rest stays on the films in
   // proportion to what each had.
   for (unsigned int t = 0; t < n_threads; ++t)
-    for (const std::uint32_t q : sums[t].formations)
+    for (const std::uint32_t q : sums[t].bridge_events.formations)
     {
       Pair               &p     = pairs[q];
       const std::uint32_t a     = pair_owner[q];
@@ -1362,17 +1186,64 @@ void Engine::replicate_wedge(const unsigned int copies)
 
 namespace
 {
-template <typename T>
-void put(std::ostream &out, const T &value)
+/**
+ * The layouts of versions 2 and 3, frozen: the contact parameters, wall motion and pairs were
+ * written as raw structs, so these copies keep old files readable whatever the live structs
+ * become.
+ */
+struct FixedLayoutContact
 {
-  out.write(reinterpret_cast<const char *>(&value), sizeof(T));
-}
-template <typename T>
-void put(std::ostream &out, const std::vector<T> &v)
+  double       normal_stiffness, normal_damping, tangential_stiffness, tangential_damping;
+  double       sliding_friction;
+  std::int32_t adhesion; // 0 none, 1 willett, 2 linear
+  double       surface_tension, contact_angle, bridge_volume, linear_max_force;
+  double       linear_adhesive_stiffness;
+  bool         liquid_migration;
+  double       max_bridge_volume;
+
+  ContactParameters parameters() const
+  {
+    static const AdhesionModel models[] = {
+        AdhesionModel::none, AdhesionModel::willett, AdhesionModel::linear};
+    if (adhesion < 0 || adhesion > 2)
+      throw InputError("DEM checkpoint is corrupt (adhesion model " + std::to_string(adhesion) +
+                       ")");
+    ContactParameters c;
+    c.normal_stiffness          = normal_stiffness;
+    c.normal_damping            = normal_damping;
+    c.tangential_stiffness      = tangential_stiffness;
+    c.tangential_damping        = tangential_damping;
+    c.sliding_friction          = sliding_friction;
+    c.adhesion                  = models[adhesion];
+    c.surface_tension           = surface_tension;
+    c.contact_angle             = contact_angle;
+    c.bridge_volume             = bridge_volume;
+    c.linear_max_force          = linear_max_force;
+    c.linear_adhesive_stiffness = linear_adhesive_stiffness;
+    c.liquid_migration          = liquid_migration;
+    c.max_bridge_volume         = max_bridge_volume;
+    return c;
+  }
+};
+static_assert(sizeof(FixedLayoutContact) == 104, "layout of checkpoint versions 2 and 3");
+
+struct FixedLayoutWallMotion
 {
-  put(out, std::uint64_t(v.size()));
-  out.write(reinterpret_cast<const char *>(v.data()), sizeof(T) * v.size());
-}
+  double angular_velocity;
+  V3     velocity, counter_velocity;
+};
+static_assert(sizeof(FixedLayoutWallMotion) == 56, "layout of checkpoint versions 2 and 3");
+
+struct FixedLayoutPair
+{
+  std::uint32_t j;
+  std::uint8_t  image, state;
+  std::uint16_t pad;
+  V3            spring;
+  double        bridge;
+};
+static_assert(sizeof(FixedLayoutPair) == 40, "layout of checkpoint versions 2 and 3");
+
 template <typename T>
 void get(std::istream &in, T &value)
 {
@@ -1392,54 +1263,120 @@ void get(std::istream &in, std::vector<T> &v)
   if (!in)
     throw InputError("checkpoint is truncated or corrupt");
 }
-constexpr std::uint64_t checkpoint_magic = 0x6772616e666c6f77ULL; // "granflow"
 } // namespace
 
 
 
-void Engine::save(std::ostream &out) const
+namespace
 {
-  put(out, checkpoint_magic);
-  // 2: WallMotion has counter_velocity; 3: time-averaged velocities
-  put(out, std::uint32_t(3));
-  put(out, contact);
-  put(out, periodicity.kind);
-  put(out, periodicity.angle);
-  put(out, periodicity.length);
-  put(out, periodicity.periodic);
-  put(out, wall_motion);
-  put(out, gravity);
-  put(out, density);
-  put(out, skin);
-  put(out, sort_interval);
-  put(out, fixed_grid);
-  put(out, grid_low);
-  put(out, grid_high);
-  put(out, wall_time);
-  put(out, walls_moving);
-  put(out, time_step);
-  put(out, current_time);
-  put(out, n_steps);
-  put(out, list_builds);
-  put(out, lists_valid);
-  put(out, events);
-  put(out, position);
-  put(out, reference);
-  put(out, velocity);
-  put(out, angular_velocity);
-  put(out, force);
-  put(out, torque);
-  put(out, radius);
-  put(out, mass);
-  put(out, inverse_mass);
-  put(out, inverse_inertia);
-  put(out, film);
-  put(out, id);
-  put(out, flags);
-  put(out, list_position);
-  put(out, first);
-  put(out, pairs);
-  put(out, pair_force);
+const std::vector<std::pair<std::string, Periodicity::Kind>> &periodicity_names()
+{
+  static const std::vector<std::pair<std::string, Periodicity::Kind>> names = {
+      {"none", Periodicity::Kind::none},
+      {"wedge", Periodicity::Kind::wedge},
+      {"box", Periodicity::Kind::box}};
+  return names;
+}
+const std::vector<std::pair<std::string, Engine::AverageFrame>> &average_frame_names()
+{
+  static const std::vector<std::pair<std::string, Engine::AverageFrame>> names = {
+      {"cartesian", Engine::AverageFrame::cartesian},
+      {"cylindrical", Engine::AverageFrame::cylindrical}};
+  return names;
+}
+/** An enum stored by name: an unknown name is an InputError naming the checkpoint field. */
+template <typename Enum>
+Enum enum_field(CheckpointReader                                &in,
+                const std::string                               &name,
+                const std::vector<std::pair<std::string, Enum>> &names)
+{
+  return parse_enum(
+      "field '" + name + "' of DEM checkpoint " + in.source(), in.get_text(name), names);
+}
+} // namespace
+
+
+
+void Engine::save(CheckpointWriter &out) const
+{
+  const ContactParameters &c = contact;
+  out.add("contact/normal_stiffness", c.normal_stiffness);
+  out.add("contact/normal_damping", c.normal_damping);
+  out.add("contact/tangential_stiffness", c.tangential_stiffness);
+  out.add("contact/tangential_damping", c.tangential_damping);
+  out.add("contact/sliding_friction", c.sliding_friction);
+  out.add_text("contact/adhesion", enum_name(c.adhesion, adhesion_model_names()));
+  out.add("contact/surface_tension", c.surface_tension);
+  out.add("contact/contact_angle", c.contact_angle);
+  out.add("contact/bridge_volume", c.bridge_volume);
+  out.add("contact/linear_max_force", c.linear_max_force);
+  out.add("contact/linear_adhesive_stiffness", c.linear_adhesive_stiffness);
+  out.add("contact/liquid_migration", c.liquid_migration);
+  out.add("contact/max_bridge_volume", c.max_bridge_volume);
+
+  out.add_text("periodicity/kind", enum_name(periodicity.kind, periodicity_names()));
+  out.add("periodicity/angle", periodicity.angle);
+  out.add("periodicity/length",
+          std::vector<double>(periodicity.length.begin(), periodicity.length.end()));
+  out.add("periodicity/periodic",
+          std::vector<std::uint8_t>(periodicity.periodic.begin(), periodicity.periodic.end()));
+  out.add("wall_motion/angular_velocity", wall_motion.angular_velocity);
+  out.add("wall_motion/velocity", wall_motion.velocity);
+  out.add("wall_motion/counter_velocity", wall_motion.counter_velocity);
+  out.add("wall_motion/wall_time", wall_time);
+  out.add("wall_motion/walls_moving", walls_moving);
+
+  out.add("setup/gravity", gravity);
+  out.add("setup/density", density);
+  out.add("setup/skin", skin);
+  out.add("setup/sort_interval", std::uint32_t(sort_interval));
+  out.add("setup/fixed_grid", fixed_grid);
+  out.add("setup/grid_low", grid_low);
+  out.add("setup/grid_high", grid_high);
+
+  out.add("time/time_step", time_step);
+  out.add("time/current_time", current_time);
+  out.add("time/steps", n_steps);
+  out.add("lists/builds", list_builds);
+  out.add("lists/valid", lists_valid);
+  out.add("liquid/formations", events.formations);
+  out.add("liquid/ruptures", events.ruptures);
+
+  out.add("particles/position", position);
+  out.add("particles/reference", reference);
+  out.add("particles/velocity", velocity);
+  out.add("particles/angular_velocity", angular_velocity);
+  out.add("particles/force", force);
+  out.add("particles/torque", torque);
+  out.add("particles/radius", radius);
+  out.add("particles/mass", mass);
+  out.add("particles/inverse_mass", inverse_mass);
+  out.add("particles/inverse_inertia", inverse_inertia);
+  out.add("particles/film", film);
+  out.add("particles/id", id);
+  out.add("particles/flags", flags);
+  out.add("particles/list_position", list_position);
+
+  out.add("pairs/first", first);
+  std::vector<std::uint32_t> j(pairs.size());
+  std::vector<std::uint8_t>  image(pairs.size()), state(pairs.size());
+  std::vector<V3>            spring(pairs.size());
+  std::vector<double>        bridge(pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+  {
+    j[k]      = pairs[k].j;
+    image[k]  = pairs[k].image;
+    state[k]  = pairs[k].state;
+    spring[k] = pairs[k].spring;
+    bridge[k] = pairs[k].bridge;
+  }
+  out.add("pairs/j", j);
+  out.add("pairs/image", image);
+  out.add("pairs/state", state);
+  out.add("pairs/spring", spring);
+  out.add("pairs/bridge", bridge);
+  out.add("pairs/force", pair_force);
+
   // sums of the last evaluation (energies of the current state), in the order energy() adds
   double        elastic  = 0;
   std::uint64_t contacts = 0, bridges = 0;
@@ -1449,32 +1386,193 @@ void Engine::save(std::ostream &out) const
     contacts += s.contacts;
     bridges += s.bridges;
   }
-  put(out, elastic);
-  put(out, contacts);
-  put(out, bridges);
-  put(out, average_frame);
-  put(out, velocity_samples);
-  put(out, velocity_sum);
+  out.add("last_forces/elastic_energy", elastic);
+  out.add("last_forces/contacts", contacts);
+  out.add("last_forces/bridges", bridges);
+
+  out.add_text("average/frame", enum_name(average_frame, average_frame_names()));
+  out.add("average/samples", velocity_samples);
+  out.add("average/velocity_sum", velocity_sum);
 }
 
 
 
-void Engine::load(std::istream &in)
+void Engine::save(std::ostream &out) const
+{
+  CheckpointWriter fields;
+  save(fields);
+  fields.write(out);
+}
+
+
+
+void Engine::load(CheckpointReader &in)
+{
+  ContactParameters c;
+  c.normal_stiffness          = in.get<double>("contact/normal_stiffness");
+  c.normal_damping            = in.get<double>("contact/normal_damping");
+  c.tangential_stiffness      = in.get<double>("contact/tangential_stiffness");
+  c.tangential_damping        = in.get<double>("contact/tangential_damping");
+  c.sliding_friction          = in.get<double>("contact/sliding_friction");
+  c.adhesion                  = enum_field(in, "contact/adhesion", adhesion_model_names());
+  c.surface_tension           = in.get<double>("contact/surface_tension");
+  c.contact_angle             = in.get<double>("contact/contact_angle");
+  c.bridge_volume             = in.get<double>("contact/bridge_volume");
+  c.linear_max_force          = in.get<double>("contact/linear_max_force");
+  c.linear_adhesive_stiffness = in.get<double>("contact/linear_adhesive_stiffness");
+  c.liquid_migration          = in.get<bool>("contact/liquid_migration");
+  c.max_bridge_volume         = in.get<double>("contact/max_bridge_volume");
+
+  Periodicity per;
+  per.kind            = enum_field(in, "periodicity/kind", periodicity_names());
+  per.angle           = in.get<double>("periodicity/angle");
+  const auto length   = in.get_array<double>("periodicity/length");
+  const auto periodic = in.get_array<std::uint8_t>("periodicity/periodic");
+  if (length.size() != 3 || periodic.size() != 3)
+    throw InputError("DEM checkpoint " + in.source() +
+                     ": fields 'periodicity/length' and 'periodicity/periodic' need 3 entries");
+  for (int k = 0; k < 3; ++k)
+    per.length[k] = length[k], per.periodic[k] = periodic[k] != 0;
+  WallMotion motion;
+  motion.angular_velocity = in.get<double>("wall_motion/angular_velocity");
+  motion.velocity         = in.get<V3>("wall_motion/velocity");
+  motion.counter_velocity = in.get<V3>("wall_motion/counter_velocity");
+  wall_time               = in.get<double>("wall_motion/wall_time");
+  walls_moving            = in.get<bool>("wall_motion/walls_moving");
+  contact                 = c;
+  periodicity             = per;
+  periodicity.setup();
+  wall_motion = motion;
+
+  gravity       = in.get<V3>("setup/gravity");
+  density       = in.get<double>("setup/density");
+  skin          = in.get<double>("setup/skin");
+  sort_interval = in.get<std::uint32_t>("setup/sort_interval");
+  fixed_grid    = in.get<bool>("setup/fixed_grid");
+  grid_low      = in.get<V3>("setup/grid_low");
+  grid_high     = in.get<V3>("setup/grid_high");
+
+  time_step         = in.get<double>("time/time_step");
+  current_time      = in.get<double>("time/current_time");
+  n_steps           = in.get<std::uint64_t>("time/steps");
+  list_builds       = in.get<std::uint64_t>("lists/builds");
+  lists_valid       = in.get<bool>("lists/valid");
+  events.formations = in.get<std::uint64_t>("liquid/formations");
+  events.ruptures   = in.get<std::uint64_t>("liquid/ruptures");
+
+  position        = in.get_array<V3>("particles/position");
+  const auto n    = position.size();
+  const auto each = [&](const std::string &name,
+                        const std::size_t  size,
+                        const std::size_t  expected,
+                        const bool         may_be_empty)
+  {
+    if (size != expected && !(may_be_empty && size == 0))
+      throw InputError("DEM checkpoint " + in.source() + ": field '" + name + "' has " +
+                       std::to_string(size) + " entries, expected " + std::to_string(expected));
+  };
+  const auto per_particle = [&](auto &array, const std::string &name, const bool may_be_empty)
+  {
+    using T = typename std::decay_t<decltype(array)>::value_type;
+    array   = in.get_array<T>(name);
+    each(name, array.size(), n, may_be_empty);
+  };
+  per_particle(reference, "particles/reference", false);
+  per_particle(velocity, "particles/velocity", false);
+  per_particle(angular_velocity, "particles/angular_velocity", false);
+  per_particle(force, "particles/force", false);
+  per_particle(torque, "particles/torque", false);
+  per_particle(radius, "particles/radius", false);
+  per_particle(mass, "particles/mass", false);
+  per_particle(inverse_mass, "particles/inverse_mass", false);
+  per_particle(inverse_inertia, "particles/inverse_inertia", false);
+  per_particle(film, "particles/film", false);
+  per_particle(id, "particles/id", false);
+  per_particle(flags, "particles/flags", false);
+  per_particle(list_position, "particles/list_position", true);
+
+  first = in.get_array<std::uint32_t>("pairs/first");
+  each("pairs/first", first.size(), n + 1, true);
+  const auto j              = in.get_array<std::uint32_t>("pairs/j");
+  const auto image          = in.get_array<std::uint8_t>("pairs/image");
+  const auto state          = in.get_array<std::uint8_t>("pairs/state");
+  const auto spring         = in.get_array<V3>("pairs/spring");
+  const auto bridge         = in.get_array<double>("pairs/bridge");
+  pair_force                = in.get_array<V3>("pairs/force");
+  const std::size_t n_pairs = j.size();
+  each("pairs/image", image.size(), n_pairs, false);
+  each("pairs/state", state.size(), n_pairs, false);
+  each("pairs/spring", spring.size(), n_pairs, false);
+  each("pairs/bridge", bridge.size(), n_pairs, false);
+  each("pairs/force", pair_force.size(), n_pairs, false);
+  if (!first.empty() && first.back() != n_pairs)
+    throw InputError("DEM checkpoint " + in.source() + ": field 'pairs/first' ends at " +
+                     std::to_string(first.back()) + ", not at the " + std::to_string(n_pairs) +
+                     " pairs");
+  pairs.resize(n_pairs);
+  for (std::size_t k = 0; k < n_pairs; ++k)
+  {
+    if (j[k] >= n)
+      throw InputError("DEM checkpoint " + in.source() + ": pair " + std::to_string(k) +
+                       " refers to particle " + std::to_string(j[k]) + " of " + std::to_string(n));
+    pairs[k] = Pair{j[k], image[k], state[k], 0, spring[k], bridge[k]};
+  }
+
+  for (ThreadSums &s : sums)
+    s.elastic = 0, s.contacts = 0, s.bridges = 0;
+  sums[0].elastic  = in.get<double>("last_forces/elastic_energy");
+  sums[0].contacts = in.get<std::uint64_t>("last_forces/contacts");
+  sums[0].bridges  = in.get<std::uint64_t>("last_forces/bridges");
+
+  average_frame    = enum_field(in, "average/frame", average_frame_names());
+  velocity_samples = in.get<std::uint64_t>("average/samples");
+  velocity_sum     = in.get_array<V3>("average/velocity_sum");
+  each("average/velocity_sum", velocity_sum.size(), n, true);
+  restore_derived_state();
+}
+
+
+
+void Engine::load(std::istream &in, const std::string &source)
 {
   std::uint64_t magic   = 0;
   std::uint32_t version = 0;
   get(in, magic);
   get(in, version);
-  if (magic != checkpoint_magic || version < 2 || version > 3)
-    throw InputError("not a granflow DEM checkpoint of version 2 or 3 (found version " +
-                     std::to_string(version) + ")");
-  get(in, contact);
+  if (magic != checkpoint::magic)
+    throw InputError(source + " is not a granflow DEM checkpoint");
+  if (version == checkpoint::version)
+  {
+    CheckpointReader fields(in, source);
+    load(fields);
+    fields.finish();
+  }
+  else if (version == 2 || version == 3)
+    load_fixed_layout(in, version);
+  else
+    throw InputError("DEM checkpoint " + source + " has format version " + std::to_string(version) +
+                     ", which this granflow does not read (supported "
+                     "versions: " +
+                     checkpoint::supported_versions + ")");
+}
+
+
+
+void Engine::load_fixed_layout(std::istream &in, const std::uint32_t version)
+{
+  FixedLayoutContact c;
+  get(in, c);
+  contact = c.parameters();
   get(in, periodicity.kind);
   get(in, periodicity.angle);
   get(in, periodicity.length);
   get(in, periodicity.periodic);
   periodicity.setup();
-  get(in, wall_motion);
+  FixedLayoutWallMotion motion;
+  get(in, motion);
+  wall_motion.angular_velocity = motion.angular_velocity;
+  wall_motion.velocity         = motion.velocity;
+  wall_motion.counter_velocity = motion.counter_velocity;
   get(in, gravity);
   get(in, density);
   get(in, skin);
@@ -1505,7 +1603,14 @@ void Engine::load(std::istream &in)
   get(in, flags);
   get(in, list_position);
   get(in, first);
-  get(in, pairs);
+  std::vector<FixedLayoutPair> fixed_pairs;
+  get(in, fixed_pairs);
+  pairs.resize(fixed_pairs.size());
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+  {
+    const FixedLayoutPair &f = fixed_pairs[k];
+    pairs[k]                 = Pair{f.j, f.image, f.state, 0, f.spring, f.bridge};
+  }
   get(in, pair_force);
   for (ThreadSums &s : sums)
     s.elastic = 0, s.contacts = 0, s.bridges = 0;
@@ -1525,6 +1630,14 @@ void Engine::load(std::istream &in)
     velocity_samples = 0;
     velocity_sum.assign(n, V3{});
   }
+  restore_derived_state();
+}
+
+
+
+void Engine::restore_derived_state()
+{
+  const std::size_t n = size();
   pending_history.clear();
   pair_owner.resize(pairs.size());
   for (std::size_t a = 0; a < n; ++a)

@@ -1,6 +1,8 @@
 #pragma once
 
+#include "dem_calibration/dem/contact_laws/contact_law.h"
 #include "dem_calibration/dem/snapshot.h"
+#include "dem_calibration/dem/vector3.h"
 
 #include <array>
 #include <cmath>
@@ -9,101 +11,15 @@
 #include <functional>
 #include <iosfwd>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
 namespace granflow::dem
 {
-/** @brief A small 3-vector with the arithmetic the contact laws need. */
-struct V3
-{
-  double x = 0, y = 0, z = 0;
-};
-inline V3 operator+(const V3 &a, const V3 &b)
-{
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-inline V3 operator-(const V3 &a, const V3 &b)
-{
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-inline V3 operator*(const double s, const V3 &a)
-{
-  return {s * a.x, s * a.y, s * a.z};
-}
-inline V3 &operator+=(V3 &a, const V3 &b)
-{
-  a.x += b.x;
-  a.y += b.y;
-  a.z += b.z;
-  return a;
-}
-inline V3 &operator-=(V3 &a, const V3 &b)
-{
-  a.x -= b.x;
-  a.y -= b.y;
-  a.z -= b.z;
-  return a;
-}
-inline double dot(const V3 &a, const V3 &b)
-{
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
-inline V3 cross(const V3 &a, const V3 &b)
-{
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
-/** @brief Adhesive interaction between particles. */
-enum class AdhesionModel
-{
-  /** @brief Dry: repulsion and friction only. */
-  none,
-  /** @brief Willett liquid bridge (DESIGN 3.5, Eqs. 5.1-5.3). */
-  willett,
-  /** @brief Linear irreversible adhesion (Eqs. 4.15-4.16). */
-  linear
-};
-
-/**
- * @brief Contact law parameters (SI). Normal: f_n = k delta + gamma_o d(delta)/dt (Eq. 4.8);
- * tangential: linear history spring k_t with damping gamma_t and Coulomb limit
- * mu_p max(f_n, 0) (the repulsive normal force); no rolling resistance.
- */
-struct ContactParameters
-{
-  /** @brief Normal stiffness k (N/m). */
-  double normal_stiffness = 120;
-  /** @brief Normal viscous damping gamma_o (kg/s). */
-  double normal_damping = 0.5e-3;
-  /** @brief Tangential stiffness k_t (N/m). */
-  double tangential_stiffness = 120 * 2.0 / 7.0;
-  /** @brief Tangential viscous damping gamma_t (kg/s). */
-  double tangential_damping = 0;
-  /** @brief Sliding friction coefficient mu_p. */
-  double sliding_friction = 0.01;
-
-  /** @brief The adhesion model. */
-  AdhesionModel adhesion = AdhesionModel::none;
-  /** @brief Surface tension sigma (N/m), Willett. */
-  double surface_tension = 0.02;
-  /** @brief Contact angle theta (rad), Willett. */
-  double contact_angle = 20.0 * M_PI / 180.0;
-  /** @brief Bridge volume V_b (m^3) of every bridge without liquid migration, Willett. */
-  double bridge_volume = 75e-12;
-  /** @brief Maximum adhesive force (f_a^max)_lin (N), linear model (Eq. 4.15). */
-  double linear_max_force = 0;
-  /** @brief Adhesive stiffness k_c (N/m), linear model (Eq. 4.15). */
-  double linear_adhesive_stiffness = 0;
-
-  /** @brief Liquid migration (Eqs. 5.4-5.6): bridge volumes from films; needs willett. */
-  bool liquid_migration = false;
-  /** @brief Bridge limit volume V_max = beta r_p^3 (m^3). */
-  double max_bridge_volume = 40e-12;
-
-  /** @brief Largest separation at which a bridge can still hold (m): S_c of the model. */
-  double max_interaction_gap() const;
-};
+class CheckpointReader;
+class CheckpointWriter;
+struct ForceLoop;
 
 /**
  * @brief Periodic images: none, an angular wedge 0 <= theta < angle about the z axis, or a box
@@ -318,8 +234,30 @@ public:
 
   /** @name Checkpoints: the complete state, so that a continued run is bitwise identical */
   ///@{
+  /** @brief The state as named fields (checkpoint_fields.h), version 4. */
   void save(std::ostream &out) const;
-  void load(std::istream &in);
+  /** @brief Add the state's fields to @p out (a run adds its own fields to the same file). */
+  void save(CheckpointWriter &out) const;
+  /**
+   * @brief Read a checkpoint of version 4 (named fields) or of the fixed layouts of versions 2
+   * and 3. @p source names the file in messages.
+   * @throws granflow::InputError naming @p source for another format, another version (naming
+   * it and the supported ones), a missing or ill-typed field, or an unknown field.
+   */
+  void load(std::istream &in, const std::string &source = "(stream)");
+  /** @brief Read the state's fields from @p in (the caller checks for unread fields). */
+  void load(CheckpointReader &in);
+  ///@}
+
+  /** @name Contact laws (contact_laws/): by default the table's laws that `contact` selects */
+  ///@{
+  /** @brief Use @p laws (a ContactLaws of a normal, tangential and adhesion law, see
+   * contact_laws/contact_law.h) in every force pass from now on instead of the laws `contact`
+   * selects, e.g. a law outside the table; defined in force_loop.h. */
+  template <class Laws>
+  void use_contact_laws(const Laws &laws);
+  /** @brief Back to the laws `contact` selects from the table (law_table.h). */
+  void use_selected_contact_laws() { custom_force_pass = nullptr; }
   ///@}
 
   /** @name Per-particle arrays (structure of arrays; index order changes on re-sorting) */
@@ -332,16 +270,8 @@ public:
   ///@}
 
   /** @brief One pair of the neighbour list, with its contact history. */
-  struct Pair
-  {
-    std::uint32_t j;     ///< index of the second particle (id[i] < id[j])
-    std::uint8_t  image; ///< periodic image code of j seen from i
-    std::uint8_t  state; ///< bit 0: touching (spring active), bit 1: wet (bridge exists)
-    std::uint16_t pad = 0;
-    V3            spring; ///< tangential spring xi, in the frame of i
-    double        bridge; ///< bridge volume (m^3)
-  };
-  static constexpr std::uint8_t touching = 1, wet = 2;
+  using Pair                             = PairContact;
+  static constexpr std::uint8_t touching = PairContact::touching, wet = PairContact::wet;
 
   /** @brief Force on i by j of each pair at the last force evaluation. */
   std::vector<V3> pair_force;
@@ -370,7 +300,7 @@ private:
    * replicate_wedge). */
   std::vector<History> pending_history;
 
-  void   compute_forces(unsigned int thread, std::size_t begin, std::size_t end);
+  friend struct ForceLoop;
   void   compute_all_forces();
   void   process_liquid_events();
   void   parallel(const std::function<void(unsigned int)> &work);
@@ -378,6 +308,13 @@ private:
   void   sort_particles(const std::vector<std::uint32_t> &order);
   void   update_partition();
   double interaction_range() const;
+  /** @brief The version 2 and 3 layouts (raw values in a fixed order). */
+  void load_fixed_layout(std::istream &in, std::uint32_t version);
+  /** @brief Owners, reverse index, thread buffers and partition of loaded pairs. */
+  void restore_derived_state();
+
+  /** @brief A force pass that replaces the table's (use_contact_laws), or empty. */
+  std::function<void(unsigned int)> custom_force_pass;
 
   unsigned int                      n_threads;
   std::vector<std::thread>          workers;
@@ -399,13 +336,12 @@ private:
   std::vector<std::vector<V3>> thread_force, thread_torque;
   struct ThreadSums
   {
-    double                     elastic  = 0;
-    std::uint64_t              contacts = 0, bridges = 0;
-    double                     bridge_liquid     = 0;
-    double                     max_displacement2 = 0;
-    std::vector<std::uint32_t> formations, ruptures;
-    std::vector<double>        rupture_volumes;
-    char                       pad[64];
+    double        elastic  = 0;
+    std::uint64_t contacts = 0, bridges = 0;
+    double        bridge_liquid     = 0;
+    double        max_displacement2 = 0;
+    BridgeEvents  bridge_events;
+    char          pad[64];
   };
   std::vector<ThreadSums>    sums;
   std::vector<std::size_t>   partition;

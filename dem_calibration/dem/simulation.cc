@@ -5,6 +5,9 @@
 #include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
+#include "dem_calibration/dem/checkpoint_fields.h"
+#include "dem_calibration/dem/contact_laws/law_table.h"
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -30,13 +33,6 @@ using dealii::Patterns::Integer;
 using dealii::Patterns::Selection;
 
 constexpr double degree = M_PI / 180.0;
-
-[[noreturn]] void range_error(const std::string &name, double value, const std::string &range)
-{
-  std::ostringstream msg;
-  msg << "parameter 'DEM/" << name << "' = " << value << " is out of range: " << range;
-  throw InputError(msg.str());
-}
 
 /** Number-mean of d^3 for the uniform diameter distribution on [a, b]. */
 double mean_cube(const double a, const double b)
@@ -143,7 +139,7 @@ void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Adhesion");
   prm.declare_entry("Model",
                     "none",
-                    Selection("none|willett|linear"),
+                    Selection(selection_of(adhesion_model_names())),
                     "Adhesion during shear: none (dry), willett (liquid bridges, Eqs. 5.1-5.3) or "
                     "linear (irreversible linear adhesion, Eqs. 4.15-4.16).");
   prm.declare_entry("Surface tension", "0.02", Double(0), "sigma (N/m), willett.");
@@ -280,10 +276,7 @@ void DemParameters::parse_parameters(dealii::ParameterHandler &prm)
   contact.sliding_friction   = prm.get_double("Sliding friction");
   prm.leave_subsection();
   prm.enter_subsection("Adhesion");
-  const std::string model           = prm.get("Model");
-  contact.adhesion                  = model == "willett"  ? AdhesionModel::willett
-                                      : model == "linear" ? AdhesionModel::linear
-                                                          : AdhesionModel::none;
+  contact.adhesion = parse_enum("DEM/Adhesion/Model", prm.get("Model"), adhesion_model_names());
   contact.surface_tension           = prm.get_double("Surface tension");
   contact.contact_angle             = prm.get_double("Contact angle") * degree;
   contact.bridge_volume             = prm.get_double("Bridge volume");
@@ -330,75 +323,79 @@ void DemParameters::parse_parameters(dealii::ParameterHandler &prm)
 void DemParameters::check() const
 {
   if (!(min_diameter > 0))
-    range_error("Particles/Minimum diameter", min_diameter, "must be > 0");
+    throw_out_of_range("DEM/Particles/Minimum diameter", min_diameter, "must be > 0");
   if (min_diameter > max_diameter)
-    range_error("Particles/Minimum diameter",
-                min_diameter,
-                "must not exceed Particles/Maximum diameter = " + std::to_string(max_diameter));
+    throw_out_of_range("DEM/Particles/Minimum diameter",
+                       min_diameter,
+                       "must not exceed Particles/Maximum diameter = " +
+                           std::to_string(max_diameter));
   if (!(wedge_angle > 0 && wedge_angle <= 360))
-    range_error("Geometry/Wedge angle", wedge_angle, "must be in (0, 360] degrees");
+    throw_out_of_range("DEM/Geometry/Wedge angle", wedge_angle, "must be in (0, 360] degrees");
   if (contact.liquid_migration && contact.adhesion != AdhesionModel::willett)
     throw InputError("parameter 'DEM/Liquid migration/Enabled' = true needs "
                      "'DEM/Adhesion/Model' = willett");
   if (contact.adhesion == AdhesionModel::linear && !(contact.linear_adhesive_stiffness > 0))
-    range_error("Adhesion/Linear adhesive stiffness",
-                contact.linear_adhesive_stiffness,
-                "must be > 0 for the linear model");
+    throw_out_of_range("DEM/Adhesion/Linear adhesive stiffness",
+                       contact.linear_adhesive_stiffness,
+                       "must be > 0 for the linear model");
   if (geometry == "split bottom")
   {
     if (!(inner_radius > 0))
-      range_error("Geometry/Inner radius", inner_radius, "must be > 0");
+      throw_out_of_range("DEM/Geometry/Inner radius", inner_radius, "must be > 0");
     if (!(outer_radius > inner_radius))
-      range_error("Geometry/Outer radius",
-                  outer_radius,
-                  "must exceed Geometry/Inner radius = " + std::to_string(inner_radius));
+      throw_out_of_range("DEM/Geometry/Outer radius",
+                         outer_radius,
+                         "must exceed Geometry/Inner radius = " + std::to_string(inner_radius));
     if (!(split_radius > inner_radius && split_radius < outer_radius))
-      range_error("Geometry/Split radius",
-                  split_radius,
-                  "must lie between Geometry/Inner radius = " + std::to_string(inner_radius) +
-                      " and Geometry/Outer radius = " + std::to_string(outer_radius));
+      throw_out_of_range(
+          "DEM/Geometry/Split radius",
+          split_radius,
+          "must lie between Geometry/Inner radius = " + std::to_string(inner_radius) +
+              " and Geometry/Outer radius = " + std::to_string(outer_radius));
     // the fixed particles of the inner and the outer wall must not overlap each other
     if (outer_radius - inner_radius < 4 * max_diameter)
-      range_error("Geometry/Outer radius",
-                  outer_radius,
-                  "must exceed Inner radius + 4 d_max (the walls would overlap)");
+      throw_out_of_range("DEM/Geometry/Outer radius",
+                         outer_radius,
+                         "must exceed Inner radius + 4 d_max (the walls would overlap)");
     if (wedge_angle < 360)
     {
       const double reach = 2 * max_diameter + skin + contact.max_interaction_gap();
       const double arc   = wedge_angle * degree * inner_radius;
       if (arc < reach)
-        range_error("Geometry/Wedge angle",
-                    wedge_angle,
-                    "too narrow: the arc at the inner radius must exceed " + std::to_string(reach) +
-                        " m (two particle diameters + interaction gap)");
+        throw_out_of_range("DEM/Geometry/Wedge angle",
+                           wedge_angle,
+                           "too narrow: the arc at the inner radius must exceed " +
+                               std::to_string(reach) +
+                               " m (two particle diameters + interaction gap)");
     }
   }
   else if (geometry == "planar split bottom")
   {
     const double reach = 2 * max_diameter + skin + contact.max_interaction_gap();
     if (box_y < 2 * reach)
-      range_error("Geometry/Box length y",
-                  box_y,
-                  "the periodic length must exceed " + std::to_string(2 * reach) + " m");
+      throw_out_of_range("DEM/Geometry/Box length y",
+                         box_y,
+                         "the periodic length must exceed " + std::to_string(2 * reach) + " m");
     if (box_x < 4 * max_diameter)
-      range_error("Geometry/Box length x",
-                  box_x,
-                  "the width must exceed 4 d_max = " + std::to_string(4 * max_diameter) + " m");
+      throw_out_of_range("DEM/Geometry/Box length x",
+                         box_x,
+                         "the width must exceed 4 d_max = " + std::to_string(4 * max_diameter) +
+                             " m");
   }
   else
   {
     const double reach = 2 * max_diameter + skin + contact.max_interaction_gap();
     if (box_x < 2 * reach || box_y < 2 * reach)
-      range_error("Geometry/Box length x",
-                  std::min(box_x, box_y),
-                  "box lengths must exceed " + std::to_string(2 * reach) + " m");
+      throw_out_of_range("DEM/Geometry/Box length x",
+                         std::min(box_x, box_y),
+                         "box lengths must exceed " + std::to_string(2 * reach) + " m");
   }
   if (!(fill_height > 2 * max_diameter))
-    range_error("Geometry/Fill height", fill_height, "must exceed 2 d_max");
+    throw_out_of_range("DEM/Geometry/Fill height", fill_height, "must exceed 2 d_max");
   if (max_preparation_time < min_preparation_time)
-    range_error("Preparation/Maximum time",
-                max_preparation_time,
-                "must not be below Preparation/Minimum time");
+    throw_out_of_range("DEM/Preparation/Maximum time",
+                       max_preparation_time,
+                       "must not be below Preparation/Minimum time");
 }
 
 
@@ -657,12 +654,6 @@ double choose_time_step(const Engine &engine, const DemParameters &p)
 
 namespace
 {
-void put_string(std::ostream &out, const std::string &s)
-{
-  const std::uint64_t n = s.size();
-  out.write(reinterpret_cast<const char *>(&n), sizeof n);
-  out.write(s.data(), n);
-}
 std::string get_string(std::istream &in)
 {
   std::uint64_t n = 0;
@@ -672,11 +663,6 @@ std::string get_string(std::istream &in)
   std::string s(n, '\0');
   in.read(s.data(), n);
   return s;
-}
-template <typename T>
-void put_value(std::ostream &out, const T &v)
-{
-  out.write(reinterpret_cast<const char *>(&v), sizeof v);
 }
 template <typename T>
 void get_value(std::istream &in, T &v)
@@ -1025,17 +1011,18 @@ void DemRun::write_snapshot()
 
 void DemRun::write_checkpoint()
 {
+  CheckpointWriter fields;
+  fields.add("run/phase", std::int64_t(phase));
+  fields.add("run/shear_start_step", shear_start_step);
+  fields.add("run/snapshot_count", snapshot_count);
+  fields.add("run/liquid_at_start", liquid_at_start);
+  fields.add("run/preparation_ratio", preparation_ratio);
+  fields.add("run/lost_particles", lost_particles);
+  fields.add_text("run/energy_csv", energy_csv);
+  fields.add_text("run/torque_csv", torque_csv);
+  system->save(fields);
   std::ostringstream out(std::ios::binary);
-  put_string(out, "granflow-dem-run-1");
-  put_value(out, phase);
-  put_value(out, shear_start_step);
-  put_value(out, snapshot_count);
-  put_value(out, liquid_at_start);
-  put_value(out, preparation_ratio);
-  put_value(out, lost_particles);
-  put_string(out, energy_csv);
-  put_string(out, torque_csv);
-  system->save(out);
+  fields.write(out);
   write_file_atomically(directory + "/checkpoint/checkpoint.bin", out.str());
   write_snapshot_series_xdmf(directory + "/snapshots");
   write_file_atomically(directory + "/energy.csv", energy_csv);
@@ -1047,6 +1034,34 @@ void DemRun::write_checkpoint()
 void DemRun::read_checkpoint(const std::string &path)
 {
   std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError("cannot open the DEM checkpoint " + path);
+  std::uint64_t start = 0;
+  get_value(in, start);
+  if (start == checkpoint::magic)
+  {
+    // version 4 on: the run's and the engine's fields in one file of named fields
+    std::uint32_t version = 0;
+    get_value(in, version);
+    if (version != checkpoint::version)
+      throw InputError("DEM checkpoint " + path + " has format version " + std::to_string(version) +
+                       ", which this granflow does not read " +
+                       "(supported versions: " + checkpoint::supported_versions + ")");
+    CheckpointReader fields(in, path);
+    phase             = int(fields.get<std::int64_t>("run/phase"));
+    shear_start_step  = fields.get<std::uint64_t>("run/shear_start_step");
+    snapshot_count    = fields.get<std::uint64_t>("run/snapshot_count");
+    liquid_at_start   = fields.get<double>("run/liquid_at_start");
+    preparation_ratio = fields.get<double>("run/preparation_ratio");
+    lost_particles    = fields.get<std::uint64_t>("run/lost_particles");
+    energy_csv        = fields.get_text("run/energy_csv");
+    torque_csv        = fields.get_text("run/torque_csv");
+    system->load(fields);
+    fields.finish();
+    return;
+  }
+  // versions 2 and 3: the run's values in a fixed order, then the engine's state
+  in.seekg(0);
   if (get_string(in) != "granflow-dem-run-1")
     throw InputError(path + " is not a granflow DEM checkpoint");
   get_value(in, phase);
@@ -1057,7 +1072,7 @@ void DemRun::read_checkpoint(const std::string &path)
   get_value(in, lost_particles);
   energy_csv = get_string(in);
   torque_csv = get_string(in);
-  system->load(in);
+  system->load(in, path);
 }
 
 
@@ -1202,7 +1217,7 @@ std::string DemRun::run(const bool show_progress)
   j["snapshots"]                      = snapshot_count;
   j["lost_particles"]                 = lost_particles;
   add_build_info(j);
-  const std::string text              = j.dump(2) + "\n";
+  const std::string text = j.dump(2) + "\n";
   write_file_atomically(directory + "/summary.json", text);
   return text;
 }

@@ -1,6 +1,7 @@
 add_executable(dem_test snapshot_test.cc contact_test.cc liquid_test.cc wedge_pressure_test.cc
-  replicate_test.cc)
+  replicate_test.cc contact_law_test.cc checkpoint_test.cc)
 target_link_libraries(dem_test granflow_dem GTest::gtest_main)
+target_compile_definitions(dem_test PRIVATE GRANFLOW_DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 deal_ii_setup_target(dem_test)
 gtest_discover_tests(dem_test PROPERTIES LABELS dem)
 

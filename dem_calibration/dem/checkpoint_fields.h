@@ -97,6 +97,12 @@ public:
   }
   /** @brief A text field. */
   void add_text(const std::string &name, const std::string &text);
+  /** @brief add(), under the name a field list shares with CheckpointReader::field. */
+  template <typename T>
+  void field(const std::string &name, const T &value)
+  {
+    add(name, value);
+  }
 
   /** @brief Header and every field, in the order they were added. */
   void write(std::ostream &out) const;
@@ -145,6 +151,18 @@ public:
   }
   /** @brief The text field @p name. */
   std::string get_text(const std::string &name);
+  /** @brief get() or get_array() into @p value, under the name a field list shares with
+   * CheckpointWriter::field. */
+  template <typename T>
+  void field(const std::string &name, T &value)
+  {
+    value = get<T>(name);
+  }
+  template <typename T>
+  void field(const std::string &name, std::vector<T> &values)
+  {
+    values = get_array<T>(name);
+  }
   /** @brief InputError unless every field was read (a field of a newer writer is not dropped). */
   void finish() const;
   /** @brief The file, for messages. */

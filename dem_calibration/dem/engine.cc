@@ -1297,67 +1297,84 @@ Enum enum_field(CheckpointReader                                &in,
 
 
 
+/**
+ * The fields of the checkpoint that are one member each, in one list for writing and reading:
+ * @p f is a CheckpointWriter (e a const Engine) or a CheckpointReader (e an Engine), both
+ * with field(name, member). A new state member is one line here.
+ */
+template <class Fields, class Self>
+void Engine::plain_fields(Fields &f, Self &e)
+{
+  f.field("contact/normal_stiffness", e.contact.normal_stiffness);
+  f.field("contact/normal_damping", e.contact.normal_damping);
+  f.field("contact/tangential_stiffness", e.contact.tangential_stiffness);
+  f.field("contact/tangential_damping", e.contact.tangential_damping);
+  f.field("contact/sliding_friction", e.contact.sliding_friction);
+  f.field("contact/surface_tension", e.contact.surface_tension);
+  f.field("contact/contact_angle", e.contact.contact_angle);
+  f.field("contact/bridge_volume", e.contact.bridge_volume);
+  f.field("contact/linear_max_force", e.contact.linear_max_force);
+  f.field("contact/linear_adhesive_stiffness", e.contact.linear_adhesive_stiffness);
+  f.field("contact/liquid_migration", e.contact.liquid_migration);
+  f.field("contact/max_bridge_volume", e.contact.max_bridge_volume);
+
+  f.field("periodicity/angle", e.periodicity.angle);
+  f.field("wall_motion/angular_velocity", e.wall_motion.angular_velocity);
+  f.field("wall_motion/velocity", e.wall_motion.velocity);
+  f.field("wall_motion/counter_velocity", e.wall_motion.counter_velocity);
+  f.field("wall_motion/wall_time", e.wall_time);
+  f.field("wall_motion/walls_moving", e.walls_moving);
+
+  f.field("setup/gravity", e.gravity);
+  f.field("setup/density", e.density);
+  f.field("setup/skin", e.skin);
+  f.field("setup/sort_interval", e.sort_interval);
+  f.field("setup/fixed_grid", e.fixed_grid);
+  f.field("setup/grid_low", e.grid_low);
+  f.field("setup/grid_high", e.grid_high);
+
+  f.field("time/time_step", e.time_step);
+  f.field("time/current_time", e.current_time);
+  f.field("time/steps", e.n_steps);
+  f.field("lists/builds", e.list_builds);
+  f.field("lists/valid", e.lists_valid);
+  f.field("liquid/formations", e.events.formations);
+  f.field("liquid/ruptures", e.events.ruptures);
+
+  f.field("particles/position", e.position);
+  f.field("particles/reference", e.reference);
+  f.field("particles/velocity", e.velocity);
+  f.field("particles/angular_velocity", e.angular_velocity);
+  f.field("particles/force", e.force);
+  f.field("particles/torque", e.torque);
+  f.field("particles/radius", e.radius);
+  f.field("particles/mass", e.mass);
+  f.field("particles/inverse_mass", e.inverse_mass);
+  f.field("particles/inverse_inertia", e.inverse_inertia);
+  f.field("particles/film", e.film);
+  f.field("particles/id", e.id);
+  f.field("particles/flags", e.flags);
+  f.field("particles/list_position", e.list_position);
+  f.field("pairs/first", e.first);
+  f.field("pairs/force", e.pair_force);
+  f.field("average/samples", e.velocity_samples);
+  f.field("average/velocity_sum", e.velocity_sum);
+}
+
+
+
 void Engine::save(CheckpointWriter &out) const
 {
-  const ContactParameters &c = contact;
-  out.add("contact/normal_stiffness", c.normal_stiffness);
-  out.add("contact/normal_damping", c.normal_damping);
-  out.add("contact/tangential_stiffness", c.tangential_stiffness);
-  out.add("contact/tangential_damping", c.tangential_damping);
-  out.add("contact/sliding_friction", c.sliding_friction);
-  out.add_text("contact/adhesion", enum_name(c.adhesion, adhesion_model_names()));
-  out.add("contact/surface_tension", c.surface_tension);
-  out.add("contact/contact_angle", c.contact_angle);
-  out.add("contact/bridge_volume", c.bridge_volume);
-  out.add("contact/linear_max_force", c.linear_max_force);
-  out.add("contact/linear_adhesive_stiffness", c.linear_adhesive_stiffness);
-  out.add("contact/liquid_migration", c.liquid_migration);
-  out.add("contact/max_bridge_volume", c.max_bridge_volume);
-
+  plain_fields(out, *this);
+  out.add_text("contact/adhesion", enum_name(contact.adhesion, adhesion_model_names()));
   out.add_text("periodicity/kind", enum_name(periodicity.kind, periodicity_names()));
-  out.add("periodicity/angle", periodicity.angle);
+  out.add_text("average/frame", enum_name(average_frame, average_frame_names()));
   out.add("periodicity/length",
           std::vector<double>(periodicity.length.begin(), periodicity.length.end()));
   out.add("periodicity/periodic",
           std::vector<std::uint8_t>(periodicity.periodic.begin(), periodicity.periodic.end()));
-  out.add("wall_motion/angular_velocity", wall_motion.angular_velocity);
-  out.add("wall_motion/velocity", wall_motion.velocity);
-  out.add("wall_motion/counter_velocity", wall_motion.counter_velocity);
-  out.add("wall_motion/wall_time", wall_time);
-  out.add("wall_motion/walls_moving", walls_moving);
 
-  out.add("setup/gravity", gravity);
-  out.add("setup/density", density);
-  out.add("setup/skin", skin);
-  out.add("setup/sort_interval", std::uint32_t(sort_interval));
-  out.add("setup/fixed_grid", fixed_grid);
-  out.add("setup/grid_low", grid_low);
-  out.add("setup/grid_high", grid_high);
-
-  out.add("time/time_step", time_step);
-  out.add("time/current_time", current_time);
-  out.add("time/steps", n_steps);
-  out.add("lists/builds", list_builds);
-  out.add("lists/valid", lists_valid);
-  out.add("liquid/formations", events.formations);
-  out.add("liquid/ruptures", events.ruptures);
-
-  out.add("particles/position", position);
-  out.add("particles/reference", reference);
-  out.add("particles/velocity", velocity);
-  out.add("particles/angular_velocity", angular_velocity);
-  out.add("particles/force", force);
-  out.add("particles/torque", torque);
-  out.add("particles/radius", radius);
-  out.add("particles/mass", mass);
-  out.add("particles/inverse_mass", inverse_mass);
-  out.add("particles/inverse_inertia", inverse_inertia);
-  out.add("particles/film", film);
-  out.add("particles/id", id);
-  out.add("particles/flags", flags);
-  out.add("particles/list_position", list_position);
-
-  out.add("pairs/first", first);
+  // the pairs as one array per member (no struct layout in the file)
   std::vector<std::uint32_t> j(pairs.size());
   std::vector<std::uint8_t>  image(pairs.size()), state(pairs.size());
   std::vector<V3>            spring(pairs.size());
@@ -1375,7 +1392,6 @@ void Engine::save(CheckpointWriter &out) const
   out.add("pairs/state", state);
   out.add("pairs/spring", spring);
   out.add("pairs/bridge", bridge);
-  out.add("pairs/force", pair_force);
 
   // sums of the last evaluation (energies of the current state), in the order energy() adds
   double        elastic  = 0;
@@ -1389,10 +1405,6 @@ void Engine::save(CheckpointWriter &out) const
   out.add("last_forces/elastic_energy", elastic);
   out.add("last_forces/contacts", contacts);
   out.add("last_forces/bridges", bridges);
-
-  out.add_text("average/frame", enum_name(average_frame, average_frame_names()));
-  out.add("average/samples", velocity_samples);
-  out.add("average/velocity_sum", velocity_sum);
 }
 
 
@@ -1408,103 +1420,57 @@ void Engine::save(std::ostream &out) const
 
 void Engine::load(CheckpointReader &in)
 {
-  ContactParameters c;
-  c.normal_stiffness          = in.get<double>("contact/normal_stiffness");
-  c.normal_damping            = in.get<double>("contact/normal_damping");
-  c.tangential_stiffness      = in.get<double>("contact/tangential_stiffness");
-  c.tangential_damping        = in.get<double>("contact/tangential_damping");
-  c.sliding_friction          = in.get<double>("contact/sliding_friction");
-  c.adhesion                  = enum_field(in, "contact/adhesion", adhesion_model_names());
-  c.surface_tension           = in.get<double>("contact/surface_tension");
-  c.contact_angle             = in.get<double>("contact/contact_angle");
-  c.bridge_volume             = in.get<double>("contact/bridge_volume");
-  c.linear_max_force          = in.get<double>("contact/linear_max_force");
-  c.linear_adhesive_stiffness = in.get<double>("contact/linear_adhesive_stiffness");
-  c.liquid_migration          = in.get<bool>("contact/liquid_migration");
-  c.max_bridge_volume         = in.get<double>("contact/max_bridge_volume");
-
-  Periodicity per;
-  per.kind            = enum_field(in, "periodicity/kind", periodicity_names());
-  per.angle           = in.get<double>("periodicity/angle");
+  plain_fields(in, *this);
+  contact.adhesion    = enum_field(in, "contact/adhesion", adhesion_model_names());
+  periodicity.kind    = enum_field(in, "periodicity/kind", periodicity_names());
+  average_frame       = enum_field(in, "average/frame", average_frame_names());
   const auto length   = in.get_array<double>("periodicity/length");
   const auto periodic = in.get_array<std::uint8_t>("periodicity/periodic");
   if (length.size() != 3 || periodic.size() != 3)
     throw InputError("DEM checkpoint " + in.source() +
                      ": fields 'periodicity/length' and 'periodicity/periodic' need 3 entries");
   for (int k = 0; k < 3; ++k)
-    per.length[k] = length[k], per.periodic[k] = periodic[k] != 0;
-  WallMotion motion;
-  motion.angular_velocity = in.get<double>("wall_motion/angular_velocity");
-  motion.velocity         = in.get<V3>("wall_motion/velocity");
-  motion.counter_velocity = in.get<V3>("wall_motion/counter_velocity");
-  wall_time               = in.get<double>("wall_motion/wall_time");
-  walls_moving            = in.get<bool>("wall_motion/walls_moving");
-  contact                 = c;
-  periodicity             = per;
+    periodicity.length[k] = length[k], periodicity.periodic[k] = periodic[k] != 0;
   periodicity.setup();
-  wall_motion = motion;
 
-  gravity       = in.get<V3>("setup/gravity");
-  density       = in.get<double>("setup/density");
-  skin          = in.get<double>("setup/skin");
-  sort_interval = in.get<std::uint32_t>("setup/sort_interval");
-  fixed_grid    = in.get<bool>("setup/fixed_grid");
-  grid_low      = in.get<V3>("setup/grid_low");
-  grid_high     = in.get<V3>("setup/grid_high");
-
-  time_step         = in.get<double>("time/time_step");
-  current_time      = in.get<double>("time/current_time");
-  n_steps           = in.get<std::uint64_t>("time/steps");
-  list_builds       = in.get<std::uint64_t>("lists/builds");
-  lists_valid       = in.get<bool>("lists/valid");
-  events.formations = in.get<std::uint64_t>("liquid/formations");
-  events.ruptures   = in.get<std::uint64_t>("liquid/ruptures");
-
-  position        = in.get_array<V3>("particles/position");
-  const auto n    = position.size();
-  const auto each = [&](const std::string &name,
-                        const std::size_t  size,
+  // every array has its length (lists and averages may be empty before the first step)
+  const std::size_t n    = size();
+  const auto        each = [&](const std::string &name,
+                        const std::size_t  length,
                         const std::size_t  expected,
-                        const bool         may_be_empty)
+                        const bool         may_be_empty = false)
   {
-    if (size != expected && !(may_be_empty && size == 0))
+    if (length != expected && !(may_be_empty && length == 0))
       throw InputError("DEM checkpoint " + in.source() + ": field '" + name + "' has " +
-                       std::to_string(size) + " entries, expected " + std::to_string(expected));
+                       std::to_string(length) + " entries, expected " + std::to_string(expected));
   };
-  const auto per_particle = [&](auto &array, const std::string &name, const bool may_be_empty)
-  {
-    using T = typename std::decay_t<decltype(array)>::value_type;
-    array   = in.get_array<T>(name);
-    each(name, array.size(), n, may_be_empty);
-  };
-  per_particle(reference, "particles/reference", false);
-  per_particle(velocity, "particles/velocity", false);
-  per_particle(angular_velocity, "particles/angular_velocity", false);
-  per_particle(force, "particles/force", false);
-  per_particle(torque, "particles/torque", false);
-  per_particle(radius, "particles/radius", false);
-  per_particle(mass, "particles/mass", false);
-  per_particle(inverse_mass, "particles/inverse_mass", false);
-  per_particle(inverse_inertia, "particles/inverse_inertia", false);
-  per_particle(film, "particles/film", false);
-  per_particle(id, "particles/id", false);
-  per_particle(flags, "particles/flags", false);
-  per_particle(list_position, "particles/list_position", true);
-
-  first = in.get_array<std::uint32_t>("pairs/first");
+  each("particles/reference", reference.size(), n);
+  each("particles/velocity", velocity.size(), n);
+  each("particles/angular_velocity", angular_velocity.size(), n);
+  each("particles/force", force.size(), n);
+  each("particles/torque", torque.size(), n);
+  each("particles/radius", radius.size(), n);
+  each("particles/mass", mass.size(), n);
+  each("particles/inverse_mass", inverse_mass.size(), n);
+  each("particles/inverse_inertia", inverse_inertia.size(), n);
+  each("particles/film", film.size(), n);
+  each("particles/id", id.size(), n);
+  each("particles/flags", flags.size(), n);
+  each("particles/list_position", list_position.size(), n, true);
+  each("average/velocity_sum", velocity_sum.size(), n, true);
   each("pairs/first", first.size(), n + 1, true);
-  const auto j              = in.get_array<std::uint32_t>("pairs/j");
-  const auto image          = in.get_array<std::uint8_t>("pairs/image");
-  const auto state          = in.get_array<std::uint8_t>("pairs/state");
-  const auto spring         = in.get_array<V3>("pairs/spring");
-  const auto bridge         = in.get_array<double>("pairs/bridge");
-  pair_force                = in.get_array<V3>("pairs/force");
+
+  const auto        j       = in.get_array<std::uint32_t>("pairs/j");
+  const auto        image   = in.get_array<std::uint8_t>("pairs/image");
+  const auto        state   = in.get_array<std::uint8_t>("pairs/state");
+  const auto        spring  = in.get_array<V3>("pairs/spring");
+  const auto        bridge  = in.get_array<double>("pairs/bridge");
   const std::size_t n_pairs = j.size();
-  each("pairs/image", image.size(), n_pairs, false);
-  each("pairs/state", state.size(), n_pairs, false);
-  each("pairs/spring", spring.size(), n_pairs, false);
-  each("pairs/bridge", bridge.size(), n_pairs, false);
-  each("pairs/force", pair_force.size(), n_pairs, false);
+  each("pairs/image", image.size(), n_pairs);
+  each("pairs/state", state.size(), n_pairs);
+  each("pairs/spring", spring.size(), n_pairs);
+  each("pairs/bridge", bridge.size(), n_pairs);
+  each("pairs/force", pair_force.size(), n_pairs);
   if (!first.empty() && first.back() != n_pairs)
     throw InputError("DEM checkpoint " + in.source() + ": field 'pairs/first' ends at " +
                      std::to_string(first.back()) + ", not at the " + std::to_string(n_pairs) +
@@ -1523,11 +1489,6 @@ void Engine::load(CheckpointReader &in)
   sums[0].elastic  = in.get<double>("last_forces/elastic_energy");
   sums[0].contacts = in.get<std::uint64_t>("last_forces/contacts");
   sums[0].bridges  = in.get<std::uint64_t>("last_forces/bridges");
-
-  average_frame    = enum_field(in, "average/frame", average_frame_names());
-  velocity_samples = in.get<std::uint64_t>("average/samples");
-  velocity_sum     = in.get_array<V3>("average/velocity_sum");
-  each("average/velocity_sum", velocity_sum.size(), n, true);
   restore_derived_state();
 }
 

@@ -308,6 +308,10 @@ private:
   void   sort_particles(const std::vector<std::uint32_t> &order);
   void   update_partition();
   double interaction_range() const;
+  /** @brief Write (Fields = CheckpointWriter) or read the checkpoint fields that are one
+   * member each. */
+  template <class Fields, class Self>
+  static void plain_fields(Fields &f, Self &e);
   /** @brief The version 2 and 3 layouts (raw values in a fixed order). */
   void load_fixed_layout(std::istream &in, std::uint32_t version);
   /** @brief Owners, reverse index, thread buffers and partition of loaded pairs. */

@@ -93,7 +93,7 @@ struct EnergyReport
 
 /**
  * @brief The DEM engine: spheres with linked-cell Verlet lists (skin), velocity Verlet with
- * rotations, linear spring-dashpot contacts with tangential history, adhesion, liquid migration,
+ * rotations, contact laws chosen per force pass (contact_laws/), liquid migration,
  * periodic images and kinematic wall particles, multithreaded over a fixed number of threads.
  *
  * Particles are kept as structure of arrays and re-sorted by cell now and then for cache
@@ -112,7 +112,8 @@ public:
 
   /** @name Set-up */
   ///@{
-  /** @brief Contact law. Call before the first step. */
+  /** @brief Contact parameters; they select the contact laws of each force pass from the
+   * table (contact_laws/law_table.h). Set before the first step. */
   ContactParameters contact;
   /** @brief Periodic images (call periodicity.setup() after changing it). */
   Periodicity periodicity;

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <tuple>
 
 namespace granflow::solver
 {
@@ -313,47 +314,36 @@ void FullSolver::setup()
         if (cell->vertex(v).distance(corner) < 1e-9 * geometry.outer_radius)
           pinned = cell->vertex_dof_index(v, 3);
 
-  for (auto *c : {&nonzero_constraints, &zero_constraints})
-  {
-    c->clear();
-    c->reinit(locally_relevant);
-    c->merge(hanging_constraints);
-    for (const auto id : dirichlet_ids)
-    {
-      if (c == &nonzero_constraints)
-        VectorTools::interpolate_boundary_values(map, dofs, id, bc, *c, velocity_mask);
-      else
-        VectorTools::interpolate_boundary_values(map, dofs, id, zero, *c, velocity_mask);
-    }
-    for (const auto id : surface_ids)
-      VectorTools::interpolate_boundary_values(map, dofs, id, zero, *c, uz_mask);
-    if (pinned != numbers::invalid_dof_index && !c->is_constrained(pinned))
-      c->add_line(pinned);
-    c->close();
-  }
+  make_velocity_constraints(
+      map,
+      dofs,
+      locally_relevant,
+      hanging_constraints,
+      dirichlet_ids,
+      bc,
+      velocity_mask,
+      [&](AffineConstraints<double> &c)
+      {
+        for (const auto id : surface_ids)
+          VectorTools::interpolate_boundary_values(map, dofs, id, zero, c, uz_mask);
+        if (pinned != numbers::invalid_dof_index && !c.is_constrained(pinned))
+          c.add_line(pinned);
+      },
+      nonzero_boundary_constraints,
+      zero_boundary_constraints);
 
-  dirichlet_dofs      = DoFTools::extract_boundary_dofs(dofs, velocity_mask, dirichlet_ids);
-  const IndexSet rot  = DoFTools::extract_boundary_dofs(dofs, ut_mask, rotating_ids);
-  const IndexSet stat = DoFTools::extract_boundary_dofs(dofs, ut_mask, stationary_ids);
-  std::map<types::global_dof_index, Point<2>> support;
-  DoFTools::map_dofs_to_support_points(map, dofs, support);
-  rotating_weights.clear();
-  stationary_weights.clear();
-  for (const auto i : locally_owned)
-  {
-    const bool in_rot = rot.is_element(i), in_stat = stat.is_element(i);
-    if (!in_rot && !in_stat)
-      continue;
-    const double r = support.at(i)[0];
-    const double w = (in_rot && in_stat) ? 0.5 : 1.0;
-    if (in_rot)
-      rotating_weights[i] = w * r;
-    if (in_stat)
-      stationary_weights[i] = w * r;
-  }
+  // Boundary DoFs and their torque weights r_i (of the u_theta component).
+  dirichlet_dofs = DoFTools::extract_boundary_dofs(dofs, velocity_mask, dirichlet_ids);
+  reaction_weights.reinit(map,
+                          dofs,
+                          ut_mask,
+                          rotating_ids,
+                          stationary_ids,
+                          locally_owned,
+                          [](const Point<2> &x) { return x[0]; });
 
   BlockDynamicSparsityPattern dsp(relevant_partitioning);
-  DoFTools::make_sparsity_pattern(dofs, dsp, zero_constraints, false);
+  DoFTools::make_sparsity_pattern(dofs, dsp, zero_boundary_constraints, false);
   SparsityTools::distribute_sparsity_pattern(
       dsp, locally_owned, mpi_communicator, locally_relevant);
   system_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
@@ -404,7 +394,7 @@ void FullSolver::assemble(const LA::MPI::BlockVector &u,
   std::vector<Tensor<1, 2>>              grad_phi(n);
   for (unsigned int i = 0; i < n; ++i)
     comp[i] = fe.system_to_component_index(i).first;
-  const bool inertia = linearization != Linearization::stokes && density > 0.0;
+  const bool inertia = linearization != Linearization::newtonian && density > 0.0;
 
   for (const auto &cell : dofs.active_cell_iterators())
     if (cell->is_locally_owned())
@@ -436,7 +426,7 @@ void FullSolver::assemble(const LA::MPI::BlockVector &u,
           p_rheo += p_dyn;
         const bool p_clamped = p_rheo < 0.0;
         p_rheo               = std::max(p_rheo, 0.0);
-        if (linearization == Linearization::stokes)
+        if (linearization == Linearization::newtonian)
           v.eta = 1.0;
         else
           v = viscosity(gdot, p_rheo, x, floor);
@@ -535,11 +525,12 @@ void FullSolver::assemble(const LA::MPI::BlockVector &u,
         cell_rhs(i) = -cell_residual(i);
       if (assemble_matrix)
       {
-        zero_constraints.distribute_local_to_global(cell_matrix, cell_rhs, indices, matrix, rhs);
-        zero_constraints.distribute_local_to_global(cell_pmat, indices, pmat);
+        zero_boundary_constraints.distribute_local_to_global(
+            cell_matrix, cell_rhs, indices, matrix, rhs);
+        zero_boundary_constraints.distribute_local_to_global(cell_pmat, indices, pmat);
       }
       else
-        zero_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
+        zero_boundary_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
       hanging_constraints.distribute_local_to_global(cell_residual, indices, full);
     }
   if (assemble_matrix)
@@ -549,19 +540,6 @@ void FullSolver::assemble(const LA::MPI::BlockVector &u,
   }
   rhs.compress(VectorOperation::add);
   full.compress(VectorOperation::add);
-}
-
-
-
-double FullSolver::residual_ratio(const LA::MPI::BlockVector &rhs,
-                                  const LA::MPI::BlockVector &full) const
-{
-  double reaction2 = 0.0;
-  for (const auto i : dirichlet_dofs)
-    if (locally_owned.is_element(i))
-      reaction2 += full(i) * full(i);
-  reaction2 = Utilities::MPI::sum(reaction2, mpi_communicator);
-  return rhs.l2_norm() / (reaction2 > 0.0 ? std::sqrt(reaction2) : 1.0);
 }
 
 
@@ -623,7 +601,7 @@ unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
     throw ComputationError("the linear solver returned a non-finite Newton update; try a larger "
                            "'Rheology/Regularization/Strain rate floor' or more 'Nonlinear "
                            "solver/Picard iterations'.");
-  zero_constraints.distribute(x);
+  zero_boundary_constraints.distribute(x);
   return control.last_step();
 }
 
@@ -631,10 +609,25 @@ unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
 
 SolveStatistics FullSolver::solve(const bool warm_start)
 {
+  AssertThrow(viscosity, ExcMessage("FullSolver: no viscosity set."));
   last_stats = SolveStatistics();
+  // The step only has to bring the residual below the stage criterion: ask for a tenth of it
+  // in units of the boundary reactions; a non-finite residual ends the stage at once.
+  ContinuationOptions options;
+  options.name                        = "Newton (full mode)";
+  options.absolute_tolerance_fraction = 0.1;
+  options.stop_before_non_finite_step = true;
   try
   {
-    solve_stages(warm_start, last_stats);
+    solve_continuation<LA::MPI::BlockVector>(
+        *this,
+        {present_solution, system_rhs, full_residual, newton_update, have_solution},
+        nonlinear,
+        final_floor,
+        warm_start,
+        options,
+        pcout,
+        last_stats);
   }
   catch (const ComputationError &)
   {
@@ -646,139 +639,13 @@ SolveStatistics FullSolver::solve(const bool warm_start)
 
 
 
-void FullSolver::solve_stages(const bool warm_start, SolveStatistics &stats)
-{
-  AssertThrow(viscosity, ExcMessage("FullSolver: no viscosity set."));
-  Timer                timer;
-  LA::MPI::BlockVector owned(owned_partitioning, mpi_communicator);
-  LA::MPI::BlockVector evaluation_point(
-      owned_partitioning, relevant_partitioning, mpi_communicator);
-  LA::MPI::BlockVector trial_rhs(owned_partitioning, mpi_communicator),
-      trial_full(owned_partitioning, mpi_communicator);
-
-  auto log = [&](const IterationRecord &rec)
-  {
-    stats.history.push_back(rec);
-    pcout << "  stage " << rec.stage << "  gdot_0 " << std::setw(9) << std::setprecision(3)
-          << rec.strain_rate_floor << "  " << std::setw(9) << rec.kind << " " << std::setw(3)
-          << rec.iteration << "  residual " << std::setw(10) << std::setprecision(4) << rec.residual
-          << "  step " << std::setw(6) << rec.step_length << "  linear " << std::setw(4)
-          << rec.linear_iterations << "  t " << std::setprecision(3) << rec.time << " s"
-          << std::endl;
-  };
-
-  std::vector<double> floors;
-  if (!warm_start)
-    for (double f = nonlinear.continuation_start_floor; f > final_floor * (1.0 + 1e-12);
-         f *= nonlinear.continuation_factor)
-      floors.push_back(f);
-  floors.push_back(final_floor);
-
-  if (!warm_start || !have_solution)
-  {
-    owned = 0.0;
-    nonzero_constraints.distribute(owned);
-    present_solution = owned;
-    assemble(
-        present_solution, floors.front(), Linearization::stokes, true, system_rhs, full_residual);
-    const unsigned int its = solve_linear(newton_update, system_rhs, 0.0);
-    owned.add(1.0, newton_update);
-    nonzero_constraints.distribute(owned);
-    present_solution = owned;
-    stats.total_linear_iterations += its;
-    log({0, floors.front(), 0, "newtonian", 0.0, 1.0, its, timer.wall_time()});
-  }
-
-  double ratio = 0.0;
-  for (unsigned int stage = 0; stage < floors.size(); ++stage)
-  {
-    const double       floor     = floors[stage];
-    const bool         last      = stage + 1 == floors.size();
-    const double       tolerance = last ? nonlinear.tolerance : nonlinear.stage_tolerance;
-    const unsigned int n_picard  = (stage == 0 && !warm_start) ? nonlinear.picard_iterations : 0;
-    bool               stage_converged = false;
-    for (unsigned int it = 0; it <= n_picard + nonlinear.max_iterations; ++it)
-    {
-      const bool picard = it < n_picard;
-      assemble(present_solution,
-               floor,
-               picard ? Linearization::picard : Linearization::newton,
-               true,
-               system_rhs,
-               full_residual);
-      ratio = residual_ratio(system_rhs, full_residual);
-      if (!picard && ratio < tolerance)
-      {
-        stage_converged = true;
-        log({stage, floor, it, "converged", ratio, 0.0, 0, timer.wall_time()});
-        break;
-      }
-      if (it == n_picard + nonlinear.max_iterations || !std::isfinite(ratio))
-        break;
-      // The step only has to bring the residual below the stage criterion: ask for a tenth of
-      // it in units of the boundary reactions (ratio = ||R|| / ||reactions||).
-      const double       reactions = ratio > 0.0 ? system_rhs.l2_norm() / ratio : 0.0;
-      const unsigned int its =
-          solve_linear(newton_update, system_rhs, ratio, 0.1 * tolerance * reactions);
-      stats.total_linear_iterations += its;
-      const double norm0 = system_rhs.l2_norm();
-      double       alpha = 1.0;
-      while (true)
-      {
-        owned = present_solution;
-        owned.add(alpha, newton_update);
-        evaluation_point = owned;
-        if (!nonlinear.line_search)
-          break;
-        assemble(evaluation_point, floor, Linearization::newton, false, trial_rhs, trial_full);
-        const double norm = trial_rhs.l2_norm();
-        if (std::isfinite(norm) && norm <= (1.0 - 1e-4 * alpha) * norm0)
-          break;
-        if (alpha * 0.5 < nonlinear.min_step_length)
-          break;
-        alpha *= 0.5;
-      }
-      present_solution = evaluation_point;
-      if (picard)
-        ++stats.picard_iterations;
-      else
-        ++stats.newton_iterations;
-      log({stage, floor, it, picard ? "picard" : "newton", ratio, alpha, its, timer.wall_time()});
-    }
-    ++stats.stages;
-    if (!stage_converged)
-    {
-      std::ostringstream msg;
-      msg << "Newton (full mode) did not converge in continuation stage " << stage
-          << " (strain-rate floor " << floor << " 1/s): residual ratio " << ratio << " after "
-          << nonlinear.max_iterations << " iterations, criterion 'Nonlinear solver/"
-          << (last ? "Tolerance" : "Stage tolerance") << "' = " << tolerance
-          << ". Try more 'Nonlinear solver/Maximum iterations', a gentler 'Continuation "
-             "factor' (closer to 1), more 'Picard iterations', or a larger "
-             "'Rheology/Regularization/Strain rate floor'.";
-      stats.final_residual = ratio;
-      throw ComputationError(msg.str());
-    }
-  }
-  stats.converged      = true;
-  stats.final_residual = ratio;
-  have_solution        = true;
-}
-
-
-
 Torques FullSolver::torques() const
 {
   Torques              t;
   LA::MPI::BlockVector rhs(owned_partitioning, mpi_communicator),
       full(owned_partitioning, mpi_communicator);
   assemble(present_solution, final_floor, Linearization::newton, false, rhs, full);
-  for (const auto &[i, w] : rotating_weights)
-    t.rotating += full(i) * w;
-  for (const auto &[i, w] : stationary_weights)
-    t.stationary += full(i) * w;
-  t.rotating   = 2.0 * M_PI * Utilities::MPI::sum(t.rotating, mpi_communicator);
-  t.stationary = 2.0 * M_PI * Utilities::MPI::sum(t.stationary, mpi_communicator);
+  std::tie(t.rotating, t.stationary) = reaction_weights.moments(full, 2.0 * M_PI, mpi_communicator);
   // The face integral is the swirl solver's diagnostic; here the reactions are reported twice.
   t.rotating_flux = t.rotating;
   t.static_flux   = t.stationary;
@@ -848,51 +715,9 @@ void FullSolver::extract_swirl(DoFHandler<2> &scalar_dofs, LA::MPI::Vector &u_th
 
 double FullSolver::jacobian_check(const double floor, const double epsilon) const
 {
-  LA::MPI::BlockVector rhs(owned_partitioning, mpi_communicator),
-      full(owned_partitioning, mpi_communicator);
-  assemble(present_solution, floor, Linearization::newton, true, rhs, full);
-
-  auto zero_constrained = [&](LA::MPI::BlockVector &v)
-  {
-    for (const auto i : locally_owned)
-      if (zero_constraints.is_constrained(i))
-        v(i) = 0.0;
-    v.compress(VectorOperation::insert);
-  };
-  // Deterministic direction, zero at prescribed DoFs, conforming at hanging nodes.
-  LA::MPI::BlockVector direction(owned_partitioning, mpi_communicator);
-  for (const auto i : locally_owned)
-    direction(i) = std::sin(1.0 + 0.7 * static_cast<double>(i));
-  direction.compress(VectorOperation::insert);
-  zero_constraints.distribute(direction);
-
-  LA::MPI::BlockVector jd(owned_partitioning, mpi_communicator);
-  system_matrix.vmult(jd, direction);
-  zero_constrained(jd);
-
-  LA::MPI::BlockVector owned(owned_partitioning, mpi_communicator);
-  LA::MPI::BlockVector point(owned_partitioning, relevant_partitioning, mpi_communicator);
-  LA::MPI::BlockVector r_plus(owned_partitioning, mpi_communicator),
-      r_minus(owned_partitioning, mpi_communicator);
   // Step relative to the velocity (block 0): p_dyn in Pa is orders of magnitude larger and
   // would make the step, and the truncation error where gdot is small, that much larger.
-  const double h = epsilon * std::max(present_solution.block(0).linfty_norm(), 1e-300);
-  owned          = present_solution;
-  owned.add(h, direction);
-  point = owned;
-  assemble(point, floor, Linearization::newton, false, r_plus, full);
-  owned = present_solution;
-  owned.add(-h, direction);
-  point = owned;
-  assemble(point, floor, Linearization::newton, false, r_minus, full);
-  // rhs vectors hold -R: J d = -(rhs(u + h d) - rhs(u - h d)) / (2 h).
-  LA::MPI::BlockVector fd(owned_partitioning, mpi_communicator);
-  fd = r_minus;
-  fd.add(-1.0, r_plus);
-  fd *= 1.0 / (2.0 * h);
-  zero_constrained(fd);
-  const double norm = jd.l2_norm();
-  fd.add(-1.0, jd);
-  return fd.l2_norm() / std::max(norm, 1e-300);
+  return solver::jacobian_check<LA::MPI::BlockVector>(
+      *this, present_solution, floor, epsilon, present_solution.block(0).linfty_norm());
 }
 } // namespace granflow::solver

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solver/continuation_newton.h"
 #include "solver/flow_solver.h"
 #include "solver/linear_algebra.h"
 #include "solver/solver_parameters.h"
@@ -37,7 +38,7 @@ namespace granflow::solver
  * continuation in the strain-rate floor; FGMRES with the block preconditioner (AMG on the
  * velocity block, 1/eta-weighted pressure mass matrix for the Schur complement).
  */
-class FullSolver
+class FullSolver : private NewtonSystem<LA::MPI::BlockVector>
 {
 public:
   FullSolver(MPI_Comm                         communicator,
@@ -96,28 +97,42 @@ public:
   const dealii::DoFHandler<2>                           &dof_handler() const { return dofs; }
   const dealii::Mapping<2>                              &mapping() const { return map; }
   const LA::MPI::BlockVector &solution() const { return present_solution; }
-  MPI_Comm                    communicator() const { return mpi_communicator; }
+  MPI_Comm                    communicator() const override { return mpi_communicator; }
 
 private:
-  enum class Linearization
-  {
-    stokes, ///< eta = 1, no inertia: linear start
-    picard, ///< eta frozen, convection linearized
-    newton
-  };
-
-  void   assemble(const LA::MPI::BlockVector &u,
-                  double                      floor,
-                  Linearization               linearization,
-                  bool                        assemble_matrix,
-                  LA::MPI::BlockVector       &rhs,
-                  LA::MPI::BlockVector       &full) const;
-  double residual_ratio(const LA::MPI::BlockVector &rhs, const LA::MPI::BlockVector &full) const;
+  void         assemble(const LA::MPI::BlockVector &u,
+                        double                      floor,
+                        Linearization               linearization,
+                        bool                        assemble_matrix,
+                        LA::MPI::BlockVector       &rhs,
+                        LA::MPI::BlockVector       &full) const override;
   unsigned int solve_linear(LA::MPI::BlockVector       &x,
                             const LA::MPI::BlockVector &b,
                             double                      forcing,
-                            double                      absolute_tolerance = 0.0);
-  void         solve_stages(bool warm_start, SolveStatistics &stats);
+                            double                      absolute_tolerance) override;
+  void         apply_matrix(LA::MPI::BlockVector &y, const LA::MPI::BlockVector &x) const override
+  {
+    system_matrix.vmult(y, x);
+  }
+  LA::MPI::BlockVector owned_vector() const override
+  {
+    return LA::MPI::BlockVector(owned_partitioning, mpi_communicator);
+  }
+  LA::MPI::BlockVector ghosted_vector() const override
+  {
+    return LA::MPI::BlockVector(owned_partitioning, relevant_partitioning, mpi_communicator);
+  }
+  const dealii::IndexSet &owned_dofs() const override { return locally_owned; }
+  const dealii::IndexSet &prescribed_dofs() const override { return dirichlet_dofs; }
+  const dealii::AffineConstraints<double> &nonzero_constraints() const override
+  {
+    return nonzero_boundary_constraints;
+  }
+  const dealii::AffineConstraints<double> &zero_constraints() const override
+  {
+    return zero_boundary_constraints;
+  }
+
 
   MPI_Comm                                        mpi_communicator;
   CellGeometry                                    geometry;
@@ -143,9 +158,10 @@ private:
 
   std::vector<dealii::IndexSet>     owned_partitioning, relevant_partitioning;
   dealii::IndexSet                  locally_owned, locally_relevant;
-  dealii::AffineConstraints<double> hanging_constraints, zero_constraints, nonzero_constraints;
-  std::map<dealii::types::global_dof_index, double> rotating_weights, stationary_weights;
-  dealii::IndexSet                                  dirichlet_dofs;
+  dealii::AffineConstraints<double> hanging_constraints, zero_boundary_constraints,
+      nonzero_boundary_constraints;
+  ReactionWeights  reaction_weights;
+  dealii::IndexSet dirichlet_dofs;
 
   LA::MPI::BlockSparseMatrix system_matrix, preconditioner_matrix;
   LA::MPI::BlockVector       present_solution; // ghosted

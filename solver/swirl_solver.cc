@@ -26,6 +26,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <tuple>
 
 namespace granflow::solver
 {
@@ -178,49 +179,30 @@ void SwirlSolver::setup()
   hanging_constraints.close();
 
   AssertThrow(boundary_velocity, ExcMessage("SwirlSolver: no boundary velocity set."));
-  const ScalarFunctionFromFunctionObject<2>         bc(boundary_velocity);
-  const Functions::ZeroFunction<2>                  zero;
-  std::map<types::boundary_id, const Function<2> *> nonzero_map, zero_map;
-  for (const auto id : dirichlet_ids)
-  {
-    nonzero_map[id] = &bc;
-    zero_map[id]    = &zero;
-  }
-  nonzero_constraints.clear();
-  nonzero_constraints.reinit(locally_relevant);
-  nonzero_constraints.merge(hanging_constraints);
-  VectorTools::interpolate_boundary_values(map, dofs, nonzero_map, nonzero_constraints);
-  nonzero_constraints.close();
-  zero_constraints.clear();
-  zero_constraints.reinit(locally_relevant);
-  zero_constraints.merge(hanging_constraints);
-  VectorTools::interpolate_boundary_values(map, dofs, zero_map, zero_constraints);
-  zero_constraints.close();
+  const ScalarFunctionFromFunctionObject<2> bc(boundary_velocity);
+  make_velocity_constraints(map,
+                            dofs,
+                            locally_relevant,
+                            hanging_constraints,
+                            dirichlet_ids,
+                            bc,
+                            ComponentMask(),
+                            {},
+                            nonzero_boundary_constraints,
+                            zero_boundary_constraints);
 
-  // Boundary DoFs and their torque weights r_i (1 for the planar forces; a DoF on both kinds of
-  // boundary, the split vertex, counts half for each).
-  dirichlet_dofs      = DoFTools::extract_boundary_dofs(dofs, ComponentMask(), dirichlet_ids);
-  const IndexSet rot  = DoFTools::extract_boundary_dofs(dofs, ComponentMask(), rotating_ids);
-  const IndexSet stat = DoFTools::extract_boundary_dofs(dofs, ComponentMask(), stationary_ids);
-  std::map<types::global_dof_index, Point<2>> support;
-  DoFTools::map_dofs_to_support_points(map, dofs, support);
-  rotating_weights.clear();
-  stationary_weights.clear();
-  for (const auto i : locally_owned)
-  {
-    const bool in_rot = rot.is_element(i), in_stat = stat.is_element(i);
-    if (!in_rot && !in_stat)
-      continue;
-    const double r = volume_weight(support.at(i));
-    const double w = (in_rot && in_stat) ? 0.5 : 1.0;
-    if (in_rot)
-      rotating_weights[i] = w * r;
-    if (in_stat)
-      stationary_weights[i] = w * r;
-  }
+  // Boundary DoFs and their torque weights r_i (1 for the planar forces).
+  dirichlet_dofs = DoFTools::extract_boundary_dofs(dofs, ComponentMask(), dirichlet_ids);
+  reaction_weights.reinit(map,
+                          dofs,
+                          ComponentMask(),
+                          rotating_ids,
+                          stationary_ids,
+                          locally_owned,
+                          [this](const Point<2> &x) { return volume_weight(x); });
 
   DynamicSparsityPattern dsp(locally_relevant);
-  DoFTools::make_sparsity_pattern(dofs, dsp, zero_constraints, false);
+  DoFTools::make_sparsity_pattern(dofs, dsp, zero_boundary_constraints, false);
   SparsityTools::distribute_sparsity_pattern(
       dsp, locally_owned, mpi_communicator, locally_relevant);
   system_matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
@@ -312,14 +294,14 @@ void SwirlSolver::assemble(const LA::MPI::Vector &u,
       for (unsigned int i = 0; i < n; ++i)
         cell_rhs(i) = -cell_residual(i);
       if (assemble_matrix)
-        zero_constraints.distribute_local_to_global(
+        zero_boundary_constraints.distribute_local_to_global(
             cell_matrix,
             cell_rhs,
             indices,
             const_cast<LA::MPI::SparseMatrix &>(system_matrix),
             rhs);
       else
-        zero_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
+        zero_boundary_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
       hanging_constraints.distribute_local_to_global(cell_residual, indices, full);
     }
   if (assemble_matrix)
@@ -330,26 +312,17 @@ void SwirlSolver::assemble(const LA::MPI::Vector &u,
 
 
 
-double SwirlSolver::residual_ratio(const LA::MPI::Vector &rhs, const LA::MPI::Vector &full) const
-{
-  double reaction2 = 0.0;
-  for (const auto i : dirichlet_dofs)
-    if (locally_owned.is_element(i))
-      reaction2 += full[i] * full[i];
-  reaction2             = Utilities::MPI::sum(reaction2, mpi_communicator);
-  const double interior = rhs.l2_norm();
-  return interior / (reaction2 > 0.0 ? std::sqrt(reaction2) : 1.0);
-}
-
-
-
-unsigned int
-SwirlSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b, const double forcing)
+unsigned int SwirlSolver::solve_linear(LA::MPI::Vector       &x,
+                                       const LA::MPI::Vector &b,
+                                       const double           forcing,
+                                       const double           absolute_tolerance)
 {
   x = 0.0;
   // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence.
   const double tolerance =
-      std::max(std::max(linear.relative_tolerance, std::min(1e-3, forcing)) * b.l2_norm(), 1e-300);
+      std::max({std::max(linear.relative_tolerance, std::min(1e-3, forcing)) * b.l2_norm(),
+                absolute_tolerance,
+                1e-300});
   SolverControl control(linear.max_iterations, tolerance);
   try
   {
@@ -396,7 +369,7 @@ SwirlSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b, const do
     throw ComputationError("the linear solver returned a non-finite Newton update; try a larger "
                            "'Rheology/Regularization/Strain rate floor' or more 'Nonlinear "
                            "solver/Picard iterations'.");
-  zero_constraints.distribute(x);
+  zero_boundary_constraints.distribute(x);
   return control.last_step();
 }
 
@@ -404,10 +377,19 @@ SwirlSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b, const do
 
 SolveStatistics SwirlSolver::solve(const bool warm_start)
 {
+  AssertThrow(viscosity, ExcMessage("SwirlSolver: no viscosity set."));
   last_stats = SolveStatistics();
   try
   {
-    solve_stages(warm_start, last_stats);
+    solve_continuation<LA::MPI::Vector>(
+        *this,
+        {present_solution, system_rhs, full_residual, newton_update, have_solution},
+        nonlinear,
+        final_floor,
+        warm_start,
+        ContinuationOptions(),
+        pcout,
+        last_stats);
   }
   catch (const ComputationError &)
   {
@@ -419,184 +401,44 @@ SolveStatistics SwirlSolver::solve(const bool warm_start)
 
 
 
-void SwirlSolver::solve_stages(const bool warm_start, SolveStatistics &stats)
-{
-  AssertThrow(viscosity, ExcMessage("SwirlSolver: no viscosity set."));
-  Timer timer;
-
-  LA::MPI::Vector owned(locally_owned, mpi_communicator);
-  LA::MPI::Vector evaluation_point(locally_owned, locally_relevant, mpi_communicator);
-  LA::MPI::Vector trial_rhs(locally_owned, mpi_communicator),
-      trial_full(locally_owned, mpi_communicator);
-
-  auto log = [&](const IterationRecord &rec)
-  {
-    stats.history.push_back(rec);
-    pcout << "  stage " << rec.stage << "  gdot_0 " << std::setw(9) << std::setprecision(3)
-          << rec.strain_rate_floor << "  " << std::setw(9) << rec.kind << " " << std::setw(3)
-          << rec.iteration << "  residual " << std::setw(10) << std::setprecision(4) << rec.residual
-          << "  step " << std::setw(6) << rec.step_length << "  linear " << std::setw(4)
-          << rec.linear_iterations << "  t " << std::setprecision(3) << rec.time << " s"
-          << std::endl;
-  };
-
-  // Strain-rate floors of the continuation, from the start value down to the requested one.
-  std::vector<double> floors;
-  if (!warm_start)
-    for (double f = nonlinear.continuation_start_floor; f > final_floor * (1.0 + 1e-12);
-         f *= nonlinear.continuation_factor)
-      floors.push_back(f);
-  floors.push_back(final_floor);
-
-  if (!warm_start || !have_solution)
-  {
-    // Newtonian start (eta = 1): one linear solve from the lifted boundary values.
-    owned = 0.0;
-    nonzero_constraints.distribute(owned);
-    present_solution = owned;
-    assemble(present_solution,
-             floors.front(),
-             Linearization::newtonian,
-             true,
-             system_rhs,
-             full_residual);
-    const unsigned int its = solve_linear(newton_update, system_rhs, 0.0);
-    owned.add(1.0, newton_update);
-    nonzero_constraints.distribute(owned);
-    present_solution = owned;
-    stats.total_linear_iterations += its;
-    log({0, floors.front(), 0, "newtonian", 0.0, 1.0, its, timer.wall_time()});
-  }
-
-  double ratio = 0.0;
-  for (unsigned int stage = 0; stage < floors.size(); ++stage)
-  {
-    const double       floor     = floors[stage];
-    const bool         last      = stage + 1 == floors.size();
-    const double       tolerance = last ? nonlinear.tolerance : nonlinear.stage_tolerance;
-    const unsigned int n_picard  = (stage == 0 && !warm_start) ? nonlinear.picard_iterations : 0;
-    bool               stage_converged = false;
-    for (unsigned int it = 0; it <= n_picard + nonlinear.max_iterations; ++it)
-    {
-      const bool picard = it < n_picard;
-      assemble(present_solution,
-               floor,
-               picard ? Linearization::picard : Linearization::newton,
-               true,
-               system_rhs,
-               full_residual);
-      ratio = residual_ratio(system_rhs, full_residual);
-      if (!picard && ratio < tolerance)
-      {
-        stage_converged = true;
-        log({stage, floor, it, "converged", ratio, 0.0, 0, timer.wall_time()});
-        break;
-      }
-      if (it == n_picard + nonlinear.max_iterations)
-        break;
-      const unsigned int its = solve_linear(newton_update, system_rhs, ratio);
-      stats.total_linear_iterations += its;
-
-      // Backtracking line search on the interior residual (Armijo).
-      const double norm0 = system_rhs.l2_norm();
-      double       alpha = 1.0;
-      while (true)
-      {
-        owned = present_solution;
-        owned.add(alpha, newton_update);
-        evaluation_point = owned;
-        if (!nonlinear.line_search)
-          break;
-        assemble(evaluation_point, floor, Linearization::newton, false, trial_rhs, trial_full);
-        const double norm = trial_rhs.l2_norm();
-        if (std::isfinite(norm) && norm <= (1.0 - 1e-4 * alpha) * norm0)
-          break;
-        if (alpha * 0.5 < nonlinear.min_step_length)
-          break;
-        alpha *= 0.5;
-      }
-      present_solution = evaluation_point;
-      if (picard)
-        ++stats.picard_iterations;
-      else
-        ++stats.newton_iterations;
-      log({stage, floor, it, picard ? "picard" : "newton", ratio, alpha, its, timer.wall_time()});
-      if (!std::isfinite(ratio))
-        break;
-    }
-    ++stats.stages;
-    if (!stage_converged)
-    {
-      std::ostringstream msg;
-      msg << "Newton did not converge in continuation stage " << stage << " (strain-rate floor "
-          << floor << " 1/s): residual ratio " << ratio << " after " << nonlinear.max_iterations
-          << " iterations, criterion 'Nonlinear "
-          << "solver/" << (last ? "Tolerance" : "Stage tolerance") << "' = " << tolerance
-          << ". Try more 'Nonlinear solver/Maximum iterations', a gentler 'Continuation "
-             "factor' (closer to 1), more 'Picard iterations', or a larger "
-             "'Rheology/Regularization/Strain rate floor'.";
-      stats.final_residual = ratio;
-      have_solution        = false;
-      throw ComputationError(msg.str());
-    }
-  }
-  stats.converged      = true;
-  stats.final_residual = ratio;
-  have_solution        = true;
-}
-
-
-
 Torques SwirlSolver::torques() const
 {
   Torques t;
   // Reactions: R_i at the prescribed DoFs is the discrete boundary traction moment.
   LA::MPI::Vector rhs(locally_owned, mpi_communicator), full(locally_owned, mpi_communicator);
   assemble(present_solution, final_floor, Linearization::newton, false, rhs, full);
-  for (const auto &[i, w] : rotating_weights)
-    t.rotating += full[i] * w;
-  for (const auto &[i, w] : stationary_weights)
-    t.stationary += full[i] * w;
   // Full 2 pi cell; planar: per unit length in y.
   const double cell_factor = coordinates == CoordinateSystem::axisymmetric ? 2.0 * M_PI : 1.0;
-  t.rotating               = cell_factor * Utilities::MPI::sum(t.rotating, mpi_communicator);
-  t.stationary             = cell_factor * Utilities::MPI::sum(t.stationary, mpi_communicator);
+  std::tie(t.rotating, t.stationary) =
+      reaction_weights.moments(full, cell_factor, mpi_communicator);
 
   // Face integral 2 pi int r^2 (s . n) dl, s = eta_s g(u) (planar: int s . n dl).
-  const QGauss<1>           face_quadrature(fe.degree + 1);
-  FEFaceValues<2>           fv(map,
-                     fe,
-                     face_quadrature,
-                     update_values | update_gradients | update_quadrature_points |
-                         update_JxW_values | update_normal_vectors);
-  std::vector<double>       u_q(face_quadrature.size());
-  std::vector<Tensor<1, 2>> grad_q(face_quadrature.size());
-  for (const auto &cell : dofs.active_cell_iterators())
-    if (cell->is_locally_owned())
-      for (const auto f : cell->face_indices())
-        if (cell->face(f)->at_boundary())
+  const unsigned int        n_q = fe.degree + 1;
+  std::vector<double>       u_q(n_q);
+  std::vector<Tensor<1, 2>> grad_q(n_q);
+  std::tie(t.rotating_flux, t.static_flux) = boundary_face_integrals(
+      map,
+      dofs,
+      n_q,
+      rotating_ids,
+      stationary_ids,
+      cell_factor,
+      [&](const FEFaceValues<2> &fv)
+      {
+        fv.get_function_values(present_solution, u_q);
+        fv.get_function_gradients(present_solution, grad_q);
+        double sum = 0.0;
+        for (unsigned int q = 0; q < u_q.size(); ++q)
         {
-          const auto id     = cell->face(f)->boundary_id();
-          const bool is_rot = rotating_ids.count(id) > 0, is_stat = stationary_ids.count(id) > 0;
-          if (!is_rot && !is_stat)
-            continue;
-          fv.reinit(cell, f);
-          fv.get_function_values(present_solution, u_q);
-          fv.get_function_gradients(present_solution, grad_q);
-          double sum = 0.0;
-          for (unsigned int q = 0; q < u_q.size(); ++q)
-          {
-            const Point<2>    &x = fv.quadrature_point(q);
-            const Tensor<1, 2> g = shear_vector(x, u_q[q], grad_q[q]);
-            const double       eta =
-                viscosity(0.5 * g.norm(), pressure_function(x[1]), x, final_floor).eta;
-            const double arm = volume_weight(x) * volume_weight(x);
-            sum += arm * eta * (g * fv.normal_vector(q)) * fv.JxW(q);
-          }
-          (is_rot ? t.rotating_flux : t.static_flux) += cell_factor * sum;
+          const Point<2>    &x = fv.quadrature_point(q);
+          const Tensor<1, 2> g = shear_vector(x, u_q[q], grad_q[q]);
+          const double eta = viscosity(0.5 * g.norm(), pressure_function(x[1]), x, final_floor).eta;
+          const double arm = volume_weight(x) * volume_weight(x);
+          sum += arm * eta * (g * fv.normal_vector(q)) * fv.JxW(q);
         }
-  t.rotating_flux = Utilities::MPI::sum(t.rotating_flux, mpi_communicator);
-  t.static_flux   = Utilities::MPI::sum(t.static_flux, mpi_communicator);
+        return sum;
+      },
+      mpi_communicator);
   return t;
 }
 
@@ -632,16 +474,6 @@ double SwirlSolver::l2_error(const Function<2>                           &exact,
 
 
 
-void SwirlSolver::zero_constrained_entries(LA::MPI::Vector &v) const
-{
-  for (const auto i : locally_owned)
-    if (zero_constraints.is_constrained(i))
-      v[i] = 0.0;
-  v.compress(VectorOperation::insert);
-}
-
-
-
 void SwirlSolver::for_each_quadrature_point(const QuadraturePointVisitor &visit) const
 {
   const QGauss<2>           quadrature(fe.degree + 1);
@@ -670,40 +502,7 @@ void SwirlSolver::for_each_quadrature_point(const QuadraturePointVisitor &visit)
 
 double SwirlSolver::jacobian_check(const double floor, const double epsilon) const
 {
-  LA::MPI::Vector rhs(locally_owned, mpi_communicator), full(locally_owned, mpi_communicator);
-  assemble(present_solution, floor, Linearization::newton, true, rhs, full);
-
-  // Deterministic direction, zero at prescribed DoFs, conforming at hanging nodes.
-  LA::MPI::Vector direction(locally_owned, mpi_communicator);
-  for (const auto i : locally_owned)
-    direction[i] = std::sin(1.0 + 0.7 * static_cast<double>(i));
-  direction.compress(VectorOperation::insert);
-  zero_constraints.distribute(direction);
-
-  LA::MPI::Vector jd(locally_owned, mpi_communicator);
-  system_matrix.vmult(jd, direction);
-  zero_constrained_entries(jd);
-
-  LA::MPI::Vector owned(locally_owned, mpi_communicator);
-  LA::MPI::Vector point(locally_owned, locally_relevant, mpi_communicator);
-  LA::MPI::Vector r_plus(locally_owned, mpi_communicator), r_minus(locally_owned, mpi_communicator);
-  const double    h = epsilon * std::max(present_solution.linfty_norm(), 1e-300);
-  owned             = present_solution;
-  owned.add(h, direction);
-  point = owned;
-  assemble(point, floor, Linearization::newton, false, r_plus, full);
-  owned = present_solution;
-  owned.add(-h, direction);
-  point = owned;
-  assemble(point, floor, Linearization::newton, false, r_minus, full);
-  // rhs vectors hold -R: J d = -(rhs(u + h d) - rhs(u - h d)) / (2 h).
-  LA::MPI::Vector fd(locally_owned, mpi_communicator);
-  fd = r_minus;
-  fd.add(-1.0, r_plus);
-  fd *= 1.0 / (2.0 * h);
-  zero_constrained_entries(fd);
-  const double norm = jd.l2_norm();
-  fd.add(-1.0, jd);
-  return fd.l2_norm() / std::max(norm, 1e-300);
+  return solver::jacobian_check<LA::MPI::Vector>(
+      *this, present_solution, floor, epsilon, present_solution.linfty_norm());
 }
 } // namespace granflow::solver

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solver/continuation_newton.h"
 #include "solver/flow_solver.h"
 #include "solver/linear_algebra.h"
 #include "solver/solver_parameters.h"
@@ -39,7 +40,7 @@ namespace granflow::solver
  * weak form with g(u) = grad u and weight 1; gdot = |grad v_y| / 2. "Torques" are then the
  * forces per unit length in y [N/m] on the prescribed boundaries.
  */
-class SwirlSolver
+class SwirlSolver : private NewtonSystem<LA::MPI::Vector>
 {
 public:
   /** @brief Points of the half plane: (r, z) with the r weight, or planar (x, z). */
@@ -155,35 +156,45 @@ public:
   /** @brief The rheology pressure at height @p z. */
   double pressure(double z) const { return pressure_function(z); }
   /** @brief The MPI communicator. */
-  MPI_Comm communicator() const { return mpi_communicator; }
+  MPI_Comm communicator() const override { return mpi_communicator; }
 
 private:
-  enum class Linearization
-  {
-    newtonian, ///< eta = 1: linear start
-    picard,    ///< eta frozen at the present solution
-    newton     ///< full Jacobian
-  };
-
   /** @brief Residual (interior into @p rhs as -R, all into @p full) and optionally the matrix. */
   void assemble(const LA::MPI::Vector &evaluation_point,
                 double                 floor,
                 Linearization          linearization,
                 bool                   assemble_matrix,
                 LA::MPI::Vector       &rhs,
-                LA::MPI::Vector       &full) const;
+                LA::MPI::Vector       &full) const override;
 
-  /** @brief ||interior residual|| / ||reaction||, from the two assembled vectors. */
-  double residual_ratio(const LA::MPI::Vector &rhs, const LA::MPI::Vector &full) const;
+  /** @brief Solve system_matrix x = b (CG + AMG or direct); returns iterations. */
+  unsigned int solve_linear(LA::MPI::Vector       &x,
+                            const LA::MPI::Vector &b,
+                            double                 forcing,
+                            double                 absolute_tolerance) override;
 
-  /** @brief The continuation stages of solve(), recording into @p stats. */
-  void solve_stages(bool warm_start, SolveStatistics &stats);
-
-  /** @brief Set the entries of constrained DoFs to zero. */
-  void zero_constrained_entries(LA::MPI::Vector &v) const;
-
-  /** @brief Solve system_matrix x = b; returns iterations. */
-  unsigned int solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b, double forcing);
+  void apply_matrix(LA::MPI::Vector &y, const LA::MPI::Vector &x) const override
+  {
+    system_matrix.vmult(y, x);
+  }
+  LA::MPI::Vector owned_vector() const override
+  {
+    return LA::MPI::Vector(locally_owned, mpi_communicator);
+  }
+  LA::MPI::Vector ghosted_vector() const override
+  {
+    return LA::MPI::Vector(locally_owned, locally_relevant, mpi_communicator);
+  }
+  const dealii::IndexSet &owned_dofs() const override { return locally_owned; }
+  const dealii::IndexSet &prescribed_dofs() const override { return dirichlet_dofs; }
+  const dealii::AffineConstraints<double> &nonzero_constraints() const override
+  {
+    return nonzero_boundary_constraints;
+  }
+  const dealii::AffineConstraints<double> &zero_constraints() const override
+  {
+    return zero_boundary_constraints;
+  }
 
   /** @brief Volume weight of the half plane at @p x: r (axisymmetric) or 1. */
   double volume_weight(const dealii::Point<2> &x) const;
@@ -214,9 +225,10 @@ private:
   std::function<double(const dealii::Point<2> &)> body_force;
 
   dealii::IndexSet                  locally_owned, locally_relevant;
-  dealii::AffineConstraints<double> hanging_constraints, zero_constraints, nonzero_constraints;
-  std::map<dealii::types::global_dof_index, double> rotating_weights, stationary_weights;
-  dealii::IndexSet                                  dirichlet_dofs;
+  dealii::AffineConstraints<double> hanging_constraints, zero_boundary_constraints,
+      nonzero_boundary_constraints;
+  ReactionWeights  reaction_weights;
+  dealii::IndexSet dirichlet_dofs;
 
   LA::MPI::SparseMatrix system_matrix;
   LA::MPI::Vector       present_solution; // ghosted

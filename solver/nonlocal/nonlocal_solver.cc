@@ -25,6 +25,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <tuple>
 
 namespace granflow::solver::nonlocal
 {
@@ -118,45 +119,28 @@ void NonlocalSolver::setup()
   DoFTools::make_hanging_node_constraints(dofs, hanging_constraints);
   hanging_constraints.close();
 
-  const VelocityOnly                                bc(boundary_velocity);
-  const Functions::ZeroFunction<2>                  zero(2);
-  std::map<types::boundary_id, const Function<2> *> nonzero_map, zero_map;
-  for (const auto id : dirichlet_ids)
-  {
-    nonzero_map[id] = &bc;
-    zero_map[id]    = &zero;
-  }
-  nonzero_constraints.clear();
-  nonzero_constraints.reinit(locally_relevant);
-  nonzero_constraints.merge(hanging_constraints);
-  VectorTools::interpolate_boundary_values(map, dofs, nonzero_map, nonzero_constraints, u_mask);
-  nonzero_constraints.close();
-  zero_constraints.clear();
-  zero_constraints.reinit(locally_relevant);
-  zero_constraints.merge(hanging_constraints);
-  VectorTools::interpolate_boundary_values(map, dofs, zero_map, zero_constraints, u_mask);
-  zero_constraints.close();
+  const VelocityOnly bc(boundary_velocity);
+  make_velocity_constraints(map,
+                            dofs,
+                            locally_relevant,
+                            hanging_constraints,
+                            dirichlet_ids,
+                            bc,
+                            u_mask,
+                            {},
+                            nonzero_constraints,
+                            zero_constraints);
 
-  // Torque weights r_i of the prescribed velocity DoFs (half each for a DoF on both kinds).
-  dirichlet_dofs      = DoFTools::extract_boundary_dofs(dofs, u_mask, dirichlet_ids);
-  const IndexSet rot  = DoFTools::extract_boundary_dofs(dofs, u_mask, rotating_ids);
-  const IndexSet stat = DoFTools::extract_boundary_dofs(dofs, u_mask, stationary_ids);
-  std::map<types::global_dof_index, Point<2>> support;
-  DoFTools::map_dofs_to_support_points(map, dofs, support);
-  rotating_weights.clear();
-  stationary_weights.clear();
-  for (const auto i : locally_owned)
-  {
-    const bool in_rot = rot.is_element(i), in_stat = stat.is_element(i);
-    if (!in_rot && !in_stat)
-      continue;
-    const double r = geom == Geometry::axisymmetric ? support.at(i)[0] : 1.0;
-    const double w = (in_rot && in_stat) ? 0.5 : 1.0;
-    if (in_rot)
-      rotating_weights[i] = w * r;
-    if (in_stat)
-      stationary_weights[i] = w * r;
-  }
+  // Torque weights r_i of the prescribed velocity DoFs.
+  dirichlet_dofs = DoFTools::extract_boundary_dofs(dofs, u_mask, dirichlet_ids);
+  reaction_weights.reinit(map,
+                          dofs,
+                          u_mask,
+                          rotating_ids,
+                          stationary_ids,
+                          locally_owned,
+                          [this](const Point<2> &x)
+                          { return geom == Geometry::axisymmetric ? x[0] : 1.0; });
 
   DynamicSparsityPattern dsp(locally_relevant);
   DoFTools::make_sparsity_pattern(dofs, dsp, zero_constraints, false);
@@ -782,54 +766,41 @@ Torques NonlocalSolver::torques() const
   Torques         t;
   LA::MPI::Vector rhs(locally_owned, mpi_communicator), full(locally_owned, mpi_communicator);
   assemble(present_solution, Linearization::newton, false, rhs, full, nullptr);
-  for (const auto &[i, w] : rotating_weights)
-    t.rotating += full[i] * w;
-  for (const auto &[i, w] : stationary_weights)
-    t.stationary += full[i] * w;
-  const bool   axisymmetric = geom == Geometry::axisymmetric;
-  const double factor       = axisymmetric ? 2.0 * M_PI : 1.0;
-  t.rotating                = factor * Utilities::MPI::sum(t.rotating, mpi_communicator);
-  t.stationary              = factor * Utilities::MPI::sum(t.stationary, mpi_communicator);
+  const bool   axisymmetric          = geom == Geometry::axisymmetric;
+  const double factor                = axisymmetric ? 2.0 * M_PI : 1.0;
+  std::tie(t.rotating, t.stationary) = reaction_weights.moments(full, factor, mpi_communicator);
 
   // Face integral factor int r^2 s . n dl with s = eta G(u).
-  const QGauss<1>                  face_quadrature(fe.degree + 1);
-  FEFaceValues<2>                  fv(map,
-                     fe,
-                     face_quadrature,
-                     update_values | update_gradients | update_quadrature_points |
-                         update_JxW_values | update_normal_vectors);
   const FEValuesExtractors::Scalar u_ex(0), g_ex(1);
-  const unsigned int               nq = face_quadrature.size();
+  const unsigned int               nq = fe.degree + 1;
   std::vector<double>              u_q(nq), g_q(nq);
   std::vector<Tensor<1, 2>>        du_q(nq);
-  for (const auto &cell : dofs.active_cell_iterators())
-    if (cell->is_locally_owned())
-      for (const auto f : cell->face_indices())
-        if (cell->face(f)->at_boundary())
+  std::tie(t.rotating_flux, t.static_flux) = boundary_face_integrals(
+      map,
+      dofs,
+      nq,
+      rotating_ids,
+      stationary_ids,
+      factor,
+      [&](const FEFaceValues<2> &fv)
+      {
+        fv[u_ex].get_function_values(present_solution, u_q);
+        fv[u_ex].get_function_gradients(present_solution, du_q);
+        fv[g_ex].get_function_values(present_solution, g_q);
+        double sum = 0.0;
+        for (unsigned int q = 0; q < nq; ++q)
         {
-          const auto id     = cell->face(f)->boundary_id();
-          const bool is_rot = rotating_ids.count(id) > 0, is_stat = stationary_ids.count(id) > 0;
-          if (!is_rot && !is_stat)
-            continue;
-          fv.reinit(cell, f);
-          fv[u_ex].get_function_values(present_solution, u_q);
-          fv[u_ex].get_function_gradients(present_solution, du_q);
-          fv[g_ex].get_function_values(present_solution, g_q);
-          double sum = 0.0;
-          for (unsigned int q = 0; q < nq; ++q)
-          {
-            const Point<2> &x = fv.quadrature_point(q);
-            const double    r = axisymmetric ? x[0] : 1.0;
-            Tensor<1, 2>    G = du_q[q];
-            if (axisymmetric)
-              G[0] -= u_q[q] / r;
-            const auto p = fluidity.evaluate(0.5 * G.norm(), g_q[q], pressure_function(x));
-            sum += r * r * p.eta * (G * fv.normal_vector(q)) * fv.JxW(q);
-          }
-          (is_rot ? t.rotating_flux : t.static_flux) += factor * sum;
+          const Point<2> &x = fv.quadrature_point(q);
+          const double    r = axisymmetric ? x[0] : 1.0;
+          Tensor<1, 2>    G = du_q[q];
+          if (axisymmetric)
+            G[0] -= u_q[q] / r;
+          const auto p = fluidity.evaluate(0.5 * G.norm(), g_q[q], pressure_function(x));
+          sum += r * r * p.eta * (G * fv.normal_vector(q)) * fv.JxW(q);
         }
-  t.rotating_flux = Utilities::MPI::sum(t.rotating_flux, mpi_communicator);
-  t.static_flux   = Utilities::MPI::sum(t.static_flux, mpi_communicator);
+        return sum;
+      },
+      mpi_communicator);
   return t;
 }
 

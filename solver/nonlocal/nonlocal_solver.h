@@ -4,6 +4,7 @@
 #include "solver/linear_algebra.h"
 #include "solver/nonlocal/fluidity_model.h"
 #include "solver/nonlocal/nonlocal_parameters.h"
+#include "solver/reactions.h"
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/index_set.h>
@@ -189,7 +190,7 @@ private:
   dealii::IndexSet                  locally_owned, locally_relevant;
   dealii::IndexSet                  u_dofs, dirichlet_dofs;
   dealii::AffineConstraints<double> hanging_constraints, zero_constraints, nonzero_constraints;
-  std::map<dealii::types::global_dof_index, double> rotating_weights, stationary_weights;
+  ReactionWeights                   reaction_weights;
 
   LA::MPI::SparseMatrix system_matrix;
   LA::MPI::Vector       present_solution; // ghosted

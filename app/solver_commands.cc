@@ -49,7 +49,7 @@ void plot_band(const std::string              &who,
 void declare_solve_parameters(dealii::ParameterHandler &prm)
 {
 #ifdef GRANFLOW_WITH_NONLOCAL
-  // adds `subsection Nonlocal solver` for Rheology/Model = nonlocal
+  // adds `subsection Nonlocal solver` for Flow model = nonlocal
   solver::nonlocal::declare_nonlocal_solve_parameters(prm);
 #else
   solver::SolverParameters::declare_parameters(prm);
@@ -80,7 +80,7 @@ void add_solver_commands(CLI::App &app)
           if (parameters.cell == solver::SolverParameters::Cell::planar)
             solver::solve_planar_split_bottom(parameters, prm, options->input, MPI_COMM_WORLD);
 #ifdef GRANFLOW_WITH_NONLOCAL
-          else if (parameters.rheology.is_nonlocal())
+          else if (parameters.flow_model == solver::SolverParameters::FlowModel::nonlocal)
             solver::nonlocal::solve_split_bottom_nonlocal(
                 parameters, prm, options->input, MPI_COMM_WORLD);
 #endif
@@ -103,12 +103,32 @@ void add_solver_commands(CLI::App &app)
         [options, levels]()
         {
           dealii::ParameterHandler prm;
-          if (!prepare_parameters(*options, prm, solver::SolverParameters::declare_parameters))
+          if (!prepare_parameters(*options, prm, declare_solve_parameters))
             return;
           solver::SolverParameters parameters;
           parameters.parse_parameters(prm);
-          const auto reports =
-              solver::refine_split_bottom(parameters, prm, options->input, *levels, MPI_COMM_WORLD);
+          std::vector<solver::SolveReport> reports;
+#ifdef GRANFLOW_WITH_NONLOCAL
+          if (parameters.flow_model == solver::SolverParameters::FlowModel::nonlocal)
+          {
+            solver::nonlocal::NonlocalSolverParameters nonlocal;
+            nonlocal.parse_parameters(prm);
+            reports = solver::refine_split_bottom(
+                parameters,
+                prm,
+                options->input,
+                *levels,
+                MPI_COMM_WORLD,
+                [&](const solver::SolverParameters &level)
+                {
+                  return solver::nonlocal::solve_split_bottom_nonlocal(
+                      level, nonlocal, prm, options->input, MPI_COMM_WORLD);
+                });
+          }
+          else
+#endif
+            reports = solver::refine_split_bottom(
+                parameters, prm, options->input, *levels, MPI_COMM_WORLD);
           if (parameters.output.plot && !reports.empty())
           {
             // The finest level with the band of every coarser level over it.

@@ -8,6 +8,7 @@ add_library(granflow_solver STATIC
   swirl_solver.cc
   full_solver.cc
   shear_band.cc
+  run_output.cc
   split_bottom_run.cc
   planar_cell.cc
   planar_run.cc)

@@ -365,6 +365,7 @@ void FullSolver::assemble(const LA::MPI::BlockVector &u,
                           LA::MPI::BlockVector       &rhs,
                           LA::MPI::BlockVector       &full) const
 {
+  const std::optional<dealii::TimerOutput::Scope> timing = timed_section(timer, "assembly");
   auto &matrix = const_cast<LA::MPI::BlockSparseMatrix &>(system_matrix);
   auto &pmat   = const_cast<LA::MPI::BlockSparseMatrix &>(preconditioner_matrix);
   if (assemble_matrix)
@@ -549,7 +550,8 @@ unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
                                       const double                forcing,
                                       const double                absolute_tolerance)
 {
-  x = 0.0;
+  const std::optional<dealii::TimerOutput::Scope> timing = timed_section(timer, "linear solve");
+  x                                                      = 0.0;
   // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence; never
   // below what the Newton criterion can see (on fine meshes the relative tolerance of the last
   // step asks for a residual below round-off and FGMRES stagnates).

@@ -8,6 +8,7 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/tensor.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
@@ -99,6 +100,10 @@ public:
   const LA::MPI::BlockVector &solution() const { return present_solution; }
   MPI_Comm                    communicator() const override { return mpi_communicator; }
 
+  /** @brief Time assembly and linear solves in the sections "assembly" and "linear solve" of
+   * @p timer (none: nullptr). */
+  void set_timer(dealii::TimerOutput *t) { timer = t; }
+
 private:
   void         assemble(const LA::MPI::BlockVector &u,
                         double                      floor,
@@ -168,5 +173,6 @@ private:
   LA::MPI::BlockVector       system_rhs, full_residual, newton_update;
   bool                       have_solution = false;
   SolveStatistics            last_stats;
+  dealii::TimerOutput       *timer = nullptr;
 };
 } // namespace granflow::solver

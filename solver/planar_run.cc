@@ -5,6 +5,7 @@
 #include "core/input_error.h"
 #include "core/run_directory.h"
 #include "solver/planar_mesh.h"
+#include "solver/run_output.h"
 #include "solver/staged_viscosity.h"
 
 #include <deal.II/base/mpi_remote_point_evaluation.h>
@@ -20,6 +21,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 namespace granflow::solver
@@ -31,125 +33,20 @@ namespace
 /** @brief Lithostatic pressure of a constant volume fraction, p = rho_p phi g (H - z) (App. A). */
 std::function<double(double)> planar_pressure(const SolverParameters &parameters)
 {
-  const auto  &m = parameters.rheology.material;
-  const double rho_g =
-      m.particle_density * parameters.rheology.constant_volume_fraction * m.gravity;
-  const double H = parameters.planar.height;
-  return [rho_g, H](const double z) { return rho_g * std::max(H - z, 0.0); };
+  const LithostaticPressure p(parameters.rheology.material,
+                              parameters.planar.height,
+                              parameters.rheology.constant_volume_fraction,
+                              LithostaticPressure::Representation::exact);
+  return [p](const double z) { return p(z); };
 }
 
 
 
-/**
- * @brief Derived fields for ParaView: v_y / v, gdot, p, mu and its five factors, eta_s, I, p*,
- * p_g*, Bo, phi (DESIGN 3.3, planar).
- */
-class PlanarFields : public DataPostprocessor<2>
-{
-public:
-  PlanarFields(const rheology::ShearViscosity     &viscosity,
-               const rheology::RheologyParameters &rheology,
-               std::function<double(double)>       pressure,
-               const double                        v)
-      : viscosity(viscosity)
-      , rheology(rheology)
-      , pressure(std::move(pressure))
-      , v(v)
-  {
-  }
-
-  std::vector<std::string> get_names() const override
-  {
-    return {"v_y_over_v",
-            "gdot",
-            "p",
-            "mu",
-            "mu_I",
-            "f_q",
-            "f_p",
-            "f_g",
-            "f_c",
-            "eta_s",
-            "I",
-            "p_star",
-            "pg_star",
-            "Bo",
-            "phi"};
-  }
-
-  std::vector<DataComponentInterpretation::DataComponentInterpretation>
-  get_data_component_interpretation() const override
-  {
-    return std::vector<DataComponentInterpretation::DataComponentInterpretation>(
-        get_names().size(), DataComponentInterpretation::component_is_scalar);
-  }
-
-  UpdateFlags get_needed_update_flags() const override
-  {
-    return update_values | update_gradients | update_quadrature_points;
-  }
-
-  void evaluate_scalar_field(const DataPostprocessorInputs::Scalar<2> &in,
-                             std::vector<Vector<double>>              &out) const override
-  {
-    for (unsigned int q = 0; q < in.solution_values.size(); ++q)
-    {
-      const Point<2> &x      = in.evaluation_points[q];
-      const double    gdot   = 0.5 * in.solution_gradients[q].norm(); // Eq. 2.4, planar
-      const double    p      = std::max(pressure(x[1]), 0.0);
-      const auto      r      = viscosity.evaluate(gdot, p);
-      const auto     &fr     = r.friction;
-      const double    vals[] = {in.solution_values[q] / v,
-                                gdot,
-                                p,
-                                fr.mu,
-                                fr.mu_I,
-                                fr.f_q,
-                                fr.f_p,
-                                fr.f_g,
-                                fr.f_c,
-                                r.eta,
-                                r.numbers.I,
-                                r.numbers.p_star,
-                                r.numbers.pg_star,
-                                r.numbers.Bo,
-                                rheology.volume_fraction(r.numbers)};
-      for (unsigned int c = 0; c < 15; ++c)
-        out[q](c) = vals[c];
-    }
-  }
-
-private:
-  const rheology::ShearViscosity     &viscosity;
-  const rheology::RheologyParameters &rheology;
-  std::function<double(double)>       pressure;
-  double                              v;
-};
-
-
-
-std::string convergence_csv(const SolveStatistics &stats)
-{
-  std::ostringstream out;
-  out << "# units: stage, iteration [-]; strain_rate_floor [1/s]; kind [-] (newtonian, picard "
-         "or newton); residual [-] (residual ratio before the step); step_length [-]; "
-         "linear_iterations [-]; time_s [s] (wall time since the start of the solve)\n"
-      << "stage,strain_rate_floor,iteration,kind,residual,step_length,linear_iterations,time_s\n"
-      << std::setprecision(8);
-  for (const auto &r : stats.history)
-    out << r.stage << ',' << r.strain_rate_floor << ',' << r.iteration << ',' << r.kind << ','
-        << r.residual << ',' << r.step_length << ',' << r.linear_iterations << ',' << r.time
-        << '\n';
-  return out.str();
-}
-
-
-
-void write_planar_fields(const SwirlSolver  &solver,
-                         const PlanarFields &fields,
-                         const RunDirectory &dir,
-                         const bool          hdf5,
-                         const MPI_Comm      comm)
+void write_planar_fields(const SwirlSolver         &solver,
+                         const LocalRheologyFields &fields,
+                         const RunDirectory        &dir,
+                         const bool                 hdf5,
+                         const MPI_Comm             comm)
 {
   DataOut<2> data_out;
   data_out.attach_dof_handler(solver.dof_handler());
@@ -160,30 +57,7 @@ void write_planar_fields(const SwirlSolver  &solver,
     s = solver.triangulation().locally_owned_subdomain();
   data_out.add_data_vector(subdomain, "subdomain");
   data_out.build_patches(solver.mapping(), solver.dof_handler().get_fe().degree);
-
-  const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
-  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-  std::ostringstream piece;
-  data_out.write_vtu(piece);
-  dir.write("solution." + std::to_string(rank) + ".vtu", piece.str());
-  if (rank == 0)
-  {
-    std::vector<std::string> names;
-    for (unsigned int i = 0; i < n_ranks; ++i)
-      names.push_back("solution." + std::to_string(i) + ".vtu");
-    std::ostringstream record;
-    data_out.write_pvtu_record(record, names);
-    dir.write("solution.pvtu", record.str());
-  }
-  if (hdf5)
-  {
-    DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
-    data_out.write_filtered_data(filter);
-    data_out.write_hdf5_parallel(filter, dir.file("solution.h5"), comm);
-    const std::vector<XDMFEntry> entries{
-        data_out.create_xdmf_entry(filter, "solution.h5", 0.0, comm)};
-    data_out.write_xdmf_file(entries, dir.file("solution.xdmf"), comm);
-  }
+  write_field_files(data_out, dir, hdf5, comm);
 }
 } // namespace
 
@@ -194,11 +68,12 @@ std::unique_ptr<SwirlSolver> make_planar_solver(const SolverParameters &paramete
 {
   const auto &rh = parameters.rheology;
   if (parameters.mode != SolverParameters::Mode::swirl)
-    throw InputError("Parameter 'Mode' = full is not available with 'Cell' = planar; use 'Mode' "
-                     "= swirl (the planar cell solves v_y(x, z)).");
-  if (rh.is_nonlocal())
-    throw InputError("Parameter 'Rheology/Model' = nonlocal is not available with 'Cell' = "
-                     "planar; use 'constant', 'mu(I)' or 'generalized'.");
+    throw InputError("Parameter 'Flow model' = full is not available with 'Cell' = planar; use "
+                     "'Flow model' = swirl (the planar cell solves v_y(x, z)).");
+  if (parameters.flow_model == SolverParameters::FlowModel::nonlocal)
+    throw InputError("Parameter 'Flow model' = nonlocal is not available with 'Cell' = planar; "
+                     "use 'Flow model' = swirl with 'Rheology/Model' = constant, mu(I) or "
+                     "generalized.");
   if (rh.volume_fraction_model == rheology::RheologyParameters::VolumeFractionModel::closure)
     throw InputError("Parameter 'Rheology/Volume fraction/Model' = closure is available for "
                      "'Cell' = ring only; use 'constant' with 'Cell' = planar.");
@@ -296,30 +171,25 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
                                       const ParameterInput   &input,
                                       const MPI_Comm          comm)
 {
-  Timer              timer;
+  Timer timer;
+  // Totals of assembly, linear solve and output for summary.json (never printed).
+  std::ostringstream timer_sink;
+  TimerOutput        timings(timer_sink, TimerOutput::never, TimerOutput::wall_times);
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
   ConditionalOStream pcout(std::cout, rank == 0 && !parameters.output.quiet);
   const auto        &geo = parameters.planar;
   const auto        &rh  = parameters.rheology;
 
   auto solver = make_planar_solver(parameters, comm);
+  solver->set_timer(&timings);
 
   const RunDirectory output(parameters.output.directory);
   // Results go to a hidden folder and replace the previous ones only when this run ends: a run
   // killed on the way leaves the old results intact.
   const RunDirectory dir = begin_staged_results(output, comm);
+  remove_old_results(dir, comm);
   if (rank == 0)
-  {
-    for (const auto &entry : std::filesystem::directory_iterator(dir.path()))
-    {
-      const std::string name = entry.path().filename().string();
-      if (name == "summary.json" || name == "shear_band.csv" || name == "convergence.csv" ||
-          name == "failed_convergence.csv" || name == "band.png" || name.rfind("solution", 0) == 0)
-        std::filesystem::remove(entry.path());
-    }
     dir.record_parameters(input, prm);
-  }
-  MPI_Barrier(comm);
 
   SolveReport report;
   report.mpi_ranks = Utilities::MPI::n_mpi_processes(comm);
@@ -335,9 +205,7 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
   }
   catch (const ComputationError &)
   {
-    if (rank == 0)
-      dir.write("failed_convergence.csv", convergence_csv(solver->solve_history()));
-    commit_staged_results(output, dir, comm);
+    record_failed_run(output, dir, convergence_csv(solver->solve_history()), comm);
     throw;
   }
 
@@ -345,8 +213,10 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
   const rheology::ShearViscosity &final_viscosity = staged.at(rh.regularization.strain_rate_floor);
   const auto                      pressure        = planar_pressure(parameters);
   report.torques                                  = solver->torques();
-  report.bottom_pressure                          = pressure(0.0);
-  report.bands = extract_planar_shear_bands(solver->dof_handler(),
+  std::optional<TimerOutput::Scope> output_timing(std::in_place, timings, "output");
+
+  report.bottom_pressure = pressure(0.0);
+  report.bands           = extract_planar_shear_bands(solver->dof_handler(),
                                             solver->mapping(),
                                             solver->solution(),
                                             geo,
@@ -355,11 +225,23 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
                                             pressure,
                                             final_viscosity);
   if (parameters.output.write_fields)
+  {
+    const double v = geo.wall_velocity;
     write_planar_fields(*solver,
-                        PlanarFields(final_viscosity, rh, pressure, geo.wall_velocity),
+                        LocalRheologyFields(
+                            final_viscosity,
+                            rh,
+                            pressure,
+                            "v_y_over_v",
+                            [v](const Point<2> &, const double u) { return u / v; },
+                            // Eq. 2.4, planar
+                            [](const Point<2> &, double, const Tensor<1, 2> &grad)
+                            { return 0.5 * grad.norm(); }),
                         dir,
                         parameters.output.write_hdf5,
                         comm);
+  }
+  output_timing.reset();
   report.wall_time = timer.wall_time();
 
   const double H = geo.height;
@@ -407,12 +289,8 @@ SolveReport solve_planar_split_bottom(const SolverParameters &parameters,
     j["W_surface_m"]                               = surface.W;
     j["heights_without_band"]                      = heights_without_band(report.bands);
     j["shear_band_csv_R_c"]                        = "band centre x_c [m] (0 = split)";
-#ifdef GRANFLOW_LA_PETSC
-    j["linear_algebra"] = "PETSc";
-#else
-    j["linear_algebra"] = "Trilinos";
-#endif
-    j["linear_solver"] = parameters.linear.type;
+    add_linear_algebra(j, parameters.linear.type);
+    add_timings(j, timings);
     add_build_info(j);
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");

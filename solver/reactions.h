@@ -3,6 +3,7 @@
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -14,11 +15,27 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 #include <set>
+#include <string>
 #include <utility>
 
 namespace granflow::solver
 {
+/**
+ * @brief A scope of @p section in @p timer (assembly, linear solve, output), or none without a
+ * timer.
+ */
+inline std::optional<dealii::TimerOutput::Scope> timed_section(dealii::TimerOutput *timer,
+                                                               const std::string   &section)
+{
+  if (timer == nullptr)
+    return std::nullopt;
+  return std::optional<dealii::TimerOutput::Scope>(std::in_place, *timer, section);
+}
+
+
+
 /**
  * @brief The nonzero and zero constraints of a prescribed-velocity problem: hanging nodes of
  * @p hanging, then @p velocity (nonzero) or 0 (zero) on the components @p mask of the boundaries

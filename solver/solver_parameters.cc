@@ -1,9 +1,13 @@
 #include "solver/solver_parameters.h"
 
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <deal.II/base/mpi.h>
+
+#include <iostream>
 #include <sstream>
 
 namespace granflow::solver
@@ -375,13 +379,21 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler &prm)
                     "of thesis Ch. 6, Fig. 6.1, subsection Planar cell: out-of-plane velocity "
                     "v_y(x, z), periodic in y; swirl mode only; Mesh/Radial cells and Radial "
                     "grading then apply to x).");
+  prm.declare_entry("Flow model",
+                    "",
+                    dealii::Patterns::Anything(),
+                    "The flow model: 'swirl' (local rheology, u_theta only, u_r = u_z = 0; fast, "
+                    "exact when the secondary flow is negligible), 'full' (local rheology, u_r, "
+                    "u_theta, u_z, p_dyn: steady axisymmetric Navier-Stokes with inertia and "
+                    "centrifugal term, Eqs. A.1-A.4) or 'nonlocal' (nonlocal granular fluidity "
+                    "in swirl form, Rheology/Nonlocal and subsection Nonlocal solver). Empty: "
+                    "taken from the deprecated 'Mode' and 'Rheology/Model = nonlocal' (swirl "
+                    "if neither is set).");
   prm.declare_entry("Mode",
                     "swirl",
                     Selection("swirl|full"),
-                    "Unknowns: 'swirl' (u_theta only, u_r = u_z = 0; fast, exact when the "
-                    "secondary flow is negligible) or 'full' (u_r, u_theta, u_z, p_dyn: steady "
-                    "axisymmetric Navier-Stokes with inertia and centrifugal term, Eqs. "
-                    "A.1-A.4).");
+                    "Deprecated, use 'Flow model' (which it translates to when 'Flow model' is "
+                    "empty): 'swirl' or 'full'.");
   prm.declare_entry("Rheology pressure",
                     "lithostatic",
                     Selection("lithostatic|mechanical"),
@@ -407,10 +419,30 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler &prm)
 
 
 
+const std::vector<std::pair<std::string, SolverParameters::FlowModel>> &
+SolverParameters::flow_model_names()
+{
+  static const std::vector<std::pair<std::string, FlowModel>> names{
+      {"swirl", FlowModel::swirl}, {"full", FlowModel::full}, {"nonlocal", FlowModel::nonlocal}};
+  return names;
+}
+
+
+
 void SolverParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
+  // Deprecation notes once, on rank 0.
+  std::ostringstream notes;
+  parse_parameters(prm, notes);
+  if (!notes.str().empty() && dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::cerr << notes.str();
+}
+
+
+
+void SolverParameters::parse_parameters(dealii::ParameterHandler &prm, std::ostream &notes)
+{
   cell           = prm.get("Cell") == "planar" ? Cell::planar : Cell::ring;
-  mode           = prm.get("Mode") == "full" ? Mode::full : Mode::swirl;
   pressure_model = prm.get("Rheology pressure") == "mechanical" ? PressureModel::mechanical
                                                                 : PressureModel::lithostatic;
   prm.enter_subsection("Operating conditions");
@@ -426,12 +458,48 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm)
   output.parse_parameters(prm);
   rheology.parse_parameters(prm);
 
+  // 'Flow model' replaces 'Mode' and the friction-law value 'Rheology/Model = nonlocal' that
+  // switched the solver; files of earlier versions keep working.
+  const std::string given      = prm.get("Flow model");
+  const bool        old_full   = prm.get("Mode") == "full";
+  const bool        old_nonloc = rheology.is_nonlocal();
+  if (given.empty())
+  {
+    if (old_full && old_nonloc)
+      throw InputError("Parameter 'Mode' = full is not available with 'Rheology/Model' = "
+                       "nonlocal: the nonlocal fluidity model is swirl-only; write 'Flow model = "
+                       "nonlocal' (and no 'Mode').");
+    flow_model = old_nonloc ? FlowModel::nonlocal : old_full ? FlowModel::full : FlowModel::swirl;
+    if (old_full || old_nonloc)
+      notes << "granflow: parameter "
+            << (old_nonloc ? "'Rheology/Model = nonlocal'" : "'Mode = full'")
+            << " is deprecated; write 'set Flow model = "
+            << enum_name(flow_model, flow_model_names()) << "' instead." << std::endl;
+  }
+  else
+  {
+    flow_model = parse_enum("Flow model", given, flow_model_names());
+    if (old_full && flow_model != FlowModel::full)
+      throw InputError("Parameter 'Mode' = full contradicts 'Flow model' = " + given +
+                       "; remove the deprecated 'Mode'.");
+    if (old_nonloc && flow_model != FlowModel::nonlocal)
+      throw InputError("Parameter 'Rheology/Model' = nonlocal contradicts 'Flow model' = " + given +
+                       "; use 'Flow model = nonlocal' with a local law in "
+                       "'Rheology/Nonlocal/Local law'.");
+    // The nonlocal model reads its local law from Rheology/Nonlocal.
+    if (flow_model == FlowModel::nonlocal)
+      rheology.model = "nonlocal";
+  }
+  mode = flow_model == FlowModel::full ? Mode::full : Mode::swirl;
+
   if (mode == Mode::swirl && pressure_model == PressureModel::mechanical)
-    throw InputError("Parameter 'Rheology pressure' = mechanical needs 'Mode' = full (swirl "
+    throw InputError("Parameter 'Rheology pressure' = mechanical needs 'Flow model' = full (swirl "
                      "mode has no dynamic pressure).");
   if (cell == Cell::planar && mode == Mode::full)
-    throw InputError("Parameter 'Mode' = full is not available with 'Cell' = planar: the planar "
-                     "cell solves the out-of-plane velocity v_y(x, z) only; use 'Mode' = swirl.");
+    throw InputError(
+        "Parameter " + std::string(given.empty() ? "'Mode' = full" : "'Flow model' = full") +
+        " is not available with 'Cell' = planar: the planar "
+        "cell solves the out-of-plane velocity v_y(x, z) only; use 'Flow model' = swirl.");
   if (mode == Mode::full && mesh.velocity_degree < 2)
     out_of_range("Mesh/Velocity degree",
                  mesh.velocity_degree,

@@ -3,7 +3,10 @@
 #include "rheology/rheology_parameters.h"
 #include "solver/planar_cell.h"
 
+#include <ostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace dealii
 {
@@ -122,7 +125,18 @@ struct SolverParameters
     planar ///< linear cell of Ch. 6 (subsection Planar cell), v_y(x, z), periodic y
   };
 
-  /** @brief Which unknowns are solved for. */
+  /** @brief Which flow model is solved ('Flow model'). */
+  enum class FlowModel
+  {
+    swirl,   ///< local rheology, u_theta only (u_r = u_z = 0)
+    full,    ///< local rheology, (u_r, u_theta, u_z, p_dyn), Eqs. A.1-A.4
+    nonlocal ///< nonlocal granular fluidity, swirl form (u_theta, g)
+  };
+
+  /** @brief The names of FlowModel in the parameter file. */
+  static const std::vector<std::pair<std::string, FlowModel>> &flow_model_names();
+
+  /** @brief Which unknowns are solved for (full for FlowModel::full, swirl otherwise). */
   enum class Mode
   {
     swirl, ///< u_theta only (u_r = u_z = 0)
@@ -136,6 +150,7 @@ struct SolverParameters
   };
 
   Cell                         cell               = Cell::ring;
+  FlowModel                    flow_model         = FlowModel::swirl;
   Mode                         mode               = Mode::swirl;
   PressureModel                pressure_model     = PressureModel::lithostatic;
   double                       rotation_frequency = 0.01; ///< f [rev/s]
@@ -149,7 +164,12 @@ struct SolverParameters
 
   /** @brief Declare every entry `granflow solve` knows. */
   static void declare_parameters(dealii::ParameterHandler &prm);
-  /** @brief Read all entries; cross-checks throw granflow::InputError. */
+  /**
+   * @brief Read all entries; cross-checks throw granflow::InputError. Parameter files of
+   * earlier versions (the flow model given by 'Mode' and 'Rheology/Model = nonlocal') are
+   * translated with a deprecation note on @p notes.
+   */
   void parse_parameters(dealii::ParameterHandler &prm);
+  void parse_parameters(dealii::ParameterHandler &prm, std::ostream &notes);
 };
 } // namespace granflow::solver

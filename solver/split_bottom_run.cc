@@ -6,6 +6,7 @@
 #include "core/run_directory.h"
 #include "solver/full_solver.h"
 #include "solver/planar_run.h"
+#include "solver/run_output.h"
 #include "solver/split_bottom_mesh.h"
 #include "solver/staged_viscosity.h"
 #include "solver/swirl_solver.h"
@@ -24,6 +25,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -33,186 +35,6 @@ using namespace dealii;
 
 namespace
 {
-/**
- * @brief Lithostatic pressure p(z) = g rho_p int_z^H phi dz' on a fine table in z (exact for a
- * constant phi, a laterally averaged phi(z) for the closure).
- */
-class LithostaticPressure
-{
-public:
-  LithostaticPressure(const rheology::Material &material,
-                      const double              H,
-                      const double              phi,
-                      const unsigned int        n = 400)
-      : H(H)
-      , rho_g(material.particle_density * material.gravity)
-      , phi(n + 1, phi)
-  {
-    integrate();
-  }
-
-  double operator()(const double z) const
-  {
-    const unsigned int n = phi.size() - 1;
-    const double       s = std::clamp(z / H * n, 0.0, static_cast<double>(n));
-    const auto         k = std::min(static_cast<unsigned int>(s), n - 1);
-    return p[k] + (s - k) * (p[k + 1] - p[k]);
-  }
-
-  void set_volume_fraction(const std::vector<double> &new_phi)
-  {
-    phi = new_phi;
-    integrate();
-  }
-
-  unsigned int n_intervals() const { return phi.size() - 1; }
-  double       bottom() const { return p.front(); }
-  double       volume_fraction(const double z) const
-  {
-    const unsigned int n = phi.size() - 1;
-    const double       s = std::clamp(z / H * n, 0.0, static_cast<double>(n));
-    const auto         k = std::min(static_cast<unsigned int>(s), n - 1);
-    return phi[k] + (s - k) * (phi[k + 1] - phi[k]);
-  }
-
-private:
-  void integrate()
-  {
-    const unsigned int n = phi.size() - 1;
-    p.assign(n + 1, 0.0);
-    for (unsigned int k = n; k-- > 0;)
-      p[k] = p[k + 1] + rho_g * 0.5 * (phi[k] + phi[k + 1]) * H / n;
-  }
-
-  double              H, rho_g;
-  std::vector<double> phi, p;
-};
-
-
-
-/**
- * @brief Derived fields for ParaView: omega, gdot, p, mu and its five factors, eta_s, I, p*,
- * p_g*, Bo, phi (DESIGN 3.3).
- */
-class RheologyFields : public DataPostprocessor<2>
-{
-public:
-  RheologyFields(const rheology::ShearViscosity     &viscosity,
-                 const rheology::RheologyParameters &rheology,
-                 const LithostaticPressure          &pressure,
-                 const double                        f)
-      : viscosity(viscosity)
-      , rheology(rheology)
-      , pressure(pressure)
-      , f(f)
-  {
-  }
-
-  std::vector<std::string> get_names() const override
-  {
-    return {"omega",
-            "gdot",
-            "p",
-            "mu",
-            "mu_I",
-            "f_q",
-            "f_p",
-            "f_g",
-            "f_c",
-            "eta_s",
-            "I",
-            "p_star",
-            "pg_star",
-            "Bo",
-            "phi"};
-  }
-
-  std::vector<DataComponentInterpretation::DataComponentInterpretation>
-  get_data_component_interpretation() const override
-  {
-    return std::vector<DataComponentInterpretation::DataComponentInterpretation>(
-        get_names().size(), DataComponentInterpretation::component_is_scalar);
-  }
-
-  UpdateFlags get_needed_update_flags() const override
-  {
-    return update_values | update_gradients | update_quadrature_points;
-  }
-
-  void evaluate_scalar_field(const DataPostprocessorInputs::Scalar<2> &in,
-                             std::vector<Vector<double>>              &out) const override
-  {
-    for (unsigned int q = 0; q < in.solution_values.size(); ++q)
-    {
-      const Point<2> &x = in.evaluation_points[q];
-      const double    u = in.solution_values[q];
-      const double    gdot =
-          0.5 * std::hypot(in.solution_gradients[q][0] - u / x[0], in.solution_gradients[q][1]);
-      const double p      = std::max(pressure(x[1]), 0.0);
-      const auto   v      = viscosity.evaluate(gdot, p);
-      const auto  &fr     = v.friction;
-      const double vals[] = {u / (2.0 * M_PI * x[0] * f),
-                             gdot,
-                             p,
-                             fr.mu,
-                             fr.mu_I,
-                             fr.f_q,
-                             fr.f_p,
-                             fr.f_g,
-                             fr.f_c,
-                             v.eta,
-                             v.numbers.I,
-                             v.numbers.p_star,
-                             v.numbers.pg_star,
-                             v.numbers.Bo,
-                             rheology.volume_fraction(v.numbers)};
-      for (unsigned int c = 0; c < 15; ++c)
-        out[q](c) = vals[c];
-    }
-  }
-
-private:
-  const rheology::ShearViscosity     &viscosity;
-  const rheology::RheologyParameters &rheology;
-  const LithostaticPressure          &pressure;
-  double                              f;
-};
-
-
-
-std::string convergence_csv(const SolveStatistics &stats)
-{
-  std::ostringstream out;
-  out << "# units: stage, iteration [-]; strain_rate_floor [1/s]; kind [-] (newtonian, picard "
-         "or newton); residual [-] (residual ratio before the step); step_length [-]; "
-         "linear_iterations [-]; time_s [s] (wall time since the start of the solve)\n"
-      << "stage,strain_rate_floor,iteration,kind,residual,step_length,linear_iterations,time_s\n"
-      << std::setprecision(8);
-  for (const auto &r : stats.history)
-    out << r.stage << ',' << r.strain_rate_floor << ',' << r.iteration << ',' << r.kind << ','
-        << r.residual << ',' << r.step_length << ',' << r.linear_iterations << ',' << r.time
-        << '\n';
-  return out.str();
-}
-
-
-
-void remove_old_results(const RunDirectory &dir, const MPI_Comm comm)
-{
-  if (Utilities::MPI::this_mpi_process(comm) == 0)
-    for (const auto &entry : std::filesystem::directory_iterator(dir.path()))
-    {
-      const std::string name = entry.path().filename().string();
-      if (name == "summary.json" || name == "shear_band.csv" || name == "convergence.csv" ||
-          name == "omega_profiles.csv" || name == "omega_field.csv" ||
-          name == "failed_convergence.csv" || name == "band.png" || name.rfind("solution", 0) == 0)
-        std::filesystem::remove(entry.path());
-    }
-  MPI_Barrier(comm);
-}
-
-
-
 /** @brief The full-mode unknowns for write_fields(). */
 struct SystemFields
 {
@@ -222,14 +44,14 @@ struct SystemFields
 
 
 
-void write_fields(const DoFHandler<2>   &scalar_dofs,
-                  const Mapping<2>      &mapping,
-                  const LA::MPI::Vector &u_theta,
-                  const RheologyFields  &fields,
-                  const SystemFields    &system,
-                  const RunDirectory    &dir,
-                  const bool             hdf5,
-                  const MPI_Comm         comm)
+void write_fields(const DoFHandler<2>       &scalar_dofs,
+                  const Mapping<2>          &mapping,
+                  const LA::MPI::Vector     &u_theta,
+                  const LocalRheologyFields &fields,
+                  const SystemFields        &system,
+                  const RunDirectory        &dir,
+                  const bool                 hdf5,
+                  const MPI_Comm             comm)
 {
   DataOut<2> data_out;
   data_out.attach_triangulation(scalar_dofs.get_triangulation());
@@ -246,34 +68,8 @@ void write_fields(const DoFHandler<2>   &scalar_dofs,
   data_out.add_data_vector(subdomain, "subdomain");
   const unsigned int degree = scalar_dofs.get_fe().degree;
   data_out.build_patches(mapping, degree, DataOut<2>::curved_inner_cells);
-
-  const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
-  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-  std::ostringstream piece;
-  data_out.write_vtu(piece);
-  dir.write("solution." + std::to_string(rank) + ".vtu", piece.str());
-  if (rank == 0)
-  {
-    std::vector<std::string> names;
-    for (unsigned int i = 0; i < n_ranks; ++i)
-      names.push_back("solution." + std::to_string(i) + ".vtu");
-    std::ostringstream record;
-    data_out.write_pvtu_record(record, names);
-    dir.write("solution.pvtu", record.str());
-  }
-  if (hdf5)
-  {
-    DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
-    data_out.write_filtered_data(filter);
-    data_out.write_hdf5_parallel(filter, dir.file("solution.h5"), comm);
-    const std::vector<XDMFEntry> entries{
-        data_out.create_xdmf_entry(filter, "solution.h5", 0.0, comm)};
-    data_out.write_xdmf_file(entries, dir.file("solution.xdmf"), comm);
-  }
+  write_field_files(data_out, dir, hdf5, comm);
 }
-
-
-
 /** @brief Volume fraction per height, r-weighted average of the closure over the cell. */
 std::vector<double> averaged_volume_fraction(const SwirlSolver                  &solver,
                                              const rheology::RheologyParameters &rheology,
@@ -323,17 +119,20 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
 {
   if (parameters.cell == SolverParameters::Cell::planar)
     return solve_planar_split_bottom(parameters, prm, input, comm);
-  Timer              timer;
+  Timer timer;
+  // Totals of assembly, linear solve and output for summary.json (never printed).
+  std::ostringstream timer_sink;
+  TimerOutput        timings(timer_sink, TimerOutput::never, TimerOutput::wall_times);
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
   ConditionalOStream pcout(std::cout, rank == 0 && !parameters.output.quiet);
   const bool         full_mode = parameters.mode == SolverParameters::Mode::full;
-  if (parameters.rheology.is_nonlocal())
-    throw InputError("Parameter 'Rheology/Model' = nonlocal needs the nonlocal fluidity solver; "
-                     "this local-rheology solver takes 'constant', 'mu(I)' or 'generalized'.");
+  if (parameters.flow_model == SolverParameters::FlowModel::nonlocal)
+    throw InputError("Parameter 'Flow model' = nonlocal needs the nonlocal fluidity solver "
+                     "(granflow solve); this local-rheology solver takes 'swirl' or 'full'.");
   if (full_mode && parameters.rheology.volume_fraction_model ==
                        rheology::RheologyParameters::VolumeFractionModel::closure)
     throw InputError("Parameter 'Rheology/Volume fraction/Model' = closure is available in "
-                     "swirl mode only; use 'Mode = swirl' or a constant volume fraction.");
+                     "swirl mode only; use 'Flow model = swirl' or a constant volume fraction.");
 
   const RunDirectory output(parameters.output.directory);
   // Everything goes to a hidden folder first and replaces the previous results only when this
@@ -349,8 +148,10 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   const auto         &rh  = parameters.rheology;
 
   auto staged = std::make_shared<StagedViscosity>(rh);
-  auto pressure =
-      std::make_shared<LithostaticPressure>(rh.material, H, rh.constant_volume_fraction);
+  // Tabulated: the table is what the volume-fraction closure iterates (for a constant volume
+  // fraction it equals rho_p g phi (H - z) up to round-off).
+  auto pressure = std::make_shared<LithostaticPressure>(
+      rh.material, H, rh.constant_volume_fraction, LithostaticPressure::Representation::tabulated);
 
   const double R_s = geo.split_radius;
   // DESIGN 3.2: static inner wall and inner bottom, rotating outer wall and outer bottom; the
@@ -398,6 +199,7 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     swirl->set_torque_boundaries(rotating, stationary);
     swirl->set_viscosity(eta, rh.regularization.strain_rate_floor);
     swirl->set_pressure(p_lith);
+    swirl->set_timer(&timings);
     swirl->make_mesh();
     report.n_cells = swirl->triangulation().n_global_active_cells();
     report.n_dofs  = swirl->dof_handler().n_dofs();
@@ -417,6 +219,7 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     full->set_pressure(p_lith,
                        parameters.pressure_model == SolverParameters::PressureModel::mechanical);
     full->set_density(rh.material.particle_density * rh.constant_volume_fraction);
+    full->set_timer(&timings);
     full->make_mesh();
     report.n_cells = full->triangulation().n_global_active_cells();
     report.n_dofs  = full->dof_handler().n_dofs();
@@ -468,10 +271,10 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   }
   catch (const ComputationError &)
   {
-    if (rank == 0)
-      dir.write("failed_convergence.csv",
-                convergence_csv(full_mode ? full->solve_history() : swirl->solve_history()));
-    commit_staged_results(output, dir, comm);
+    record_failed_run(output,
+                      dir,
+                      convergence_csv(full_mode ? full->solve_history() : swirl->solve_history()),
+                      comm);
     throw;
   }
 
@@ -481,8 +284,10 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
   const LA::MPI::Vector &band_field = full_mode ? swirl_field : swirl->solution();
   const Mapping<2>      &mapping    = full_mode ? full->mapping() : swirl->mapping();
   report.torques                    = full_mode ? full->torques() : swirl->torques();
-  report.bottom_pressure            = pressure->bottom();
-  report.bands                      = extract_shear_bands(band_dofs,
+  std::optional<TimerOutput::Scope> output_timing(std::in_place, timings, "output");
+
+  report.bottom_pressure = pressure->bottom();
+  report.bands           = extract_shear_bands(band_dofs,
                                      mapping,
                                      band_field,
                                      geo,
@@ -503,13 +308,21 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
       band_dofs, mapping, band_field, geo, field_heights(H), parameters.output.radial_samples);
   if (parameters.output.write_fields)
   {
-    const RheologyFields fields(final_viscosity, rh, *pressure, f);
-    SystemFields         system;
+    const LocalRheologyFields fields(
+        final_viscosity,
+        rh,
+        p_lith,
+        "omega",
+        [f](const Point<2> &x, const double u) { return u / (2.0 * M_PI * x[0] * f); },
+        [](const Point<2> &x, const double u, const Tensor<1, 2> &grad)
+        { return 0.5 * std::hypot(grad[0] - u / x[0], grad[1]); });
+    SystemFields system;
     if (full_mode)
       system = {&full->dof_handler(), &full->solution()};
     write_fields(
         band_dofs, mapping, band_field, fields, system, dir, parameters.output.write_hdf5, comm);
   }
+  output_timing.reset();
   report.wall_time = timer.wall_time();
 
   if (rank == 0)
@@ -557,12 +370,8 @@ SolveReport solve_split_bottom(const SolverParameters &parameters,
     j["W_mid_height_m"]                    = mid.W;
     j["R_c_surface_m"]                     = surface.R_c;
     j["W_surface_m"]                       = surface.W;
-#ifdef GRANFLOW_LA_PETSC
-    j["linear_algebra"] = "PETSc";
-#else
-    j["linear_algebra"] = "Trilinos";
-#endif
-    j["linear_solver"] = parameters.linear.type;
+    add_linear_algebra(j, parameters.linear.type);
+    add_timings(j, timings);
     add_build_info(j);
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");
@@ -588,6 +397,24 @@ std::vector<SolveReport> refine_split_bottom(const SolverParameters &parameters,
                                              const unsigned int      levels,
                                              const MPI_Comm          comm)
 {
+  return refine_split_bottom(parameters,
+                             prm,
+                             input,
+                             levels,
+                             comm,
+                             [&](const SolverParameters &level)
+                             { return solve_split_bottom(level, prm, input, comm); });
+}
+
+
+
+std::vector<SolveReport> refine_split_bottom(const SolverParameters &parameters,
+                                             const ParameterHandler &prm,
+                                             const ParameterInput   &input,
+                                             const unsigned int      levels,
+                                             const MPI_Comm          comm,
+                                             const LevelSolve       &solve)
+{
   if (levels < 1)
     throw InputError("refine: --levels must be >= 1.");
   const RunDirectory dir(parameters.output.directory);
@@ -604,7 +431,7 @@ std::vector<SolveReport> refine_split_bottom(const SolverParameters &parameters,
     SolverParameters p = parameters;
     p.mesh.global_refinements += level;
     p.output.directory = dir.file("level_" + std::to_string(level));
-    reports.push_back(solve_split_bottom(p, prm, input, comm));
+    reports.push_back(solve(p));
     // One line per level (a level takes seconds to hours, so no in-place redraw). A global
     // refinement multiplies the unknowns by 4 and, observed, the time by about as much:
     // the ETA extrapolates the last level's time with the growth seen so far.

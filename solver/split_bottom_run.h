@@ -8,6 +8,7 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -49,10 +50,23 @@ SolveReport solve_split_bottom(const SolverParameters         &parameters,
 
 
 
+/** @brief One solve of a refinement study: the parameters of the level (mesh, directory). */
+using LevelSolve = std::function<SolveReport(const SolverParameters &level)>;
+
 /**
  * @brief `granflow refine`: @p levels solves with 0, 1, ..., levels-1 extra global refinements,
  * each in `level_K/`, and `refinement.csv` with one row per level and the observed orders.
+ * Each level is solved by @p solve (a flow model that lives outside this library, the nonlocal
+ * one); the overload without it uses solve_split_bottom() (ring or planar cell, local models).
  */
+std::vector<SolveReport> refine_split_bottom(const SolverParameters         &parameters,
+                                             const dealii::ParameterHandler &prm,
+                                             const ParameterInput           &input,
+                                             unsigned int                    levels,
+                                             MPI_Comm                        communicator,
+                                             const LevelSolve               &solve);
+
+/** @brief The same with solve_split_bottom() for every level. */
 std::vector<SolveReport> refine_split_bottom(const SolverParameters         &parameters,
                                              const dealii::ParameterHandler &prm,
                                              const ParameterInput           &input,

@@ -223,6 +223,7 @@ void SwirlSolver::assemble(const LA::MPI::Vector &u,
                            LA::MPI::Vector       &rhs,
                            LA::MPI::Vector       &full) const
 {
+  const std::optional<dealii::TimerOutput::Scope> timing = timed_section(timer, "assembly");
   if (assemble_matrix)
     const_cast<LA::MPI::SparseMatrix &>(system_matrix) = 0.0;
   rhs  = 0.0;
@@ -317,7 +318,8 @@ unsigned int SwirlSolver::solve_linear(LA::MPI::Vector       &x,
                                        const double           forcing,
                                        const double           absolute_tolerance)
 {
-  x = 0.0;
+  const std::optional<dealii::TimerOutput::Scope> timing = timed_section(timer, "linear solve");
+  x                                                      = 0.0;
   // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence.
   const double tolerance =
       std::max({std::max(linear.relative_tolerance, std::min(1e-3, forcing)) * b.l2_norm(),

@@ -158,6 +158,10 @@ public:
   /** @brief The MPI communicator. */
   MPI_Comm communicator() const override { return mpi_communicator; }
 
+  /** @brief Time assembly and linear solves in the sections "assembly" and "linear solve" of
+   * @p timer (none: nullptr). */
+  void set_timer(dealii::TimerOutput *t) { timer = t; }
+
 private:
   /** @brief Residual (interior into @p rhs as -R, all into @p full) and optionally the matrix. */
   void assemble(const LA::MPI::Vector &evaluation_point,
@@ -235,5 +239,6 @@ private:
   LA::MPI::Vector       system_rhs, full_residual, newton_update;
   bool                  have_solution = false;
   SolveStatistics       last_stats;
+  dealii::TimerOutput  *timer = nullptr;
 };
 } // namespace granflow::solver

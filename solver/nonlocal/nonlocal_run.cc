@@ -3,6 +3,7 @@
 #include "core/build_info.h"
 #include "core/input_error.h"
 #include "core/run_directory.h"
+#include "solver/run_output.h"
 #include "solver/shear_band.h"
 #include "solver/split_bottom_mesh.h"
 
@@ -19,6 +20,7 @@
 #include <iomanip>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace granflow::solver::nonlocal
@@ -100,22 +102,6 @@ std::string convergence_csv(const NonlocalStatistics &stats)
 
 
 
-void remove_old_results(const RunDirectory &dir, const MPI_Comm comm)
-{
-  if (Utilities::MPI::this_mpi_process(comm) == 0)
-    for (const auto &entry : std::filesystem::directory_iterator(dir.path()))
-    {
-      const std::string name = entry.path().filename().string();
-      if (name == "summary.json" || name == "shear_band.csv" || name == "convergence.csv" ||
-          name == "failed_convergence.csv" || name == "omega_field.csv" || name == "band.png" ||
-          name.rfind("solution", 0) == 0)
-        std::filesystem::remove(entry.path());
-    }
-  MPI_Barrier(comm);
-}
-
-
-
 void write_fields(const NonlocalSolver     &solver,
                   const rheology::Material &material,
                   const double              f,
@@ -130,34 +116,8 @@ void write_fields(const NonlocalSolver     &solver,
   data_out.add_data_vector(solver.solution(), fields);
   const unsigned int degree = solver.dof_handler().get_fe().degree;
   data_out.build_patches(solver.mapping(), degree, DataOut<2>::curved_inner_cells);
-
-  const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
-  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
-  std::ostringstream piece;
-  data_out.write_vtu(piece);
-  dir.write("solution." + std::to_string(rank) + ".vtu", piece.str());
-  if (rank == 0)
-  {
-    std::vector<std::string> names;
-    for (unsigned int i = 0; i < n_ranks; ++i)
-      names.push_back("solution." + std::to_string(i) + ".vtu");
-    std::ostringstream record;
-    data_out.write_pvtu_record(record, names);
-    dir.write("solution.pvtu", record.str());
-  }
-  if (hdf5)
-  {
-    DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
-    data_out.write_filtered_data(filter);
-    data_out.write_hdf5_parallel(filter, dir.file("solution.h5"), comm);
-    const std::vector<XDMFEntry> entries{
-        data_out.create_xdmf_entry(filter, "solution.h5", 0.0, comm)};
-    data_out.write_xdmf_file(entries, dir.file("solution.xdmf"), comm);
-  }
+  write_field_files(data_out, dir, hdf5, comm);
 }
-
-
-
 SolveStatistics as_solve_statistics(const NonlocalStatistics &n)
 {
   SolveStatistics s;
@@ -221,13 +181,16 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
                                         const ParameterInput           &input,
                                         const MPI_Comm                  comm)
 {
-  Timer              timer;
+  Timer timer;
+  // Totals of assembly, linear solve and output for summary.json (never printed).
+  std::ostringstream timer_sink;
+  TimerOutput        timings(timer_sink, TimerOutput::never, TimerOutput::wall_times);
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
   ConditionalOStream pcout(std::cout, rank == 0 && !parameters.output.quiet);
   const auto        &rh = parameters.rheology;
   if (parameters.mode != SolverParameters::Mode::swirl)
-    throw InputError("Parameter 'Mode' = full is not available with 'Rheology/Model' = "
-                     "nonlocal: the nonlocal fluidity solver is swirl-only (Mode = swirl).");
+    throw InputError("Parameter 'Flow model' = full is not the nonlocal fluidity model, which "
+                     "is swirl-only: use 'Flow model' = nonlocal.");
   if (parameters.pressure_model != SolverParameters::PressureModel::lithostatic)
     throw InputError("Parameter 'Rheology pressure' must be lithostatic with 'Rheology/Model' = "
                      "nonlocal.");
@@ -245,14 +208,14 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
   if (rank == 0)
     dir.record_parameters(input, prm);
 
-  const CellGeometry &geo   = parameters.geometry;
-  const double        f     = parameters.rotation_frequency;
-  const double        H     = geo.filling_height;
-  const double        R_s   = geo.split_radius;
-  const double        rho_g = rh.material.particle_density * rh.material.gravity;
-  const double        phi   = rh.constant_volume_fraction;
+  const CellGeometry &geo = parameters.geometry;
+  const double        f   = parameters.rotation_frequency;
+  const double        H   = geo.filling_height;
+  const double        R_s = geo.split_radius;
   // Lithostatic pressure, exact for a constant volume fraction (App. A).
-  const auto p_lith = [=](const double z) { return rho_g * phi * std::max(H - z, 0.0); };
+  const LithostaticPressure pressure(
+      rh.material, H, rh.constant_volume_fraction, LithostaticPressure::Representation::exact);
+  const auto p_lith = [pressure](const double z) { return pressure(z); };
 
   NonlocalSolver solver(comm,
                         Geometry::axisymmetric,
@@ -281,6 +244,7 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
   solver.set_torque_boundaries({boundary_id::outer_wall, boundary_id::outer_bottom},
                                {boundary_id::inner_wall, boundary_id::inner_bottom});
   solver.set_pressure([=](const Point<2> &x) { return p_lith(x[1]); });
+  solver.set_timer(&timings);
   solver.setup();
 
   SolveReport report;
@@ -299,13 +263,13 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
   }
   catch (const ComputationError &)
   {
-    if (rank == 0)
-      dir.write("failed_convergence.csv", convergence_csv(solver.solve_history()));
-    commit_staged_results(output, dir, comm);
+    record_failed_run(output, dir, convergence_csv(solver.solve_history()), comm);
     throw;
   }
-  report.statistics      = as_solve_statistics(stats);
-  report.torques         = solver.torques();
+  report.statistics = as_solve_statistics(stats);
+  report.torques    = solver.torques();
+  std::optional<TimerOutput::Scope> output_timing(std::in_place, timings, "output");
+
   report.bottom_pressure = p_lith(0.0);
 
   DoFHandler<2>   scalar_dofs;
@@ -329,6 +293,7 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
                                                      parameters.output.radial_samples);
   if (parameters.output.write_fields)
     write_fields(solver, rh.material, f, dir, parameters.output.write_hdf5, comm);
+  output_timing.reset();
   report.wall_time = timer.wall_time();
 
   const auto mid     = interpolate_band(report.bands, 0.5 * H);
@@ -373,12 +338,8 @@ SolveReport solve_split_bottom_nonlocal(const SolverParameters         &paramete
     j["W_mid_height_m"]                   = mid.W;
     j["R_c_surface_m"]                    = surface.R_c;
     j["W_surface_m"]                      = surface.W;
-#ifdef GRANFLOW_LA_PETSC
-    j["linear_algebra"] = "PETSc";
-#else
-    j["linear_algebra"] = "Trilinos";
-#endif
-    j["linear_solver"] = "direct";
+    add_linear_algebra(j, "direct");
+    add_timings(j, timings);
     add_build_info(j);
     // Written last: its presence marks a complete run.
     dir.write("summary.json", j.dump(2) + "\n");

@@ -164,6 +164,7 @@ void NonlocalSolver::assemble(const LA::MPI::Vector &point,
                               LA::MPI::Vector       &full,
                               LA::MPI::Vector       *scale) const
 {
+  const std::optional<dealii::TimerOutput::Scope> timing = timed_section(timer, "assembly");
   auto &matrix = const_cast<LA::MPI::SparseMatrix &>(system_matrix);
   if (assemble_matrix)
     matrix = 0.0;
@@ -341,7 +342,8 @@ std::array<double, 4> NonlocalSolver::residual_norms(const LA::MPI::Vector &rhs,
 
 void NonlocalSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b)
 {
-  x = 0.0;
+  const std::optional<dealii::TimerOutput::Scope> timing = timed_section(timer, "linear solve");
+  x                                                      = 0.0;
   SolverControl control(1, 0.0);
   try
   {

@@ -147,6 +147,10 @@ public:
   double   pressure(const dealii::Point<2> &x) const { return pressure_function(x); }
   Geometry geometry() const { return geom; }
 
+  /** @brief Time assembly and linear solves in the sections "assembly" and "linear solve" of
+   * @p timer (none: nullptr). */
+  void set_timer(dealii::TimerOutput *t) { timer = t; }
+
 private:
   enum class Linearization
   {
@@ -199,5 +203,6 @@ private:
   double                damping            = 0.0; ///< pseudo-time term theta/(A d)^2 in the g-block
   bool                  exact_jacobian     = false; ///< include d xi / d mu in the matrix
   bool                  have_initial_state = false;
+  dealii::TimerOutput  *timer              = nullptr;
 };
 } // namespace granflow::solver::nonlocal

@@ -24,3 +24,59 @@ add_test(NAME golden_detects_changed_friction
           --set "Rheology/Friction/mu_o=0.1515")
 set_tests_properties(golden_detects_changed_friction PROPERTIES LABELS "golden;solver"
   TIMEOUT 300 PASS_REGULAR_EXPRESSION "summary.json differs" ENVIRONMENT "GRANFLOW_PLOTS=0")
+
+# `granflow refine` for every cell x flow model: two levels of the nonlocal and the planar
+# golden cases. Level 0 is the golden solve itself (torque / wall force to 1e-8 relative); one
+# global refinement moves it by less than 2% (observed: nonlocal 0.56%, planar 0.80%).
+foreach(case nonlocal planar)
+  if(case STREQUAL nonlocal AND NOT TARGET granflow_nonlocal)
+    continue()
+  endif()
+  if(case STREQUAL planar)
+    set(_key wall_force_positive_N_per_m)
+  else()
+    set(_key torque_rotating_Nm)
+  endif()
+  set(_out ${CMAKE_CURRENT_BINARY_DIR}/output/refine_${case})
+  granflow_add_number_test(NAME golden_refine_${case} LABEL "golden;solver"
+    CHECKS --match "refine: level 2 / 2 done"
+      --same json:${_out}/level_0/summary.json:${_key}
+             json:${CMAKE_CURRENT_SOURCE_DIR}/${case}/summary.json:${_key} 1e-6%
+      --same csv:${_out}/refinement.csv:torque:0 csv:${_out}/refinement.csv:torque:1 2%
+    COMMAND ${CMAKE_BINARY_DIR}/granflow refine ${CMAKE_CURRENT_SOURCE_DIR}/${case}.prm
+            --levels 2 --set "Output/Directory=${_out}")
+  set_tests_properties(golden_refine_${case} PROPERTIES TIMEOUT 300)
+endforeach()
+
+# 'Flow model' replaced 'Mode' and 'Rheology/Model = nonlocal': files of earlier versions give the
+# same results (to the golden tolerance) with a deprecation note; contradictions and unknown
+# names are input errors naming the entry and the allowed values.
+set(_G ${CMAKE_BINARY_DIR}/granflow)
+set(_S ${CMAKE_CURRENT_SOURCE_DIR})
+set(_O ${CMAKE_CURRENT_BINARY_DIR}/output)
+granflow_add_number_test(NAME golden_deprecated_mode_full LABEL "golden;solver"
+  CHECKS --match "'Mode = full' is deprecated.*'set Flow model = full'"
+    --same json:${_O}/deprecated_mode/summary.json:torque_rotating_Nm
+           json:${_S}/ring_full/summary.json:torque_rotating_Nm 1e-6%
+  COMMAND ${_G} solve ${_S}/ring_full.prm --set "Flow model=" --set "Mode=full"
+          --set "Output/Directory=${_O}/deprecated_mode")
+if(TARGET granflow_nonlocal)
+  granflow_add_number_test(NAME golden_deprecated_model_nonlocal LABEL "golden;solver"
+    CHECKS --match "'Rheology/Model = nonlocal' is deprecated.*'set Flow model = nonlocal'"
+      --same json:${_O}/deprecated_nonlocal/summary.json:torque_rotating_Nm
+             json:${_S}/nonlocal/summary.json:torque_rotating_Nm 1e-6%
+    COMMAND ${_G} solve ${_S}/nonlocal.prm --set "Flow model="
+            --set "Output/Directory=${_O}/deprecated_nonlocal")
+endif()
+granflow_add_cli_test(NAME solver_cli_flow_model_unknown EXIT_CODE 2 LABEL solver
+  MATCH "'Flow model' = 'turbulent' is not one of the allowed values: swirl [|] full [|] nonlocal"
+  COMMAND ${_G} solve ${_S}/ring_swirl.prm --set "Flow model=turbulent"
+          --set "Output/Directory=${_O}/bad")
+granflow_add_cli_test(NAME solver_cli_flow_model_contradicts_mode EXIT_CODE 2 LABEL solver
+  MATCH "'Mode' = full contradicts 'Flow model' = swirl"
+  COMMAND ${_G} solve ${_S}/ring_swirl.prm --set "Flow model=swirl" --set "Mode=full"
+          --set "Output/Directory=${_O}/bad")
+granflow_add_cli_test(NAME solver_cli_flow_model_nonlocal_planar EXIT_CODE 2 LABEL solver
+  MATCH "'Flow model' = nonlocal is not available with 'Cell' = planar"
+  COMMAND ${_G} solve ${_S}/planar.prm --set "Flow model=nonlocal"
+          --set "Output/Directory=${_O}/bad")

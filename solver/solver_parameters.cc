@@ -3,9 +3,8 @@
 #include "core/input_error.h"
 #include "core/parameter_helpers.h"
 
-#include <deal.II/base/parameter_handler.h>
-
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
 
 #include <iostream>
 #include <sstream>
@@ -18,37 +17,6 @@ using dealii::Patterns::Bool;
 using dealii::Patterns::Double;
 using dealii::Patterns::Integer;
 using dealii::Patterns::Selection;
-
-std::string str(const double x)
-{
-  std::ostringstream s;
-  s.precision(12);
-  s << x;
-  return s.str();
-}
-
-
-
-std::string str(const unsigned int x)
-{
-  return std::to_string(x);
-}
-
-
-
-std::string str(const bool x)
-{
-  return x ? "true" : "false";
-}
-
-
-
-[[noreturn]] void
-out_of_range(const std::string &entry, const double value, const std::string &range)
-{
-  throw InputError("Parameter '" + entry + "' = " + str(value) + " is out of range: " + range +
-                   ".");
-}
 } // namespace
 
 
@@ -59,20 +27,20 @@ void CellGeometry::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Geometry");
   {
     prm.declare_entry("Inner radius",
-                      str(d.inner_radius),
+                      number_string(d.inner_radius),
                       Double(),
                       "Radius R_i of the static inner cylinder [m]. 0 < R_i < R_s.");
     prm.declare_entry("Outer radius",
-                      str(d.outer_radius),
+                      number_string(d.outer_radius),
                       Double(),
                       "Radius R_o of the rotating outer cylinder [m]. R_o > R_s.");
     prm.declare_entry("Split radius",
-                      str(d.split_radius),
+                      number_string(d.split_radius),
                       Double(),
                       "Radius R_s of the bottom split [m]: the bottom is static for r < R_s and "
                       "rotates with the outer cylinder for r > R_s. R_i < R_s < R_o.");
     prm.declare_entry("Filling height",
-                      str(d.filling_height),
+                      number_string(d.filling_height),
                       Double(),
                       "Filling height H [m]; the flat free surface is at z = H. H > 0.");
   }
@@ -99,18 +67,19 @@ void CellGeometry::parse_parameters(dealii::ParameterHandler &prm)
 void CellGeometry::validate() const
 {
   if (!(inner_radius > 0.0))
-    out_of_range("Geometry/Inner radius", inner_radius, "it must be > 0");
+    throw_out_of_range("Geometry/Inner radius", inner_radius, "it must be > 0");
   if (!(outer_radius > inner_radius))
-    out_of_range("Geometry/Outer radius",
-                 outer_radius,
-                 "it must exceed 'Inner radius' = " + str(inner_radius));
+    throw_out_of_range("Geometry/Outer radius",
+                       outer_radius,
+                       "it must exceed 'Inner radius' = " + number_string(inner_radius));
   if (!(split_radius > inner_radius && split_radius < outer_radius))
-    out_of_range("Geometry/Split radius",
-                 split_radius,
-                 "it must lie strictly between 'Inner radius' = " + str(inner_radius) +
-                     " and 'Outer radius' = " + str(outer_radius));
+    throw_out_of_range(
+        "Geometry/Split radius",
+        split_radius,
+        "it must lie strictly between 'Inner radius' = " + number_string(inner_radius) +
+            " and 'Outer radius' = " + number_string(outer_radius));
   if (!(filling_height > 0.0))
-    out_of_range("Geometry/Filling height", filling_height, "it must be > 0");
+    throw_out_of_range("Geometry/Filling height", filling_height, "it must be > 0");
 }
 
 
@@ -121,33 +90,35 @@ void MeshParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Mesh");
   {
     prm.declare_entry("Radial cells",
-                      str(d.radial_cells),
+                      number_string(d.radial_cells),
                       Integer(2, 10000),
                       "Number of coarse cells in r, split between [R_i, R_s] and [R_s, R_o] in "
                       "proportion to their lengths (at least one each).");
-    prm.declare_entry(
-        "Vertical cells", str(d.vertical_cells), Integer(1, 10000), "Number of coarse cells in z.");
+    prm.declare_entry("Vertical cells",
+                      number_string(d.vertical_cells),
+                      Integer(1, 10000),
+                      "Number of coarse cells in z.");
     prm.declare_entry("Radial grading",
-                      str(d.radial_grading),
+                      number_string(d.radial_grading),
                       Double(1, 2),
                       "Size ratio of neighbouring coarse cells in r, growing away from the split "
                       "R_s on both sides [-]; 1 = uniform.");
     prm.declare_entry("Vertical grading",
-                      str(d.vertical_grading),
+                      number_string(d.vertical_grading),
                       Double(1, 2),
                       "Size ratio of neighbouring coarse cells in z, growing from the bottom "
                       "upwards [-]; 1 = uniform.");
     prm.declare_entry("Global refinements",
-                      str(d.global_refinements),
+                      number_string(d.global_refinements),
                       Integer(0, 8),
                       "Uniform refinements of the graded mesh.");
     prm.declare_entry("Split refinements",
-                      str(d.split_refinements),
+                      number_string(d.split_refinements),
                       Integer(0, 12),
                       "Additional local refinements of the cells touching the velocity jump at "
                       "the split (R_s, 0), after the global ones.");
     prm.declare_entry("Velocity degree",
-                      str(d.velocity_degree),
+                      number_string(d.velocity_degree),
                       Integer(1, 4),
                       "Polynomial degree k of the velocity (Q_k); full mode uses Q_k-Q_(k-1) "
                       "Taylor-Hood elements and needs k >= 2.");
@@ -180,51 +151,51 @@ void NonlinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm
   prm.enter_subsection("Nonlinear solver");
   {
     prm.declare_entry("Tolerance",
-                      str(d.tolerance),
+                      number_string(d.tolerance),
                       Double(0),
                       "Convergence criterion of the final stage: Euclidean norm of the momentum "
                       "residual at the free degrees of freedom divided by that of the boundary "
                       "reactions (scale free) [-]. Must be > 0.");
     prm.declare_entry("Stage tolerance",
-                      str(d.stage_tolerance),
+                      number_string(d.stage_tolerance),
                       Double(0),
                       "The same criterion for the intermediate continuation stages [-].");
     prm.declare_entry("Maximum iterations",
-                      str(d.max_iterations),
+                      number_string(d.max_iterations),
                       Integer(1, 10000),
                       "Newton steps allowed per continuation stage.");
     prm.declare_entry("Picard iterations",
-                      str(d.picard_iterations),
+                      number_string(d.picard_iterations),
                       Integer(0, 1000),
                       "Fixed-viscosity (Picard) steps before Newton in the first stage.");
     prm.declare_entry("Continuation start strain rate floor",
-                      str(d.continuation_start_floor),
+                      number_string(d.continuation_start_floor),
                       Double(0),
                       "Strain-rate floor gdot_0 [1/s] of the first continuation stage; the "
                       "floor is then divided by 1/'Continuation factor' per stage down to "
                       "'Rheology/Regularization/Strain rate floor'. A value <= the final floor "
                       "disables continuation.");
     prm.declare_entry("Continuation factor",
-                      str(d.continuation_factor),
+                      number_string(d.continuation_factor),
                       Double(0, 1),
                       "Ratio of successive strain-rate floors, 0 < factor < 1 [-].");
     prm.declare_entry("Line search",
-                      str(d.line_search),
+                      number_string(d.line_search),
                       Bool(),
                       "Backtracking line search on the residual norm (Armijo condition).");
     prm.declare_entry("Minimum step length",
-                      str(d.min_step_length),
+                      number_string(d.min_step_length),
                       Double(0, 1),
                       "Smallest step length of the line search before the step is taken "
                       "anyway [-].");
     prm.declare_entry("Pressure iterations",
-                      str(d.pressure_iterations),
+                      number_string(d.pressure_iterations),
                       Integer(1, 1000),
                       "Outer iterations between the flow and the lithostatic pressure when the "
                       "volume fraction comes from the closure (Rheology/Volume fraction/Model = "
                       "closure).");
     prm.declare_entry("Pressure tolerance",
-                      str(d.pressure_tolerance),
+                      number_string(d.pressure_tolerance),
                       Double(0),
                       "Relative change of the bottom pressure that ends the volume-fraction "
                       "iteration [-].");
@@ -251,15 +222,15 @@ void NonlinearSolverParameters::parse_parameters(dealii::ParameterHandler &prm)
   }
   prm.leave_subsection();
   if (!(tolerance > 0.0))
-    out_of_range("Nonlinear solver/Tolerance", tolerance, "it must be > 0");
+    throw_out_of_range("Nonlinear solver/Tolerance", tolerance, "it must be > 0");
   if (!(stage_tolerance > 0.0))
-    out_of_range("Nonlinear solver/Stage tolerance", stage_tolerance, "it must be > 0");
+    throw_out_of_range("Nonlinear solver/Stage tolerance", stage_tolerance, "it must be > 0");
   if (!(continuation_factor > 0.0 && continuation_factor < 1.0))
-    out_of_range("Nonlinear solver/Continuation factor",
-                 continuation_factor,
-                 "it must lie strictly between 0 and 1");
+    throw_out_of_range("Nonlinear solver/Continuation factor",
+                       continuation_factor,
+                       "it must lie strictly between 0 and 1");
   if (!(min_step_length > 0.0))
-    out_of_range("Nonlinear solver/Minimum step length", min_step_length, "it must be > 0");
+    throw_out_of_range("Nonlinear solver/Minimum step length", min_step_length, "it must be > 0");
 }
 
 
@@ -280,12 +251,12 @@ void LinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "does.");
     prm.declare_entry(
         "Relative tolerance",
-        str(d.relative_tolerance),
+        number_string(d.relative_tolerance),
         Double(0, 1),
         "Residual reduction of the linear solver per Newton step [-]: the lower bound of the "
         "Eisenstat-Walker-type forcing min(1e-3, residual ratio) used in each step.");
     prm.declare_entry("Maximum iterations",
-                      str(d.max_iterations),
+                      number_string(d.max_iterations),
                       Integer(1, 100000),
                       "Iteration cap of the linear solver.");
   }
@@ -304,7 +275,7 @@ void LinearSolverParameters::parse_parameters(dealii::ParameterHandler &prm)
   }
   prm.leave_subsection();
   if (!(relative_tolerance > 0.0))
-    out_of_range("Linear solver/Relative tolerance", relative_tolerance, "it must be > 0");
+    throw_out_of_range("Linear solver/Relative tolerance", relative_tolerance, "it must be > 0");
 }
 
 
@@ -319,26 +290,28 @@ void OutputParameters::declare_parameters(dealii::ParameterHandler &prm)
                       dealii::Patterns::Anything(),
                       "Output directory of the run (created if needed).");
     prm.declare_entry("Shear band heights",
-                      str(d.band_heights),
+                      number_string(d.band_heights),
                       Integer(30, 100000),
                       "Number N of heights z = H k / N, k = 1..N, of shear_band.csv (>= 30).");
     prm.declare_entry("Radial samples",
-                      str(d.radial_samples),
+                      number_string(d.radial_samples),
                       Integer(10, 1000000),
                       "Samples of omega(r) per height, uniform in [R_i, R_o], for the erf fit.");
     prm.declare_entry("Write fields",
-                      str(d.write_fields),
+                      number_string(d.write_fields),
                       Bool(),
                       "Write solution.pvtu/.vtu with all fields for ParaView.");
-    prm.declare_entry(
-        "Write HDF5", str(d.write_hdf5), Bool(), "Also write solution.h5 + solution.xdmf.");
+    prm.declare_entry("Write HDF5",
+                      number_string(d.write_hdf5),
+                      Bool(),
+                      "Also write solution.h5 + solution.xdmf.");
     prm.declare_entry("Quiet",
-                      str(d.quiet),
+                      number_string(d.quiet),
                       Bool(),
                       "No per-iteration output on the terminal (convergence.csv is written "
                       "anyway).");
     prm.declare_entry("Plot",
-                      str(d.plot),
+                      number_string(d.plot),
                       Bool(),
                       "granflow solve and refine write band.png (omega in r-z with the band, "
                       "R_c(z), W(z)); needs python3 with matplotlib, skipped with a notice "
@@ -402,7 +375,7 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Operating conditions");
   {
     prm.declare_entry("Rotation frequency",
-                      str(d.rotation_frequency),
+                      number_string(d.rotation_frequency),
                       Double(),
                       "Rotation frequency f of the outer cylinder and outer bottom [rev/s]; "
                       "angular velocity 2 pi f. Must be > 0.");
@@ -434,7 +407,8 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm)
   // Deprecation notes once, on rank 0.
   std::ostringstream notes;
   parse_parameters(prm, notes);
-  if (!notes.str().empty() && dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+  if (!notes.str().empty() &&
+      dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     std::cerr << notes.str();
 }
 
@@ -449,7 +423,8 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm, std::ostr
   rotation_frequency = prm.get_double("Rotation frequency");
   prm.leave_subsection();
   if (!(rotation_frequency > 0.0))
-    out_of_range("Operating conditions/Rotation frequency", rotation_frequency, "it must be > 0");
+    throw_out_of_range(
+        "Operating conditions/Rotation frequency", rotation_frequency, "it must be > 0");
   geometry.parse_parameters(prm);
   planar.parse_parameters(prm);
   mesh.parse_parameters(prm);
@@ -501,8 +476,8 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm, std::ostr
         " is not available with 'Cell' = planar: the planar "
         "cell solves the out-of-plane velocity v_y(x, z) only; use 'Flow model' = swirl.");
   if (mode == Mode::full && mesh.velocity_degree < 2)
-    out_of_range("Mesh/Velocity degree",
-                 mesh.velocity_degree,
-                 "full mode needs >= 2 (Taylor-Hood Q_k-Q_(k-1))");
+    throw_out_of_range("Mesh/Velocity degree",
+                       mesh.velocity_degree,
+                       "full mode needs >= 2 (Taylor-Hood Q_k-Q_(k-1))");
 }
 } // namespace granflow::solver

@@ -18,8 +18,8 @@ import sys
 import time
 
 # Wall-clock measurements and paths differ between two identical runs by nature.
-NOT_COMPARED = ("wall_time", "elapsed", "seconds_per", "steps_per_s", "directory", "date",
-                "host")
+NOT_COMPARED = ("wall_time", "timings_s", "elapsed", "seconds_per", "steps_per_s", "directory",
+                "date", "host")
 
 
 def numbers(tree, prefix=""):

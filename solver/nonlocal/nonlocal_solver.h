@@ -4,6 +4,7 @@
 #include "solver/linear_algebra.h"
 #include "solver/nonlocal/fluidity_model.h"
 #include "solver/nonlocal/nonlocal_parameters.h"
+#include "solver/reactions.h"
 
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/index_set.h>
@@ -146,6 +147,10 @@ public:
   double   pressure(const dealii::Point<2> &x) const { return pressure_function(x); }
   Geometry geometry() const { return geom; }
 
+  /** @brief Time assembly and linear solves in the sections "assembly" and "linear solve" of
+   * @p timer (none: nullptr). */
+  void set_timer(dealii::TimerOutput *t) { timer = t; }
+
 private:
   enum class Linearization
   {
@@ -189,7 +194,7 @@ private:
   dealii::IndexSet                  locally_owned, locally_relevant;
   dealii::IndexSet                  u_dofs, dirichlet_dofs;
   dealii::AffineConstraints<double> hanging_constraints, zero_constraints, nonzero_constraints;
-  std::map<dealii::types::global_dof_index, double> rotating_weights, stationary_weights;
+  ReactionWeights                   reaction_weights;
 
   LA::MPI::SparseMatrix system_matrix;
   LA::MPI::Vector       present_solution; // ghosted
@@ -198,5 +203,6 @@ private:
   double                damping            = 0.0; ///< pseudo-time term theta/(A d)^2 in the g-block
   bool                  exact_jacobian     = false; ///< include d xi / d mu in the matrix
   bool                  have_initial_state = false;
+  dealii::TimerOutput  *timer              = nullptr;
 };
 } // namespace granflow::solver::nonlocal

@@ -2,6 +2,10 @@
 add_library(granflow_rheology STATIC
   material.cc
   friction_law.cc
+  friction_law_registry.cc
+  friction_laws/constant.cc
+  friction_laws/mu_i.cc
+  friction_laws/generalized.cc
   volume_fraction.cc
   shear_viscosity.cc
   rheology_parameters.cc)

@@ -1,11 +1,13 @@
 #include "rheology/rheology_parameters.h"
 
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 
 #include <deal.II/base/parameter_handler.h>
 
 #include <cmath>
-#include <sstream>
+#include <utility>
+#include <vector>
 
 namespace granflow::rheology
 {
@@ -15,21 +17,44 @@ using dealii::Patterns::Bool;
 using dealii::Patterns::Double;
 using dealii::Patterns::Selection;
 
-std::string to_string(const double x)
+// Model names: the registered friction laws, then `nonlocal`, which is not a law but selects
+// the nonlocal fluidity solver (its local part is built by create_friction_law() below).
+const std::string nonlocal_model = "nonlocal";
+
+
+
+std::string model_selection()
 {
-  std::ostringstream s;
-  s.precision(12);
-  s << x;
-  return s.str();
+  std::string s;
+  for (const auto &law : registered_friction_laws())
+    s += law.name + "|";
+  return s + nonlocal_model;
 }
+
+
+
+// "Friction law mu: 'a' (...), 'b' (...) or 'nonlocal' (...)." from the registry.
+std::string model_documentation()
+{
+  std::string s = "Friction law mu: ";
+  for (const auto &law : registered_friction_laws())
+    s += "'" + law.name + "' (" + law.description + "), ";
+  s.erase(s.size() - 2);
+  return s + " or '" + nonlocal_model +
+         "' (nonlocal granular fluidity, see subsection 'Nonlocal').";
+}
+
+
+
+const std::vector<std::pair<std::string, RheologyParameters::VolumeFractionModel>>
+    volume_fraction_models{{"constant", RheologyParameters::VolumeFractionModel::constant},
+                           {"closure", RheologyParameters::VolumeFractionModel::closure}};
 
 
 
 void require_positive(const double value, const std::string &entry)
 {
-  if (!(value > 0.0))
-    throw InputError("Parameter 'Rheology/" + entry + "' = " + to_string(value) +
-                     " is out of range: it must be > 0.");
+  granflow::require_positive("Rheology/" + entry, value);
 }
 } // namespace
 
@@ -40,13 +65,7 @@ void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
   const RheologyParameters defaults;
   prm.enter_subsection("Rheology");
   {
-    prm.declare_entry("Model",
-                      defaults.model,
-                      Selection("constant|mu(I)|generalized|nonlocal"),
-                      "Friction law mu: 'constant' (mu = mu_o, rate independent), 'mu(I)' "
-                      "(Eq. 2.14 only, Jop et al.), 'generalized' (Eq. 2.22: mu_I f_q f_p f_g "
-                      "f_c, each factor switchable in 'Friction') or 'nonlocal' (nonlocal "
-                      "granular fluidity, see subsection 'Nonlocal').");
+    prm.declare_entry("Model", defaults.model, Selection(model_selection()), model_documentation());
 
     prm.enter_subsection("Nonlocal");
     {
@@ -58,21 +77,21 @@ void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
                         "below, Henann & Kamrin 2013) or 'generalized' (Eq. 2.22 without the "
                         "creep factor f_q, coefficients from 'Friction').");
       prm.declare_entry("mu_s",
-                        to_string(n.mu_s),
+                        number_string(n.mu_s),
                         Double(0),
                         "Static friction mu_s [-] of the local mu(I) part (glass beads 0.3819).");
       prm.declare_entry("mu_2",
-                        to_string(n.mu_2),
+                        number_string(n.mu_2),
                         Double(0),
                         "Limiting friction mu_2 [-] of the local mu(I) part (glass beads "
                         "0.6435); must exceed mu_s.");
       prm.declare_entry("I_0",
-                        to_string(n.I_0),
+                        number_string(n.I_0),
                         Double(0),
                         "Inertial-number scale I_0 [-]; b = (mu_2 - mu_s)/I_0 (glass beads "
                         "0.278). Must be > 0.");
       prm.declare_entry("A",
-                        to_string(n.A),
+                        number_string(n.A),
                         Double(0),
                         "Nonlocal amplitude A [-]: cooperativity length xi = A d / sqrt|mu - "
                         "mu_s| (glass beads 0.48). Must be > 0.");
@@ -83,25 +102,25 @@ void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
       const Material &m = defaults.material;
       prm.declare_entry("Particle diameter",
-                        to_string(m.particle_diameter),
+                        number_string(m.particle_diameter),
                         Double(0),
                         "Mean particle diameter d [m]. Must be > 0.");
       prm.declare_entry("Particle density",
-                        to_string(m.particle_density),
+                        number_string(m.particle_density),
                         Double(0),
                         "Particle (solid) density rho_p [kg/m^3]. Must be > 0.");
       prm.declare_entry("Contact stiffness",
-                        to_string(m.contact_stiffness),
+                        number_string(m.contact_stiffness),
                         Double(0),
                         "Normal contact stiffness k of the DEM contact law [N/m]; sets "
                         "p* = p d / k (Eq. 2.11). Must be > 0.");
       prm.declare_entry("Gravity",
-                        to_string(m.gravity),
+                        number_string(m.gravity),
                         Double(0),
                         "Gravitational acceleration g [m/s^2]; sets p_g* = p/(rho_p d g) "
                         "(Eq. 2.15) and the lithostatic pressure. Must be > 0.");
       prm.declare_entry("Surface tension",
-                        to_string(m.surface_tension),
+                        number_string(m.surface_tension),
                         Double(0),
                         "Surface tension sigma of the interstitial liquid [N/m]; 0 = dry. "
                         "Sets f_max = pi d sigma cos(theta) (Eq. 4.12) and Bo (Eq. 2.18).");
@@ -114,47 +133,49 @@ void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
       const FrictionCoefficients &c = defaults.friction;
       prm.declare_entry("mu_o",
-                        to_string(c.mu_o),
+                        number_string(c.mu_o),
                         Double(0),
                         "Quasi-static friction coefficient mu_o [-] (Eq. 2.14; 0.16 dry, 0.15 "
                         "with the cohesion factor, Eq. 2.21).");
       prm.declare_entry("mu_inf",
-                        to_string(c.mu_inf),
+                        number_string(c.mu_inf),
                         Double(0),
                         "Dynamic friction limit mu_inf [-] (Eq. 2.14).");
       prm.declare_entry("I_o",
-                        to_string(c.I_o),
+                        number_string(c.I_o),
                         Double(0),
                         "Inertial-number scale I_o [-] of mu_I (Eq. 2.14). Must be > 0.");
       prm.declare_entry("I_star",
-                        to_string(c.I_star),
+                        number_string(c.I_star),
                         Double(0),
                         "Creep inertial number I* [-] of f_q = 1 - exp(-(I/I*)^alpha1) "
                         "(Eq. 2.17). Must be > 0.");
       prm.declare_entry("alpha1",
-                        to_string(c.alpha1),
+                        number_string(c.alpha1),
                         Double(0),
                         "Creep exponent alpha1 [-] (Eq. 2.17). Must be > 0.");
       prm.declare_entry("p_o_star",
-                        to_string(c.p_o_star),
+                        number_string(c.p_o_star),
                         Double(0),
                         "Softness limit p_o* [-] of f_p = 1 - (p*/p_o*)^beta (Eq. 2.12); f_p "
                         "<= 0 beyond it. Must be > 0.");
       prm.declare_entry("beta",
-                        to_string(c.beta),
+                        number_string(c.beta),
                         Double(0),
                         "Softness exponent beta [-] (Eq. 2.12). Must be > 0.");
       prm.declare_entry("a_prime",
-                        to_string(c.a_prime),
+                        number_string(c.a_prime),
                         Double(0, 1),
                         "Relative friction drop a' [-] at the free surface, f_g = 1 - a' "
                         "exp(-p_g*/p_go*) (Eq. 2.16), 0..1.");
       prm.declare_entry("p_go_star",
-                        to_string(c.p_go_star),
+                        number_string(c.p_go_star),
                         Double(0),
                         "Surface pressure scale p_go* [-] (Eq. 2.16). Must be > 0.");
-      prm.declare_entry(
-          "a", to_string(c.a), Double(0), "Bond-number slope a [-] of f_c = 1 + a Bo (Eq. 2.21).");
+      prm.declare_entry("a",
+                        number_string(c.a),
+                        Double(0),
+                        "Bond-number slope a [-] of f_c = 1 + a Bo (Eq. 2.21).");
 
       const FactorSwitches &s = defaults.switches;
       auto                  b = [](bool x) { return std::string(x ? "true" : "false"); };
@@ -187,35 +208,35 @@ void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
       const VolumeFractionCoefficients &v = defaults.volume_fraction_coefficients;
       prm.declare_entry("Model",
-                        "constant",
-                        Selection("constant|closure"),
+                        enum_name(defaults.volume_fraction_model, volume_fraction_models),
+                        Selection(selection_of(volume_fraction_models)),
                         "Volume fraction phi in the lithostatic pressure: 'constant' (the value "
                         "below) or 'closure' (phi(I, p*, Bo) of Eq. 3.4).");
       prm.declare_entry("Constant volume fraction",
-                        to_string(defaults.constant_volume_fraction),
+                        number_string(defaults.constant_volume_fraction),
                         Double(0, 1),
                         "phi [-] for Model = constant, 0..1 (0.6 in the thesis' "
                         "analytic estimate, Sec. 2.7.1).");
       prm.declare_entry("phi_o",
-                        to_string(v.phi_o),
+                        number_string(v.phi_o),
                         Double(0, 1),
                         "Critical volume fraction phi_o [-] (Eq. 3.4, Table 3.2), 0..1.");
       prm.declare_entry("I_c",
-                        to_string(v.I_c),
+                        number_string(v.I_c),
                         Double(0),
                         "Dilation inertial number I_c [-], f_I = 1 - I/I_c. Must be > 0.");
       prm.declare_entry("p_c_star",
-                        to_string(v.p_c_star),
+                        number_string(v.p_c_star),
                         Double(0),
                         "Compaction pressure p_c* [-], f_p = 1 + (1+Bo)p*/p_c* (Eq. 3.2). Must "
                         "be > 0.");
       prm.declare_entry("Bo_c",
-                        to_string(v.Bo_c),
+                        number_string(v.Bo_c),
                         Double(0),
                         "Limiting Bond number Bo_c [-] of f_c = 1 - (Bo/Bo_c)^alpha_phi "
                         "(Eq. 3.3). Must be > 0.");
       prm.declare_entry("alpha_phi",
-                        to_string(v.alpha_phi),
+                        number_string(v.alpha_phi),
                         Double(0),
                         "Bond exponent alpha_phi [-] (Eq. 3.3). Must be > 0.");
     }
@@ -225,21 +246,21 @@ void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
       const Regularization &r = defaults.regularization;
       prm.declare_entry("Strain rate floor",
-                        to_string(r.strain_rate_floor),
+                        number_string(r.strain_rate_floor),
                         Double(0),
                         "gdot_0 [1/s] in gdot_reg = sqrt(gdot^2 + gdot_0^2): bounds eta_s where "
                         "the material is static. Must be > 0.");
       prm.declare_entry("Pressure floor",
-                        to_string(r.pressure_floor),
+                        number_string(r.pressure_floor),
                         Double(0),
                         "p_min [Pa]: the rheology uses max(p, p_min), so I and Bo stay finite at "
                         "the free surface. Must be > 0.");
       prm.declare_entry("Minimum viscosity",
-                        to_string(r.viscosity_min),
+                        number_string(r.viscosity_min),
                         Double(0),
                         "Lower bound eta_min of eta_s [Pa s]. Must be > 0.");
       prm.declare_entry("Maximum viscosity",
-                        to_string(r.viscosity_max),
+                        number_string(r.viscosity_max),
                         Double(0),
                         "Upper bound eta_max of eta_s [Pa s]. Must exceed the minimum.");
     }
@@ -255,6 +276,11 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Rheology");
   {
     model = prm.get("Model");
+    // The Selection already limits Model to these names; the check keeps a law removed from
+    // the registry after the entry was declared from becoming a silent fallback later.
+    if (model != nonlocal_model && !is_registered_friction_law(model))
+      throw InputError("Parameter 'Rheology/Model' = '" + model +
+                       "' is not one of the allowed values: " + model_selection() + ".");
 
     prm.enter_subsection("Nonlocal");
     {
@@ -299,9 +325,9 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
 
     prm.enter_subsection("Volume fraction");
     {
-      volume_fraction_model    = prm.get("Model") == "closure" ? VolumeFractionModel::closure
-                                                               : VolumeFractionModel::constant;
-      constant_volume_fraction = prm.get_double("Constant volume fraction");
+      volume_fraction_model =
+          parse_enum("Rheology/Volume fraction/Model", prm.get("Model"), volume_fraction_models);
+      constant_volume_fraction               = prm.get_double("Constant volume fraction");
       volume_fraction_coefficients.phi_o     = prm.get_double("phi_o");
       volume_fraction_coefficients.I_c       = prm.get_double("I_c");
       volume_fraction_coefficients.p_c_star  = prm.get_double("p_c_star");
@@ -342,13 +368,14 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
   require_positive(nonlocal.I_0, "Nonlocal/I_0");
   require_positive(nonlocal.A, "Nonlocal/A");
   if (!(nonlocal.mu_2 > nonlocal.mu_s))
-    throw InputError("Parameter 'Rheology/Nonlocal/mu_2' = " + to_string(nonlocal.mu_2) +
-                     " is out of range: it must exceed 'mu_s' = " + to_string(nonlocal.mu_s) + ".");
+    throw_out_of_range("Rheology/Nonlocal/mu_2",
+                       nonlocal.mu_2,
+                       "it must exceed 'mu_s' = " + number_string(nonlocal.mu_s));
   if (!(regularization.viscosity_max > regularization.viscosity_min))
-    throw InputError("Parameter 'Rheology/Regularization/Maximum viscosity' = " +
-                     to_string(regularization.viscosity_max) +
-                     " is out of range: it must exceed 'Minimum viscosity' = " +
-                     to_string(regularization.viscosity_min) + ".");
+    throw_out_of_range("Rheology/Regularization/Maximum viscosity",
+                       regularization.viscosity_max,
+                       "it must exceed 'Minimum viscosity' = " +
+                           number_string(regularization.viscosity_min));
 }
 
 
@@ -363,6 +390,9 @@ std::shared_ptr<const FrictionLaw> RheologyParameters::create_friction_law() con
     no_creep.creep          = false;
     return rheology::create_friction_law("generalized", friction, no_creep);
   }
+  if (nonlocal.local_law != "mu(I)")
+    throw InputError("Parameter 'Rheology/Nonlocal/Local law' = '" + nonlocal.local_law +
+                     "' is not one of the allowed values: mu(I) | generalized.");
   // mu(I) of Henann & Kamrin: mu_s + (mu_2 - mu_s) I / (I + I_0), i.e. Eq. 2.14's form
   FrictionCoefficients c = friction;
   c.mu_o                 = nonlocal.mu_s;

@@ -1,4 +1,5 @@
 # granflow_core: input handling, run directories, atomic files, tables, the erf band-profile fit
+# and the liquid-front definition (Eq. 6.2)
 # shared by the continuum solver and the DEM calibration. Knows no physics beyond that.
 add_library(granflow_core STATIC
   atomic_file.cc
@@ -9,6 +10,7 @@ add_library(granflow_core STATIC
   run_directory.cc
   csv_table.cc
   erf_profile_fit.cc
+  liquid_front.cc
   build_info.cc
   progress.cc)
 target_include_directories(granflow_core PUBLIC ${CMAKE_SOURCE_DIR})

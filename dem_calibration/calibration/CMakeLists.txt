@@ -11,7 +11,6 @@ add_library(granflow_calibration STATIC
   rheology_fits.cc
   shear_bands.cc
   nonlocal_width_fit.cc
-  liquid_front.cc
   calibration_run.cc)
 target_include_directories(granflow_calibration PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granflow_calibration granflow_dem granflow_rheology granflow_compare granflow_core GSL::gsl

@@ -4,7 +4,6 @@ add_library(granflow_migration STATIC
   migration_parameters.cc
   shear_rate_profile.cc
   analytic.cc
-  liquid_front.cc
   migration_problem.cc
   migration_run.cc)
 target_include_directories(granflow_migration PUBLIC ${CMAKE_SOURCE_DIR})

@@ -1,10 +1,10 @@
-#include "solver/migration/liquid_front.h"
+#include "core/liquid_front.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace granflow::migration
+namespace granflow
 {
 namespace
 {
@@ -13,11 +13,12 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 
 
 // One side: distances s (increasing from the centre) and values q.
-FrontSide one_side(const std::vector<double> &s, const std::vector<double> &q, const double Q_0)
+LiquidFrontSide
+one_side(const std::vector<double> &s, const std::vector<double> &q, const double Q_0)
 {
   // Q_0 plus round-off (an evaluated uniform field is Q_0 (1 +- 1e-16)) is not a front.
-  const double threshold = Q_0 + 1e-9 * std::abs(Q_0);
-  FrontSide    side{nan, nan};
+  const double    threshold = Q_0 + 1e-9 * std::abs(Q_0);
+  LiquidFrontSide side{nan, nan};
   if (s.size() < 2)
     return side;
   double num = 0.0, den = 0.0;
@@ -53,14 +54,19 @@ FrontSide one_side(const std::vector<double> &s, const std::vector<double> &q, c
 
 
 
-FrontRow liquid_front(const std::vector<double> &x,
-                      const std::vector<double> &Q,
-                      const double               centre,
-                      const double               Q_0)
+LiquidFrontRow liquid_front(const std::vector<double> &x,
+                            const std::vector<double> &Q,
+                            const double               centre,
+                            const double               Q_0)
 {
-  FrontRow row;
+  LiquidFrontRow row;
   row.Q_max = Q.empty() ? nan : *std::max_element(Q.begin(), Q.end());
   row.Q_min = Q.empty() ? nan : *std::min_element(Q.begin(), Q.end());
+  if (Q.empty())
+  {
+    row.left = row.right = {nan, nan};
+    return row;
+  }
 
   // Each side starts at the centre, with Q there interpolated from the samples.
   const auto   upper = std::lower_bound(x.begin(), x.end(), centre);
@@ -94,4 +100,4 @@ FrontRow liquid_front(const std::vector<double> &x,
   row.left = one_side(s, q, Q_0);
   return row;
 }
-} // namespace granflow::migration
+} // namespace granflow

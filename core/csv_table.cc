@@ -2,6 +2,8 @@
 
 #include "input_error.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -42,7 +44,7 @@ CsvTable::CsvTable(std::vector<std::string> column_names)
 
 
 
-CsvTable CsvTable::read(const std::string &path)
+CsvTable CsvTable::read(const std::string &path, const ReadOptions &options)
 {
   std::ifstream in(path);
   if (!in)
@@ -55,17 +57,26 @@ CsvTable CsvTable::read(const std::string &path)
     ++line_number;
     if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos)
       continue;
-    const auto fields = split_fields(line);
+    auto fields = split_fields(line);
     if (table.names.empty())
     {
+      if (options.lower_case_names)
+        for (auto &name : fields)
+          std::transform(name.begin(),
+                         name.end(),
+                         name.begin(),
+                         [](const unsigned char ch) { return std::tolower(ch); });
       table = CsvTable(fields);
       continue;
     }
+    if (options.allow_extra_fields && fields.size() > table.names.size())
+      fields.resize(table.names.size());
     if (fields.size() != table.names.size())
       throw InputError("Table '" + path + "', line " + std::to_string(line_number) + ": " +
                        std::to_string(fields.size()) + " fields, the header has " +
                        std::to_string(table.names.size()) + ".");
     table.add_text_row(fields);
+    table.lines.back() = line_number;
   }
   if (table.names.empty())
     throw InputError("Table '" + path + "' has no header line.");
@@ -146,6 +157,7 @@ void CsvTable::add_text_row(const std::vector<std::string> &fields)
                                 std::to_string(names.size()) + " columns");
   for (std::size_t i = 0; i < fields.size(); ++i)
     data[i].push_back(fields[i]);
+  lines.push_back(0);
 }
 
 
@@ -165,5 +177,16 @@ std::string CsvTable::to_string(const std::vector<std::string> &comments) const
     out << "\n";
   }
   return out.str();
+}
+
+
+
+bool parse_finite_number(const std::string &field, double &value)
+{
+  if (field.empty())
+    return false;
+  char *end = nullptr;
+  value     = std::strtod(field.c_str(), &end);
+  return end == field.c_str() + field.size() && std::isfinite(value);
 }
 } // namespace granflow

@@ -20,11 +20,26 @@ public:
   /** @brief A table with these columns and no rows. */
   explicit CsvTable(std::vector<std::string> column_names);
 
+  /** @brief How read() treats files written by hand or by other programs. */
+  struct ReadOptions
+  {
+    /** @brief Store the header names in lower case, so "Frame,X,Y" has the columns frame, x, y
+     *  (user files whose column names are matched case-insensitively). */
+    bool lower_case_names = false;
+    /** @brief Accept rows with more fields than the header and drop the extra ones (by
+     *  default a row must have exactly as many fields as the header). */
+    bool allow_extra_fields = false;
+  };
+
   /**
-   * @brief Read @p path. @throws InputError if it cannot be read, has no header, a row has the
-   * wrong number of fields or a field is not a number.
+   * @brief Read @p path: '#' lines and blank lines are skipped, the first other line is the
+   * header, fields are trimmed of blanks. @throws InputError if it cannot be read, has no
+   * header or a row has the wrong number of fields.
    */
-  static CsvTable read(const std::string &path);
+  static CsvTable read(const std::string &path, const ReadOptions &options);
+
+  /** @brief read() with the default options. */
+  static CsvTable read(const std::string &path) { return read(path, ReadOptions()); }
 
   /** @brief Column names in file order. */
   const std::vector<std::string> &columns() const { return names; }
@@ -40,6 +55,9 @@ public:
 
   /** @brief The fields of column @p name as written. @throws InputError if missing. */
   const std::vector<std::string> &text_column(const std::string &name) const;
+
+  /** @brief Line of the file row @p row (0-based) was read from; 0 for rows added in memory. */
+  std::size_t line_number(std::size_t row) const { return lines.at(row); }
 
   /** @brief Number of rows. */
   std::size_t n_rows() const { return names.empty() ? 0 : data.front().size(); }
@@ -61,5 +79,15 @@ private:
   std::vector<std::vector<std::string>> data; // data[column][row]
   std::map<std::string, std::size_t>    index;
   std::string                           origin;
+  std::vector<std::size_t>              lines; // file line of each row
 };
+
+
+
+/**
+ * @brief The finite number spelled by the whole of @p field (no blanks, nothing after it).
+ * @return false, leaving @p value unspecified, if @p field is empty, not a number, "nan" or
+ * infinite.
+ */
+bool parse_finite_number(const std::string &field, double &value);
 } // namespace granflow

@@ -1,13 +1,12 @@
 #include "dem_calibration/calibration/rheology_fits.h"
 
+#include "core/csv_table.h"
 #include "core/input_error.h"
 #include "rheology/material.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
 
 namespace granflow::calibration
 {
@@ -23,52 +22,13 @@ const std::vector<double> &CGTable::operator[](const std::string &name) const
 
 CGTable read_cg_table(const std::string &path)
 {
-  std::ifstream in(path);
-  if (!in)
+  if (!std::ifstream(path))
     throw InputError("cannot open the coarse-grained field file '" + path + "'.");
-  CGTable                  table;
-  std::vector<std::string> names;
-  std::string              line;
-  std::size_t              line_number = 0;
-  while (std::getline(in, line))
-  {
-    ++line_number;
-    if (line.empty() || line[0] == '#')
-      continue;
-    std::vector<std::string> cells;
-    std::stringstream        ss(line);
-    std::string              cell;
-    while (std::getline(ss, cell, ','))
-      cells.push_back(cell);
-    if (names.empty())
-    {
-      names = cells;
-      for (const auto &n : names)
-        table.columns[n];
-      continue;
-    }
-    if (cells.size() != names.size())
-      throw InputError("'" + path + "' line " + std::to_string(line_number) + ": " +
-                       std::to_string(cells.size()) + " values for " +
-                       std::to_string(names.size()) + " columns.");
-    for (std::size_t k = 0; k < cells.size(); ++k)
-    {
-      double v = NAN;
-      if (cells[k] != "nan")
-      {
-        // strtod, not stod: denormal values are numbers too.
-        char *end = nullptr;
-        v         = std::strtod(cells[k].c_str(), &end);
-        if (end == cells[k].c_str() || *end != '\0')
-          throw InputError("'" + path + "' line " + std::to_string(line_number) +
-                           ": not a number: '" + cells[k] + "'.");
-      }
-      table.columns[names[k]].push_back(v);
-    }
-    ++table.rows;
-  }
-  if (names.empty())
-    throw InputError("'" + path + "' has no header line.");
+  const CsvTable file = CsvTable::read(path);
+  CGTable        table;
+  table.rows = file.n_rows();
+  for (const auto &name : file.columns())
+    table.columns[name] = file.column(name); // "nan" reads as NaN
   return table;
 }
 

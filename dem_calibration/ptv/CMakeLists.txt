@@ -4,7 +4,6 @@
 add_library(granflow_ptv STATIC
   analysis.cc
   centre_fit.cc
-  csv_util.cc
   detections.cc
   parameters.cc
   reference_data.cc

@@ -1,80 +1,70 @@
 #include "dem_calibration/ptv/detections.h"
 
+#include "core/csv_table.h"
 #include "core/input_error.h"
-#include "dem_calibration/ptv/csv_util.h"
 
 #include <cmath>
 #include <fstream>
 #include <iomanip>
-#include <map>
 #include <sstream>
 
 namespace granflow::ptv
 {
 std::vector<Detection> read_detections_csv(const std::string &path)
 {
-  std::ifstream in(path);
-  if (!in)
+  if (!std::ifstream(path))
     throw InputError("Cannot open detections file '" + path +
                      "' (parameter 'Input/Detections file').");
-
-  std::string                line;
-  std::size_t                line_number = 0;
-  std::map<std::string, int> column;
-  std::size_t                n_columns = 0;
-  while (std::getline(in, line))
+  // Column names are matched case-insensitively and extra columns (and fields) are ignored:
+  // detections come from other programs.
+  CsvTable::ReadOptions options;
+  options.lower_case_names   = true;
+  options.allow_extra_fields = true;
+  CsvTable table;
+  try
   {
-    ++line_number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
-      continue;
-    const auto names = detail::split_csv_line(line);
-    n_columns        = names.size();
-    for (std::size_t i = 0; i < names.size(); ++i)
-      column.emplace(detail::lower(names[i]), static_cast<int>(i));
-    break;
+    table = CsvTable::read(path, options);
   }
-  if (column.empty())
-    throw InputError("Detections file '" + path +
-                     "' is empty: it needs a header line with the "
-                     "columns frame,x,y (and optionally intensity).");
+  catch (const InputError &e)
+  {
+    throw InputError(std::string(e.what()) +
+                     " A detections file needs a header line with the columns frame,x,y (and "
+                     "optionally intensity).");
+  }
+  std::string header;
+  for (const auto &name : table.columns())
+    header += (header.empty() ? "" : ",") + name;
   for (const char *required : {"frame", "x", "y"})
-    if (column.count(required) == 0)
+    if (!table.has_column(required))
       throw InputError("Detections file '" + path + "' has no column '" + required +
                        "': the header must name the columns frame,x,y (pixels; optional "
                        "intensity), found '" +
-                       line + "'.");
-  const int  c_frame = column["frame"], c_x = column["x"], c_y = column["y"];
-  const auto it_intensity = column.find("intensity");
-  const int  c_intensity  = it_intensity == column.end() ? -1 : it_intensity->second;
+                       header + "'.");
+  const bool  with_intensity = table.has_column("intensity");
+  const auto &frames = table.text_column("frame"), &xs = table.text_column("x"),
+             &ys = table.text_column("y");
 
   std::vector<Detection> detections;
-  while (std::getline(in, line))
+  for (std::size_t row = 0; row < table.n_rows(); ++row)
   {
-    ++line_number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
-      continue;
-    const auto fields = detail::split_csv_line(line);
-    auto       where  = [&]() { return "'" + path + "' line " + std::to_string(line_number); };
-    if (fields.size() < n_columns)
-      throw InputError("Detections file " + where() + ": " + std::to_string(fields.size()) +
-                       " fields, the header has " + std::to_string(n_columns) + ".");
-    auto number = [&](int c, const char *name)
+    auto where  = [&]() { return "'" + path + "' line " + std::to_string(table.line_number(row)); };
+    auto number = [&](const std::string &field, const char *name)
     {
       double v = 0.0;
-      if (!detail::parse_double(fields[c], v))
-        throw InputError("Detections file " + where() + ": column '" + name + "' = '" + fields[c] +
+      if (!parse_finite_number(field, v))
+        throw InputError("Detections file " + where() + ": column '" + name + "' = '" + field +
                          "' is not a finite number.");
       return v;
     };
     Detection  d;
-    const auto frame = number(c_frame, "frame");
+    const auto frame = number(frames[row], "frame");
     if (frame < 0 || frame != std::floor(frame) || frame > 2.0e9)
-      throw InputError("Detections file " + where() + ": frame = '" + fields[c_frame] +
+      throw InputError("Detections file " + where() + ": frame = '" + frames[row] +
                        "' must be an integer >= 0.");
     d.frame     = static_cast<int>(frame);
-    d.x         = number(c_x, "x");
-    d.y         = number(c_y, "y");
-    d.intensity = c_intensity >= 0 ? number(c_intensity, "intensity") : 0.0;
+    d.x         = number(xs[row], "x");
+    d.y         = number(ys[row], "y");
+    d.intensity = with_intensity ? number(table.text_column("intensity")[row], "intensity") : 0.0;
     detections.push_back(d);
   }
   if (detections.empty())

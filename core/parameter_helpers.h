@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -23,8 +24,10 @@ inline std::string number_string(const bool x)
   return x ? "true" : "false";
 }
 
-/** @brief An unsigned count as a default-value string. */
-inline std::string number_string(const unsigned int x)
+/** @brief An integer (count, index, seed) as a default-value string, all digits. */
+template <typename Integer,
+          std::enable_if_t<std::is_integral_v<Integer> && !std::is_same_v<Integer, bool>, int> = 0>
+std::string number_string(const Integer x)
 {
   return std::to_string(x);
 }

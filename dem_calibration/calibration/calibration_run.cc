@@ -2,6 +2,7 @@
 
 #include "core/build_info.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "core/run_directory.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -28,27 +29,6 @@ using dealii::Patterns::Bool;
 using dealii::Patterns::Double;
 using dealii::Patterns::FileName;
 using dealii::Patterns::List;
-
-std::vector<std::string> split_list(const std::string &s)
-{
-  std::vector<std::string> out;
-  for (const auto &x : dealii::Utilities::split_string_list(s, ','))
-    if (!x.empty())
-      out.push_back(x);
-  return out;
-}
-
-
-
-std::string number(const double x)
-{
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
-
-
 
 nlohmann::json finite_or_null(const double x)
 {
@@ -134,24 +114,26 @@ void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Selection");
   {
     prm.declare_entry("r min",
-                      number(s.r_min),
+                      number_string(s.r_min, 10),
                       Double(0),
                       "Inner wall cut-off r_min [m] "
                       "(Sec. 2.2.4: 0.045).");
-    prm.declare_entry("r max", number(s.r_max), Double(0), "Outer wall cut-off r_max [m] (0.105).");
-    prm.declare_entry("z min", number(s.z_min), Double(), "Bottom cut-off z_min [m] (0.004).");
     prm.declare_entry(
-        "z max", number(s.z_max), Double(), "Free-surface cut-off z_max [m] (0.035).");
+        "r max", number_string(s.r_max, 10), Double(0), "Outer wall cut-off r_max [m] (0.105).");
+    prm.declare_entry(
+        "z min", number_string(s.z_min, 10), Double(), "Bottom cut-off z_min [m] (0.004).");
+    prm.declare_entry(
+        "z max", number_string(s.z_max, 10), Double(), "Free-surface cut-off z_max [m] (0.035).");
     prm.declare_entry("Centre fraction",
-                      number(s.centre_fraction),
+                      number_string(s.centre_fraction, 10),
                       Double(0, 1),
                       "Band centre: gdot > this times gdot_max(z) (0.8).");
     prm.declare_entry("Tail fraction",
-                      number(s.tail_fraction),
+                      number_string(s.tail_fraction, 10),
                       Double(0, 1),
                       "Critical state incl. tails: gdot > this times gdot_max(z) (0.1).");
     prm.declare_entry("Minimum volume fraction",
-                      number(s.min_volume_fraction),
+                      number_string(s.min_volume_fraction, 10),
                       Double(0, 1),
                       "Nodes with a smaller solid fraction are ignored.");
   }
@@ -160,7 +142,7 @@ void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Fits");
   {
     prm.declare_entry("Softness minimum pg_star",
-                      number(f.softness_min_pg_star),
+                      number_string(f.softness_min_pg_star, 10),
                       Double(0),
                       "f_p (Eq. 2.12) is fitted on band-centre data with p_g* above this (4).");
     prm.declare_entry("Fit softness exponent",
@@ -168,16 +150,16 @@ void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
                       Bool(),
                       "Also fit beta of f_p; the thesis keeps 0.5 (too small a p* range).");
     prm.declare_entry("mu_I minimum pg_star",
-                      number(f.mu_I_min_pg_star),
+                      number_string(f.mu_I_min_pg_star, 10),
                       Double(0),
                       "mu_I (Eq. 2.14) is fitted on band-centre data with p_g* above this.");
     prm.declare_entry("Creep minimum p_star",
-                      number(f.creep_min_p_star),
+                      number_string(f.creep_min_p_star, 10),
                       Double(0),
                       "f_q (Eq. 2.17) is fitted on the tails with p* above this (Fig. 2.7: "
                       "0.003).");
     prm.declare_entry("Mohr-Coulomb minimum pg_star",
-                      number(f.mohr_coulomb_min_pg_star),
+                      number_string(f.mohr_coulomb_min_pg_star, 10),
                       Double(0),
                       "tau = mu p + c (Eq. 4.17) on band-centre data with p_g* above this.");
     prm.declare_entry("Joint refinement",
@@ -186,7 +168,7 @@ void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "After the sequential fits, refine all determined dry coefficients "
                       "together with the full law (Eq. 2.22) on all critical-state data.");
     prm.declare_entry("Maximum relative error",
-                      number(f.options.max_relative_error),
+                      number_string(f.options.max_relative_error, 10),
                       Double(0),
                       "A coefficient with a larger relative standard error counts as not "
                       "determined and keeps its thesis value.");
@@ -285,16 +267,16 @@ void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
     throw InputError("Parameters 'Input/Dry runs' and 'Input/Wet runs' are both empty: give at "
                      "least one output directory of granflow cg.");
   if (!(s.r_max > s.r_min))
-    throw InputError("Parameter 'Selection/r max' = " + number(s.r_max) +
-                     " is out of range: it must exceed 'Selection/r min' = " + number(s.r_min) +
-                     ".");
+    throw_out_of_range("Selection/r max",
+                       s.r_max,
+                       "it must exceed 'Selection/r min' = " + number_string(s.r_min, 10));
   if (!(s.z_max > s.z_min))
-    throw InputError("Parameter 'Selection/z max' = " + number(s.z_max) +
-                     " is out of range: it must exceed 'Selection/z min' = " + number(s.z_min) +
-                     ".");
+    throw_out_of_range("Selection/z max",
+                       s.z_max,
+                       "it must exceed 'Selection/z min' = " + number_string(s.z_min, 10));
   if (!(s.centre_fraction > s.tail_fraction))
-    throw InputError("Parameter 'Selection/Centre fraction' = " + number(s.centre_fraction) +
-                     " is out of range: it must exceed 'Selection/Tail fraction'.");
+    throw_out_of_range(
+        "Selection/Centre fraction", s.centre_fraction, "it must exceed 'Selection/Tail fraction'");
   if (!(fits.options.max_relative_error > 0.0))
     throw InputError("Parameter 'Fits/Maximum relative error' must be > 0.");
   if (output_directory.empty())
@@ -410,8 +392,9 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
         if (q.must_agree)
           throw InputError("the runs are of different materials: the " + std::string(q.name) +
                            " (cg_summary.json " + q.section + "/" + q.key + ") is " +
-                           number(first) + " in '" + run_names.front() + "' but " + number(other) +
-                           " in '" + run_names[k] + "'; calibrate one material at a time.");
+                           number_string(first, 10) + " in '" + run_names.front() + "' but " +
+                           number_string(other, 10) + " in '" + run_names[k] +
+                           "'; calibrate one material at a time.");
         std::cout << "calibrate: note: the runs differ in " << q.name << " (" << first << " in '"
                   << run_names.front() << "', " << other << " in '" << run_names[k]
                   << "'); the calibrated block takes " << first << " from the first run"
@@ -582,7 +565,8 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
             << " wet critical-state points; coefficients:\n";
   for (const auto &c : result.rheology.table)
     std::cout << "  " << std::left << std::setw(10) << c.name << " = " << std::setw(12) << c.value
-              << (c.determined ? " +- " + number(c.error) : " (not determined: thesis value)")
+              << (c.determined ? " +- " + number_string(c.error, 10)
+                               : " (not determined: thesis value)")
               << "\n";
   if (result.has_nonlocal_fit)
   {

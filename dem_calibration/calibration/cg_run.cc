@@ -3,6 +3,7 @@
 #include "core/build_info.h"
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "core/progress.h"
 #include "core/run_directory.h"
 #include "dem_calibration/calibration/liquid_front.h"
@@ -32,24 +33,19 @@ using dealii::Patterns::Integer;
 using dealii::Patterns::List;
 using dealii::Patterns::Selection;
 
-std::vector<std::string> split_list(const std::string &s)
-{
-  std::vector<std::string> out;
-  for (const auto &x : dealii::Utilities::split_string_list(s, ','))
-    if (!x.empty())
-      out.push_back(x);
-  return out;
-}
-
-
-
-std::string number(const double x)
-{
-  std::ostringstream s;
-  s.precision(12);
-  s << x;
-  return s.str();
-}
+// Parameter-file spelling of the choices, in the order the Selection patterns list them.
+const std::vector<std::pair<std::string, CGRunParameters::Format>> format_names{
+    {"granflow", CGRunParameters::Format::granflow},
+    {"lammps", CGRunParameters::Format::lammps},
+    {"mercury", CGRunParameters::Format::mercury}};
+const std::vector<std::pair<std::string, bool>> normal_force_only_names{
+    {"normal and tangential", false}, {"normal only", true}};
+const std::vector<std::pair<std::string, bool>> cylindrical_velocity_names{{"cartesian", false},
+                                                                           {"cylindrical", true}};
+const std::vector<std::pair<std::string, bool>> width_in_diameters_names{{"diameters", true},
+                                                                         {"metres", false}};
+const std::vector<std::pair<std::string, bool>> time_averaged_velocity_names{
+    {"time-averaged", true}, {"instantaneous", false}};
 } // namespace
 
 
@@ -62,7 +58,7 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     prm.declare_entry("Format",
                       "granflow",
-                      Selection("granflow|lammps|mercury"),
+                      Selection(selection_of(format_names)),
                       "Where the snapshots come from: 'granflow' (HDF5 snapshots of granflow dem), "
                       "'lammps' (LAMMPS/LIGGGHTS text dumps) or 'mercury' (MercuryDPM .data + "
                       ".fstat).");
@@ -91,7 +87,7 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "with 'Contact force = normal only'.");
     prm.declare_entry("Contact force",
                       "normal and tangential",
-                      Selection("normal and tangential|normal only"),
+                      Selection(selection_of(normal_force_only_names)),
                       "Format lammps: 'normal only' accepts a contact dump without the tangential "
                       "force (LAMMPS' fx fy fz of the granular styles): the contact stress then "
                       "misses friction.");
@@ -104,7 +100,7 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "averaged).");
     prm.declare_entry("Mean velocity frame",
                       "cartesian",
-                      Selection("cartesian|cylindrical"),
+                      Selection(selection_of(cylindrical_velocity_names)),
                       "Format lammps: the 'Mean velocity columns' are Cartesian (vx, vy, vz) or "
                       "cylindrical (v_r, v_theta, v_z about the z axis, e.g. averaged from "
                       "atom-style variables).");
@@ -130,29 +126,33 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Geometry");
   {
     prm.declare_entry("Inner radius",
-                      number(g.inner_radius),
+                      number_string(g.inner_radius),
                       Double(0),
                       "R_i [m] (imports only; "
                       "granflow snapshots carry their geometry).");
-    prm.declare_entry("Split radius", number(g.split_radius), Double(0), "R_s [m] (imports only).");
-    prm.declare_entry("Outer radius", number(g.outer_radius), Double(0), "R_o [m] (imports only).");
-    prm.declare_entry("Filling height", number(g.fill_height), Double(0), "H [m] (imports only).");
+    prm.declare_entry(
+        "Split radius", number_string(g.split_radius), Double(0), "R_s [m] (imports only).");
+    prm.declare_entry(
+        "Outer radius", number_string(g.outer_radius), Double(0), "R_o [m] (imports only).");
+    prm.declare_entry(
+        "Filling height", number_string(g.fill_height), Double(0), "H [m] (imports only).");
     prm.declare_entry("Wedge angle",
-                      number(g.wedge_angle),
+                      number_string(g.wedge_angle),
                       Double(0, 360),
                       "Opening angle of the simulated wedge [deg], 360 = full cell (imports "
                       "only).");
     prm.declare_entry("Rotation frequency",
-                      number(g.rotation_frequency),
+                      number_string(g.rotation_frequency),
                       Double(0),
                       "f [rev/s] of the rotating parts (imports only).");
-    prm.declare_entry("Gravity", number(g.gravity), Double(0), "g [m/s^2] (imports only).");
+    prm.declare_entry("Gravity", number_string(g.gravity), Double(0), "g [m/s^2] (imports only).");
     prm.declare_entry("Particle density",
-                      number(g.particle_density),
+                      number_string(g.particle_density),
                       Double(0),
                       "rho_p [kg/m^3] (imports only; masses = rho_p 4/3 pi r^3 unless the dump "
                       "has a mass column).");
-    prm.declare_entry("Mean diameter", number(g.mean_diameter), Double(0), "d [m] (imports only).");
+    prm.declare_entry(
+        "Mean diameter", number_string(g.mean_diameter), Double(0), "d [m] (imports only).");
   }
   prm.leave_subsection();
 
@@ -163,12 +163,14 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       Selection("gaussian|lucy"),
                       "Kernel: 'gaussian' (cut off at 'Cutoff' widths) or 'lucy' (polynomial, "
                       "support sqrt(11.2) w); both have standard deviation w per coordinate.");
-    prm.declare_entry("Width", number(d.width), Double(0), "Kernel width w, in 'Width unit'.");
+    prm.declare_entry(
+        "Width", number_string(d.width), Double(0), "Kernel width w, in 'Width unit'.");
     prm.declare_entry("Width unit",
                       "diameters",
-                      Selection("diameters|metres"),
+                      Selection(selection_of(width_in_diameters_names)),
                       "Unit of 'Width': mean particle diameters d or metres.");
-    prm.declare_entry("Cutoff", number(d.cutoff_widths), Double(0), "Gaussian cut-off [widths].");
+    prm.declare_entry(
+        "Cutoff", number_string(d.cutoff_widths), Double(0), "Gaussian cut-off [widths].");
     prm.declare_entry("Radial nodes", "47", Integer(2), "Grid nodes in r (thesis: 47).");
     prm.declare_entry("Vertical nodes", "47", Integer(2), "Grid nodes in z (thesis: 47).");
     prm.declare_entry("r min",
@@ -180,7 +182,7 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry("z min", "0", Double(), "Grid z range [m]; z max <= z min: [0, H].");
     prm.declare_entry("z max", "0", Double(), "See 'z min' [m].");
     prm.declare_entry("Line integral points per width",
-                      number(d.line_points_per_width),
+                      number_string(d.line_points_per_width),
                       Double(0),
                       "Midpoint-rule points of the branch-vector line integral per kernel width.");
     prm.declare_entry("Include fixed particles",
@@ -190,7 +192,7 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "boundary and their contacts are integrated from the contact point only.");
     prm.declare_entry("Velocity",
                       "time-averaged",
-                      Selection("time-averaged|instantaneous"),
+                      Selection(selection_of(time_averaged_velocity_names)),
                       "Particle velocities of the velocity field: 'time-averaged' (each "
                       "snapshot's velocities averaged over every step since the previous one, "
                       "where the snapshot carries them: granflow dem snapshots, LAMMPS dumps with "
@@ -204,11 +206,11 @@ void CGRunParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Material");
   {
     prm.declare_entry("Contact stiffness",
-                      number(d.contact_stiffness),
+                      number_string(d.contact_stiffness),
                       Double(0),
                       "Normal contact stiffness k [N/m] for p* = p d / k.");
     prm.declare_entry("Surface tension",
-                      number(d.surface_tension),
+                      number_string(d.surface_tension),
                       Double(0),
                       "Liquid surface tension sigma [N/m] for Bo = pi d sigma cos(theta)/(p d^2); "
                       "0 = dry.");
@@ -284,15 +286,16 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Input");
   {
-    const std::string f = prm.get("Format");
-    format = f == "granflow" ? Format::granflow : f == "lammps" ? Format::lammps : Format::mercury;
-    snapshot_files                   = split_list(prm.get("Snapshot files"));
-    particle_file                    = prm.get("Particle file");
-    contact_file                     = prm.get("Contact file");
-    import.contact_columns           = split_list(prm.get("Contact columns"));
-    import.normal_force_only         = prm.get("Contact force") == "normal only";
+    format                 = parse_enum("Input/Format", prm.get("Format"), format_names);
+    snapshot_files         = split_list(prm.get("Snapshot files"));
+    particle_file          = prm.get("Particle file");
+    contact_file           = prm.get("Contact file");
+    import.contact_columns = split_list(prm.get("Contact columns"));
+    import.normal_force_only =
+        parse_enum("Input/Contact force", prm.get("Contact force"), normal_force_only_names);
     import.mean_velocity_columns     = split_list(prm.get("Mean velocity columns"));
-    import.mean_velocity_cylindrical = prm.get("Mean velocity frame") == "cylindrical";
+    import.mean_velocity_cylindrical = parse_enum(
+        "Input/Mean velocity frame", prm.get("Mean velocity frame"), cylindrical_velocity_names);
     import.fixed_types.clear();
     for (const auto &t : split_list(prm.get("Fixed types")))
       import.fixed_types.push_back(std::stoi(t));
@@ -319,19 +322,21 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
 
   prm.enter_subsection("Coarse graining");
   {
-    kernel                 = Kernel::type_from_string(prm.get("Kernel"));
-    width                  = prm.get_double("Width");
-    width_in_diameters     = prm.get("Width unit") == "diameters";
-    cutoff_widths          = prm.get_double("Cutoff");
-    n_r                    = prm.get_integer("Radial nodes");
-    n_z                    = prm.get_integer("Vertical nodes");
-    r_min                  = prm.get_double("r min");
-    r_max                  = prm.get_double("r max");
-    z_min                  = prm.get_double("z min");
-    z_max                  = prm.get_double("z max");
-    line_points_per_width  = prm.get_double("Line integral points per width");
-    include_fixed          = prm.get_bool("Include fixed particles");
-    time_averaged_velocity = prm.get("Velocity") == "time-averaged";
+    kernel = Kernel::type_from_string(prm.get("Kernel"));
+    width  = prm.get_double("Width");
+    width_in_diameters =
+        parse_enum("Coarse graining/Width unit", prm.get("Width unit"), width_in_diameters_names);
+    cutoff_widths         = prm.get_double("Cutoff");
+    n_r                   = prm.get_integer("Radial nodes");
+    n_z                   = prm.get_integer("Vertical nodes");
+    r_min                 = prm.get_double("r min");
+    r_max                 = prm.get_double("r max");
+    z_min                 = prm.get_double("z min");
+    z_max                 = prm.get_double("z max");
+    line_points_per_width = prm.get_double("Line integral points per width");
+    include_fixed         = prm.get_bool("Include fixed particles");
+    time_averaged_velocity =
+        parse_enum("Coarse graining/Velocity", prm.get("Velocity"), time_averaged_velocity_names);
   }
   prm.leave_subsection();
 
@@ -364,31 +369,25 @@ void CGRunParameters::parse_parameters(dealii::ParameterHandler &prm)
   }
   prm.leave_subsection();
 
-  auto positive = [](const double v, const std::string &entry)
-  {
-    if (!(v > 0.0))
-      throw InputError("Parameter '" + entry + "' = " + number(v) +
-                       " is out of range: it must be "
-                       "> 0.");
-  };
-  positive(width, "Coarse graining/Width");
-  positive(cutoff_widths, "Coarse graining/Cutoff");
-  positive(line_points_per_width, "Coarse graining/Line integral points per width");
-  positive(contact_stiffness, "Material/Contact stiffness");
+  require_positive("Coarse graining/Width", width);
+  require_positive("Coarse graining/Cutoff", cutoff_widths);
+  require_positive("Coarse graining/Line integral points per width", line_points_per_width);
+  require_positive("Material/Contact stiffness", contact_stiffness);
   if (series_window > 0.0 && reference_time > end_time)
-    throw InputError("Parameter 'Liquid front/Reference time' = " + number(reference_time) +
-                     " s is out of range: it must be <= 'Input/End time' = " + number(end_time) +
-                     " s (the reference window lies in the snapshots read).");
+    throw InputError(
+        "Parameter 'Liquid front/Reference time' = " + number_string(reference_time) +
+        " s is out of range: it must be <= 'Input/End time' = " + number_string(end_time) +
+        " s (the reference window lies in the snapshots read).");
   if (end_time < start_time)
-    throw InputError("Parameter 'Input/End time' = " + number(end_time) +
-                     " is out of range: it must be >= 'Input/Start time' = " + number(start_time) +
-                     ".");
+    throw_out_of_range("Input/End time",
+                       end_time,
+                       "it must be >= 'Input/Start time' = " + number_string(start_time));
   if (format != Format::granflow)
   {
-    positive(import.geometry.wedge_angle, "Geometry/Wedge angle");
-    positive(import.geometry.mean_diameter, "Geometry/Mean diameter");
-    positive(import.geometry.particle_density, "Geometry/Particle density");
-    positive(import.geometry.gravity, "Geometry/Gravity");
+    require_positive("Geometry/Wedge angle", import.geometry.wedge_angle);
+    require_positive("Geometry/Mean diameter", import.geometry.mean_diameter);
+    require_positive("Geometry/Particle density", import.geometry.particle_density);
+    require_positive("Geometry/Gravity", import.geometry.gravity);
     if (particle_file.empty())
       throw InputError("Parameter 'Input/Particle file' is empty: formats lammps and mercury need "
                        "the particle dump / .data file.");
@@ -696,9 +695,10 @@ LiquidFrontTables liquid_front_tables(const std::vector<WindowFields> &windows,
                    windows.end(),
                    [&](const WindowFields &w) { return w.time >= options.reference_time; });
   if (reference == windows.end())
-    throw InputError("Parameter 'Liquid front/Reference time' = " + number(options.reference_time) +
-                     " s is out of range: it must not exceed the mean time of the last window, " +
-                     number(windows.back().time) + " s.");
+    throw InputError(
+        "Parameter 'Liquid front/Reference time' = " + number_string(options.reference_time) +
+        " s is out of range: it must not exceed the mean time of the last window, " +
+        number_string(windows.back().time) + " s.");
   for (const double z : heights)
   {
     double n_ref = 0.0;
@@ -833,8 +833,9 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   }
   if (!cg)
     throw InputError("none of the " + std::to_string(result.snapshots_read) +
-                     " snapshots read lies in the time window [" + number(parameters.start_time) +
-                     ", " + number(parameters.end_time) +
+                     " snapshots read lies in the time window [" +
+                     number_string(parameters.start_time) + ", " +
+                     number_string(parameters.end_time) +
                      "] s ('Input/Start time', 'Input/End "
                      "time').");
   progress.finish(std::to_string(in_window) + " averaged");

@@ -2,6 +2,7 @@
 
 #include "core/child_process.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "core/run_directory.h"
 #include "dem_calibration/calibration/shear_bands.h"
 #include "dem_calibration/compare/band_table.h"
@@ -30,13 +31,9 @@ namespace granflow::calibration
 {
 namespace
 {
-std::string number(const double x)
-{
-  std::ostringstream s;
-  s.precision(10);
-  s << x;
-  return s.str();
-}
+// 'Local law': the continuum file's own local part (false) or the calibrated law (true).
+const std::vector<std::pair<std::string, bool>> local_law_names{{"continuum file", false},
+                                                                {"calibrated", true}};
 
 
 
@@ -138,7 +135,7 @@ void NonlocalFitParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "solid fraction). false: the file must describe the same cell.");
     prm.declare_entry("Local law",
                       "continuum file",
-                      Selection("continuum file|calibrated"),
+                      Selection(selection_of(local_law_names)),
                       "Local part of the NGF model: 'continuum file' (as the file sets it, "
                       "e.g. the glass-bead mu(I)) or 'calibrated' (the calibrated generalized "
                       "law of this run, Local law = generalized).");
@@ -153,13 +150,18 @@ void NonlocalFitParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "Heights of the fit [m]: DEM band rows with z min <= z <= z max; "
                       "z max <= z min: the range of 'Shear band' (z min, z max), else (0, H].");
     prm.declare_entry("z max", "0", Double(), "See 'z min' [m].");
-    prm.declare_entry("Initial A", number(d.initial_A), Double(0), "Start value of A [-].");
     prm.declare_entry(
-        "A min", number(d.A_min), Double(0), "Lower bound of the search for A [-] (> 0).");
-    prm.declare_entry(
-        "A max", number(d.A_max), Double(0), "Upper bound of the search for A [-] (> A min).");
+        "Initial A", number_string(d.initial_A, 10), Double(0), "Start value of A [-].");
+    prm.declare_entry("A min",
+                      number_string(d.A_min, 10),
+                      Double(0),
+                      "Lower bound of the search for A [-] (> 0).");
+    prm.declare_entry("A max",
+                      number_string(d.A_max, 10),
+                      Double(0),
+                      "Upper bound of the search for A [-] (> A min).");
     prm.declare_entry("Tolerance",
-                      number(d.tolerance),
+                      number_string(d.tolerance, 10),
                       Double(0),
                       "Relative accuracy of A: Brent's bracket in ln A narrower than this "
                       "(in (0, 0.1]).");
@@ -169,7 +171,7 @@ void NonlocalFitParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "Cap on the number of continuum solves of the fit (each is one granflow "
                       "solve).");
     prm.declare_entry("Minimum width error",
-                      number(d.minimum_width_error),
+                      number_string(d.minimum_width_error, 10),
                       Double(0),
                       "Floor on the standard error sigma_W of a DEM width [m]: a nearly "
                       "noise-free erf fit must not take all the weight.");
@@ -200,7 +202,8 @@ void NonlocalFitParameters::parse_parameters(dealii::ParameterHandler &prm)
   enabled                  = prm.get_bool("Enabled");
   continuum_parameter_file = prm.get("Continuum parameter file");
   cell_from_dem            = prm.get_bool("Cell from DEM run");
-  calibrated_local_law     = prm.get("Local law") == "calibrated";
+  calibrated_local_law =
+      parse_enum("Nonlocal fit/Local law", prm.get("Local law"), local_law_names);
   continuum_overrides.clear();
   for (const auto &o : dealii::Utilities::split_string_list(prm.get("Continuum overrides"), ';'))
     if (!o.empty())
@@ -229,18 +232,18 @@ void NonlocalFitParameters::parse_parameters(dealii::ParameterHandler &prm)
     throw InputError(s + "Continuum parameter file' = '" + continuum_parameter_file +
                      "': no such file.");
   if (!(A_min > 0.0))
-    throw InputError(s + "A min' = " + number(A_min) + " is out of range: it must be > 0.");
+    throw_out_of_range("Nonlocal fit/A min", A_min, "it must be > 0");
   if (!(A_max > A_min))
-    throw InputError(s + "A max' = " + number(A_max) +
-                     " is out of range: it must exceed 'Nonlocal fit/A min' = " + number(A_min) +
-                     ".");
+    throw_out_of_range("Nonlocal fit/A max",
+                       A_max,
+                       "it must exceed 'Nonlocal fit/A min' = " + number_string(A_min, 10));
   if (!(initial_A >= A_min && initial_A <= A_max))
-    throw InputError(s + "Initial A' = " + number(initial_A) +
-                     " is out of range: it must lie in [" + number(A_min) + ", " + number(A_max) +
-                     "] ('A min', 'A max').");
+    throw_out_of_range("Nonlocal fit/Initial A",
+                       initial_A,
+                       "it must lie in [" + number_string(A_min, 10) + ", " +
+                           number_string(A_max, 10) + "] ('A min', 'A max')");
   if (!(tolerance > 0.0 && tolerance <= 0.1))
-    throw InputError(s + "Tolerance' = " + number(tolerance) +
-                     " is out of range: it must lie in (0, 0.1].");
+    throw_out_of_range("Nonlocal fit/Tolerance", tolerance, "it must lie in (0, 0.1]");
   for (const auto &o : continuum_overrides)
     if (o.find('=') == std::string::npos || o.find('/') > o.find('='))
       throw InputError(s + "Continuum overrides' item '" + o +
@@ -280,7 +283,7 @@ NonlocalFitResult fit_cooperativity_amplitude(const WidthData             &data,
     e.A               = std::exp(x);
     e.chi2            = chi_square(data, e.W);
     if (!std::isfinite(e.chi2))
-      throw ComputationError("Nonlocal fit: the continuum widths at A = " + number(e.A) +
+      throw ComputationError("Nonlocal fit: the continuum widths at A = " + number_string(e.A, 10) +
                              " are not finite.");
     result.history.push_back(e);
     evaluated_x.push_back(x);
@@ -385,7 +388,7 @@ NonlocalFitResult fit_cooperativity_amplitude(const WidthData             &data,
         std::string(std::abs(std::log(result.A) - x_hi) < std::abs(std::log(result.A) - x_lo)
                         ? "A max"
                         : "A min") +
-        "' = " + number(result.A) + ": widen the bounds";
+        "' = " + number_string(result.A, 10) + ": widen the bounds";
 
   // Standard error from the Gauss-Newton curvature: J_i = d r_i/dA, r_i = (W_i(A) - W_i)/sigma_i,
   // by central differences (two solves outside the budget, so the error is always reported).
@@ -434,8 +437,8 @@ NonlocalWidthFitOutput run_nonlocal_width_fit(const NonlocalFitParameters   &par
     }
   if (out.data.z.size() < 2)
     throw InputError("Nonlocal fit: only " + std::to_string(out.data.z.size()) +
-                     " DEM band heights with a width and its error lie in z = [" + number(z_lo) +
-                     ", " + number(z_hi) +
+                     " DEM band heights with a width and its error lie in z = [" +
+                     number_string(z_lo, 10) + ", " + number_string(z_hi, 10) +
                      "] m; widen 'Nonlocal fit/z min' and 'z max' (at least 2 needed).");
   if (!(par.minimum_width_error > 0.0))
     for (const double s : out.data.sigma)
@@ -499,7 +502,7 @@ NonlocalWidthFitOutput run_nonlocal_width_fit(const NonlocalFitParameters   &par
     const fs::path case_dir = dir / name.str();
     fs::create_directories(case_dir);
     std::vector<std::string> overrides = par.continuum_overrides;
-    overrides.push_back("Rheology/Nonlocal/A=" + number(A));
+    overrides.push_back("Rheology/Nonlocal/A=" + number_string(A, 10));
     overrides.push_back("Output/Directory=" + case_dir.string());
     const auto        t    = std::chrono::steady_clock::now();
     const std::string log  = (case_dir / "solve.log").string();
@@ -510,7 +513,7 @@ NonlocalWidthFitOutput run_nonlocal_width_fit(const NonlocalFitParameters   &par
                        par.continuum_parameter_file + "' with the DEM cell, see " + log +
                        "):" + log_tail(log));
     if (code != 0)
-      throw ComputationError("Nonlocal fit: granflow solve at A = " + number(A) +
+      throw ComputationError("Nonlocal fit: granflow solve at A = " + number_string(A, 10) +
                              " failed (exit code " + std::to_string(code) + ", see " + log +
                              "):" + log_tail(log));
     const auto      band = compare::BandTable::read((case_dir / "shear_band.csv").string());
@@ -521,10 +524,11 @@ NonlocalWidthFitOutput run_nonlocal_width_fit(const NonlocalFitParameters   &par
     {
       const double W = band.W_at(out.data.z[i]);
       if (!std::isfinite(W))
-        throw ComputationError("Nonlocal fit: the continuum run at A = " + number(A) +
-                               " has no band width at z = " + number(out.data.z[i]) +
-                               " m (its shear_band.csv spans " + number(band.z_min()) + " to " +
-                               number(band.z_max()) + " m); raise 'Nonlocal fit/z min'.");
+        throw ComputationError("Nonlocal fit: the continuum run at A = " + number_string(A, 10) +
+                               " has no band width at z = " + number_string(out.data.z[i], 10) +
+                               " m (its shear_band.csv spans " + number_string(band.z_min(), 10) +
+                               " to " + number_string(band.z_max(), 10) +
+                               " m); raise 'Nonlocal fit/z min'.");
       e.W_solver.push_back(W);
       // Gaussian kernel of standard deviation w: an erf band of width W looks sqrt(W^2 + 2 w^2)
       // wide (the erf is the normal CDF with standard deviation W/sqrt(2)).

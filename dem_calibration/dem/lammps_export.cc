@@ -2,10 +2,10 @@
 
 #include "core/atomic_file.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -13,15 +13,6 @@ namespace granflow::dem
 {
 namespace
 {
-std::string number(const double x)
-{
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", x);
-  return buffer;
-}
-
-
-
 std::uint64_t steps_of(const double interval, const double dt)
 {
   return std::max<std::uint64_t>(1, std::llround(interval / dt));
@@ -82,26 +73,29 @@ std::string write_lammps_export(const Engine               &e,
   // Data file (atom_style sphere: id type diameter density x y z).
   std::ostringstream data;
   data << "LAMMPS data file: granflow dem --export-lammps of " << settings.source
-       << " (SI units, shear time " << number(settings.shear_time) << " s)\n\n"
+       << " (SI units, shear time " << number_string(settings.shear_time, 17) << " s)\n\n"
        << e.size() << " atoms\n4 atom types\n\n";
   for (int d = 0; d < 3; ++d)
-    data << number(lo[d]) << ' ' << number(hi[d]) << ' ' << axis[d] << "lo " << axis[d] << "hi\n";
+    data << number_string(lo[d], 17) << ' ' << number_string(hi[d], 17) << ' ' << axis[d] << "lo "
+         << axis[d] << "hi\n";
   data << "\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < e.size(); ++i)
   {
     const double r       = e.radius[i];
     const double density = e.mass_of(i) / (4.0 / 3.0 * M_PI * r * r * r);
     const V3    &x       = e.position[i];
-    data << e.id[i] + 1 << ' ' << particle_flags::lammps_type(e.flags[i]) << ' ' << number(2 * r)
-         << ' ' << number(density) << ' ' << number(x.x) << ' ' << number(x.y) << ' ' << number(x.z)
+    data << e.id[i] + 1 << ' ' << particle_flags::lammps_type(e.flags[i]) << ' '
+         << number_string(2 * r, 17) << ' ' << number_string(density, 17) << ' '
+         << number_string(x.x, 17) << ' ' << number_string(x.y, 17) << ' ' << number_string(x.z, 17)
          << " 0 0 0\n";
   }
   data << "\nVelocities\n\n";
   for (std::size_t i = 0; i < e.size(); ++i)
   {
     const V3 &v = e.velocity[i], &w = e.angular_velocity[i];
-    data << e.id[i] + 1 << ' ' << number(v.x) << ' ' << number(v.y) << ' ' << number(v.z) << ' '
-         << number(w.x) << ' ' << number(w.y) << ' ' << number(w.z) << '\n';
+    data << e.id[i] + 1 << ' ' << number_string(v.x, 17) << ' ' << number_string(v.y, 17) << ' '
+         << number_string(v.z, 17) << ' ' << number_string(w.x, 17) << ' ' << number_string(w.y, 17)
+         << ' ' << number_string(w.z, 17) << '\n';
   }
   write_file_atomically(directory + "/data.granflow", data.str());
 
@@ -140,32 +134,34 @@ std::string write_lammps_export(const Engine               &e,
      << "# Eq. 4.8: f_n = k delta + gamma_o d(delta)/dt (gamma_o in kg/s: damping velocity); "
         "linear history spring k_t, Coulomb mu_p\n"
      << "pair_style      granular\n"
-     << "pair_coeff      * * hooke " << number(C.normal_stiffness) << ' '
-     << number(C.normal_damping) << " tangential linear_history " << number(C.tangential_stiffness)
-     << ' ' << number(x_gamma_t) << ' ' << number(C.sliding_friction) << " damping velocity\n"
-     << "neighbor        " << number(e.skin) << " bin\n"
+     << "pair_coeff      * * hooke " << number_string(C.normal_stiffness, 17) << ' '
+     << number_string(C.normal_damping, 17) << " tangential linear_history "
+     << number_string(C.tangential_stiffness, 17) << ' ' << number_string(x_gamma_t, 17) << ' '
+     << number_string(C.sliding_friction, 17) << " damping velocity\n"
+     << "neighbor        " << number_string(e.skin, 17) << " bin\n"
      << "neigh_modify    delay 0 every 1 check yes exclude type 2 2 exclude type 2 3 exclude "
         "type 2 4 exclude type 3 3 exclude type 3 4 exclude type 4 4\n"
-     << "timestep        " << number(dt) << "\n"
+     << "timestep        " << number_string(dt, 17) << "\n"
      << "fix             integrate free nve/sphere\n"
-     << "fix             gravity free gravity " << number(-e.gravity.z) << " vector 0 0 -1\n";
+     << "fix             gravity free gravity " << number_string(-e.gravity.z, 17)
+     << " vector 0 0 -1\n";
   if (ring)
   {
     const double f = g.rotation_frequency;
     if (f > 0)
-      in << "# outer wall and outer bottom (r > R_s) rotate rigidly at f = " << number(f)
+      in << "# outer wall and outer bottom (r > R_s) rotate rigidly at f = " << number_string(f, 17)
          << " rev/s about z (positions, velocities and spins)\n"
-         << "fix             wall_motion moving_wall move rotate 0 0 0 0 0 1 " << number(1 / f)
-         << "\n";
+         << "fix             wall_motion moving_wall move rotate 0 0 0 0 0 1 "
+         << number_string(1 / f, 17) << "\n";
   }
   else
   {
     const V3 v = e.wall_motion.velocity, vc = e.wall_motion.counter_velocity;
-    in << "fix             wall_motion moving_wall move linear " << number(v.x) << ' '
-       << number(v.y) << ' ' << number(v.z) << "\n";
+    in << "fix             wall_motion moving_wall move linear " << number_string(v.x, 17) << ' '
+       << number_string(v.y, 17) << ' ' << number_string(v.z, 17) << "\n";
     if (vc.x != 0 || vc.y != 0 || vc.z != 0)
-      in << "fix             counter_motion counter_wall move linear " << number(vc.x) << ' '
-         << number(vc.y) << ' ' << number(vc.z) << "\n";
+      in << "fix             counter_motion counter_wall move linear " << number_string(vc.x, 17)
+         << ' ' << number_string(vc.y, 17) << ' ' << number_string(vc.z, 17) << "\n";
   }
   // Cartesian sums, as LAMMPS users average (atom-style variables for v_r, v_theta every step
   // would double the cost); over one dump interval the orbit shortens a mean v_theta by
@@ -202,8 +198,8 @@ std::string write_lammps_export(const Engine               &e,
   std::ostringstream cg;
   cg << "# Coarse-grain the LAMMPS run of in.granflow (granflow dem --export-lammps of "
      << settings.source << ").\n"
-     << "# LAMMPS' clock starts at the exported state (shear time " << number(settings.shear_time)
-     << " s): Start time counts from there.\n"
+     << "# LAMMPS' clock starts at the exported state (shear time "
+     << number_string(settings.shear_time, 17) << " s): Start time counts from there.\n"
      << "#   granflow cg cg_lammps.prm\n"
      << "subsection Input\n"
      << "  set Format                = lammps\n"
@@ -216,20 +212,20 @@ std::string write_lammps_export(const Engine               &e,
         "f_mean_velocity[3]\n"
      << "  set Mean velocity frame   = cartesian\n"
      << "  set Fixed types           = 2, 3, 4\n"
-     << "  set Time step             = " << number(dt) << "\n"
-     << "  set Start time            = " << number(0.5 * settings.run_time) << "\n"
+     << "  set Time step             = " << number_string(dt, 17) << "\n"
+     << "  set Start time            = " << number_string(0.5 * settings.run_time, 17) << "\n"
      << "end\n"
      << "subsection Geometry\n";
   if (ring)
-    cg << "  set Inner radius       = " << number(g.inner_radius) << "\n"
-       << "  set Split radius       = " << number(g.split_radius) << "\n"
-       << "  set Outer radius       = " << number(g.outer_radius) << "\n"
-       << "  set Filling height     = " << number(g.fill_height) << "\n"
+    cg << "  set Inner radius       = " << number_string(g.inner_radius, 17) << "\n"
+       << "  set Split radius       = " << number_string(g.split_radius, 17) << "\n"
+       << "  set Outer radius       = " << number_string(g.outer_radius, 17) << "\n"
+       << "  set Filling height     = " << number_string(g.fill_height, 17) << "\n"
        << "  set Wedge angle        = 360\n"
-       << "  set Rotation frequency = " << number(g.rotation_frequency) << "\n";
-  cg << "  set Gravity            = " << number(g.gravity) << "\n"
-     << "  set Particle density   = " << number(g.particle_density) << "\n"
-     << "  set Mean diameter      = " << number(g.mean_diameter) << "\n"
+       << "  set Rotation frequency = " << number_string(g.rotation_frequency, 17) << "\n";
+  cg << "  set Gravity            = " << number_string(g.gravity, 17) << "\n"
+     << "  set Particle density   = " << number_string(g.particle_density, 17) << "\n"
+     << "  set Mean diameter      = " << number_string(g.mean_diameter, 17) << "\n"
      << "end\n"
      << "subsection Output\n"
      << "  set Directory = cg\n"

@@ -34,6 +34,10 @@ using dealii::Patterns::Selection;
 
 constexpr double degree = M_PI / 180.0;
 
+// 'Wall lattice': the nearest-neighbour ring (false) or the dense one (true), in Selection order.
+const std::vector<std::pair<std::string, bool>> wall_lattice_names{{"nearest", false},
+                                                                   {"dense", true}};
+
 /** Number-mean of d^3 for the uniform diameter distribution on [a, b]. */
 double mean_cube(const double a, const double b)
 {
@@ -194,7 +198,7 @@ void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.declare_entry("Wedge angle", "30", Double(), "phi_w (degrees) in (0, 360]; 360: full cell.");
   prm.declare_entry("Wall lattice",
                     "nearest",
-                    dealii::Patterns::Selection("nearest|dense"),
+                    dealii::Patterns::Selection(selection_of(wall_lattice_names)),
                     "Split bottom: how many wall particles a ring of radius r (bottom rows, "
                     "cylinder layers) gets in the wedge phi_w: 'nearest' = round(phi_w r / s), "
                     "so the mean spacing is s = 1.4 d_min in every wedge and in the full ring "
@@ -293,13 +297,14 @@ void DemParameters::parse_parameters(dealii::ParameterHandler &prm)
   initial_condition        = prm.get("Initial condition");
   prm.leave_subsection();
   prm.enter_subsection("Geometry");
-  geometry           = prm.get("Type");
-  inner_radius       = prm.get_double("Inner radius");
-  split_radius       = prm.get_double("Split radius");
-  outer_radius       = prm.get_double("Outer radius");
-  fill_height        = prm.get_double("Fill height");
-  wedge_angle        = prm.get_double("Wedge angle");
-  dense_wall_lattice = prm.get("Wall lattice") == "dense";
+  geometry     = prm.get("Type");
+  inner_radius = prm.get_double("Inner radius");
+  split_radius = prm.get_double("Split radius");
+  outer_radius = prm.get_double("Outer radius");
+  fill_height  = prm.get_double("Fill height");
+  wedge_angle  = prm.get_double("Wedge angle");
+  dense_wall_lattice =
+      parse_enum("DEM/Geometry/Wall lattice", prm.get("Wall lattice"), wall_lattice_names);
   rotation_frequency = prm.get_double("Rotation frequency");
   gravity            = prm.get_double("Gravity");
   box_x              = prm.get_double("Box length x");

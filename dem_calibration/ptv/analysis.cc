@@ -2,6 +2,7 @@
 
 #include "core/build_info.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "core/run_directory.h"
 #include "dem_calibration/ptv/tracking.h"
 
@@ -135,18 +136,6 @@ PtvResult analyse_detections(const std::vector<Detection> &detections,
 
 
 
-namespace
-{
-std::string number(double x)
-{
-  std::ostringstream s;
-  s << std::setprecision(10) << x;
-  return s.str();
-}
-} // namespace
-
-
-
 std::string surface_band_csv(const PtvResult &result, const PtvParameters &parameters)
 {
   const auto  &m   = result.fit.model;
@@ -162,14 +151,18 @@ std::string surface_band_csv(const PtvResult &result, const PtvParameters &param
       << "source,model,H,f,R_c,R_c_error,W,W_error,slip,slip_error,f_e,f_e_error,x_c,x_c_error,y_c,"
          "y_c_error,n_tracks,n_samples,n_bins,reduced_chi2,fit_rms\n";
   out << parameters.source_label << ',' << (result.fit.slip_fitted ? "eq7.6" : "eq7.3") << ','
-      << (parameters.filling_height > 0.0 ? number(parameters.filling_height) : "nan") << ','
-      << number(f) << ',' << number(m.R_c) << ',' << number(result.R_c_error) << ','
-      << number(result.W) << ',' << number(result.W_error) << ',' << number(m.slip) << ','
-      << number(result.slip_error) << ',' << number(f_e) << ',' << number(f_e_error) << ','
-      << number(result.centre.centre[0]) << ',' << number(result.centre.standard_error[0]) << ','
-      << number(result.centre.centre[1]) << ',' << number(result.centre.standard_error[1]) << ','
-      << result.n_tracks << ',' << result.n_samples << ',' << result.fit.n_points << ','
-      << number(result.fit.reduced_chi2) << ',' << number(result.fit.rms) << '\n';
+      << (parameters.filling_height > 0.0 ? number_string(parameters.filling_height, 10) : "nan")
+      << ',' << number_string(f, 10) << ',' << number_string(m.R_c, 10) << ','
+      << number_string(result.R_c_error, 10) << ',' << number_string(result.W, 10) << ','
+      << number_string(result.W_error, 10) << ',' << number_string(m.slip, 10) << ','
+      << number_string(result.slip_error, 10) << ',' << number_string(f_e, 10) << ','
+      << number_string(f_e_error, 10) << ',' << number_string(result.centre.centre[0], 10) << ','
+      << number_string(result.centre.standard_error[0], 10) << ','
+      << number_string(result.centre.centre[1], 10) << ','
+      << number_string(result.centre.standard_error[1], 10) << ',' << result.n_tracks << ','
+      << result.n_samples << ',' << result.fit.n_points << ','
+      << number_string(result.fit.reduced_chi2, 10) << ',' << number_string(result.fit.rms, 10)
+      << '\n';
   return out.str();
 }
 
@@ -187,9 +180,10 @@ void write_results(const RunDirectory  &directory,
            "[-]\n"
         << "r,omega,omega_err,n_samples,omega_fit\n";
     for (std::size_t i = 0; i < result.profile.r.size(); ++i)
-      out << number(result.profile.r[i]) << ',' << number(result.profile.omega[i]) << ','
-          << number(result.profile.error[i]) << ',' << result.profile.n_samples[i] << ','
-          << number(result.fit.model(result.profile.r[i])) << '\n';
+      out << number_string(result.profile.r[i], 10) << ','
+          << number_string(result.profile.omega[i], 10) << ','
+          << number_string(result.profile.error[i], 10) << ',' << result.profile.n_samples[i] << ','
+          << number_string(result.fit.model(result.profile.r[i]), 10) << '\n';
     directory.write("omega_profile.csv", out.str());
   }
 
@@ -211,9 +205,12 @@ void write_results(const RunDirectory  &directory,
         const double dx = x[0] - result.centre.centre[0], dy = x[1] - result.centre.centre[1];
         const double r  = std::hypot(dx, dy);
         const double ut = r > 0.0 ? result.sense * (-dy * v[0] + dx * v[1]) / r : 0.0;
-        out << number(x[0]) << ',' << number(x[1]) << ',' << number(g.density[k]) << ','
-            << number(v[0]) << ',' << number(v[1]) << ',' << number(r) << ',' << number(ut) << ','
-            << number(r > 0.0 ? ut / (2.0 * M_PI * r * parameters.rotation_frequency) : 0.0)
+        out << number_string(x[0], 10) << ',' << number_string(x[1], 10) << ','
+            << number_string(g.density[k], 10) << ',' << number_string(v[0], 10) << ','
+            << number_string(v[1], 10) << ',' << number_string(r, 10) << ','
+            << number_string(ut, 10) << ','
+            << number_string(r > 0.0 ? ut / (2.0 * M_PI * r * parameters.rotation_frequency) : 0.0,
+                             10)
             << '\n';
       }
     directory.write("surface_velocity.csv", out.str());

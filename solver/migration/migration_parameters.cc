@@ -1,12 +1,15 @@
 #include "solver/migration/migration_parameters.h"
 
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
 #include <cmath>
-#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace granflow::migration
 {
@@ -18,72 +21,42 @@ using dealii::Patterns::Integer;
 using dealii::Patterns::List;
 using dealii::Patterns::Selection;
 
-std::string str(const double v)
-{
-  std::ostringstream s;
-  s.precision(10);
-  s << v;
-  return s.str();
-}
-
-
-
-[[noreturn]] void
-out_of_range(const std::string &entry, const double value, const std::string &range)
-{
-  throw InputError("Parameter '" + entry + "' = " + str(value) + " is out of range: " + range +
-                   ".");
-}
-
-
-
-void require_positive(const std::string &entry, const double value)
-{
-  if (!(value > 0.0) || !std::isfinite(value))
-    out_of_range(entry, value, "must be > 0");
-}
+// Parameter-file spelling of each enum, in the order the Selection patterns list them.
+const std::vector<std::pair<std::string, Geometry>> geometry_names{{"planar", Geometry::planar},
+                                                                   {"ring", Geometry::ring}};
+const std::vector<std::pair<std::string, ShearRateSource>> source_names{
+    {"prescribed", ShearRateSource::prescribed},
+    {"constant", ShearRateSource::constant},
+    {"shear band file", ShearRateSource::shear_band_file},
+    {"solve", ShearRateSource::solve}};
+const std::vector<std::pair<std::string, Equation>> equation_names{
+    {"full", Equation::full}, {"drift", Equation::drift}, {"diffusion", Equation::diffusion}};
+const std::vector<std::pair<std::string, Reduction>> reduction_names{{"none", Reduction::none},
+                                                                     {"1d", Reduction::one_dim}};
+const std::vector<std::pair<std::string, InitialCondition>> initial_condition_names{
+    {"uniform", InitialCondition::uniform}, {"gaussian pulse", InitialCondition::gaussian_pulse}};
 } // namespace
 
 
 
 std::string to_string(const Geometry g)
 {
-  return g == Geometry::planar ? "planar" : "ring";
+  return enum_name(g, geometry_names);
 }
 
 std::string to_string(const ShearRateSource s)
 {
-  switch (s)
-  {
-    case ShearRateSource::prescribed:
-      return "prescribed";
-    case ShearRateSource::constant:
-      return "constant";
-    case ShearRateSource::shear_band_file:
-      return "shear band file";
-    case ShearRateSource::solve:
-      return "solve";
-  }
-  return "";
+  return enum_name(s, source_names);
 }
 
 std::string to_string(const Equation e)
 {
-  switch (e)
-  {
-    case Equation::full:
-      return "full";
-    case Equation::drift:
-      return "drift";
-    case Equation::diffusion:
-      return "diffusion";
-  }
-  return "";
+  return enum_name(e, equation_names);
 }
 
 std::string to_string(const Reduction r)
 {
-  return r == Reduction::none ? "none" : "1d";
+  return enum_name(r, reduction_names);
 }
 
 
@@ -96,24 +69,30 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry(
         "Geometry",
         to_string(d.geometry),
-        Selection("planar|ring"),
+        Selection(selection_of(geometry_names)),
         "planar: the linear split-bottom cell of Ch. 6 (Fig. 6.1), x across the "
         "split at x = 0, z up, periodic in y. ring: the split-bottom ring cell on the "
         "r-z half plane (axisymmetric, r-weighted).");
     prm.declare_entry(
         "Width",
-        str(d.width),
+        number_string(d.width, 10),
         Double(0),
         "Planar cell: width L_x [m] across the split; the cell is -L_x/2 < x < L_x/2. "
         "Table 6.1: 30 d.");
-    prm.declare_entry(
-        "Height", str(d.height), Double(0), "Filling height H [m] (both cells). Table 6.1: 8 d.");
-    prm.declare_entry(
-        "Inner radius", str(d.inner_radius), Double(0), "Ring cell: inner radius R_i [m].");
-    prm.declare_entry(
-        "Outer radius", str(d.outer_radius), Double(0), "Ring cell: outer radius R_o [m].");
+    prm.declare_entry("Height",
+                      number_string(d.height, 10),
+                      Double(0),
+                      "Filling height H [m] (both cells). Table 6.1: 8 d.");
+    prm.declare_entry("Inner radius",
+                      number_string(d.inner_radius, 10),
+                      Double(0),
+                      "Ring cell: inner radius R_i [m].");
+    prm.declare_entry("Outer radius",
+                      number_string(d.outer_radius, 10),
+                      Double(0),
+                      "Ring cell: outer radius R_o [m].");
     prm.declare_entry("Split radius",
-                      str(d.split_radius),
+                      number_string(d.split_radius, 10),
                       Double(0),
                       "Ring cell: radius R_s [m] of the bottom split, R_i < R_s < R_o.");
   }
@@ -124,7 +103,7 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry(
         "Source",
         to_string(d.source),
-        Selection("prescribed|constant|shear band file|solve"),
+        Selection(selection_of(source_names)),
         "Shear rate gdot of Eq. 6.1. prescribed: Gaussian band gdot = v/(W sqrt(pi)) "
         "exp(-(x/W)^2) (Sec. 6.2.3), W(z) from Eq. 2.34, centre at the split (planar) or on the "
         "straight line from (R_s, 0) to (Top centre, H) (ring). constant: gdot = Constant shear "
@@ -135,36 +114,36 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
         "solve: run `granflow solve` on Flow parameter file first (outputs in <Directory>/flow), "
         "then as 'shear band file'.");
     prm.declare_entry("Velocity jump",
-                      str(d.velocity_jump),
+                      number_string(d.velocity_jump, 10),
                       Double(0),
                       "Planar cell: relative velocity v [m/s] of the two halves (Table 6.1: "
                       "0.036 sqrt(d g)); also for Source = shear band file (the jump across the "
                       "band is v 2B). Source = solve takes it from the flow.");
     prm.declare_entry("Rotation frequency",
-                      str(d.rotation_frequency),
+                      number_string(d.rotation_frequency, 10),
                       Double(0),
                       "Ring cell, prescribed band: rotation frequency f [rev/s]; the velocity jump "
                       "across the band at radius r is 2 pi f r.");
     prm.declare_entry("Top width",
-                      str(d.top_width),
+                      number_string(d.top_width, 10),
                       Double(0),
                       "Band width W_top [m] at the free surface (Eq. 2.34).");
     prm.declare_entry("Width exponent",
-                      str(d.width_exponent),
+                      number_string(d.width_exponent, 10),
                       Double(0, 5),
                       "Exponent beta of Eq. 2.34: W(z) = W_top [1 - (1 - z/H)^2]^beta (0.6 dry).");
     prm.declare_entry("Minimum width",
-                      str(d.minimum_width),
+                      number_string(d.minimum_width, 10),
                       Double(0),
                       "Floor of W(z) [m]: Eq. 2.34 gives W = 0 at z = 0, where the band would be a "
                       "delta function; W = max(W(z), Minimum width).");
     prm.declare_entry("Top centre",
-                      str(d.top_centre),
+                      number_string(d.top_centre, 10),
                       Double(0),
                       "Ring cell, prescribed band: band centre R_c [m] at z = H; R_c(z) is linear "
                       "from R_s at z = 0.");
     prm.declare_entry("Constant shear rate",
-                      str(d.constant_shear_rate),
+                      number_string(d.constant_shear_rate, 10),
                       Double(0),
                       "Source = constant: the shear rate [1/s].");
     prm.declare_entry(
@@ -187,7 +166,7 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     prm.declare_entry("Equation",
                       to_string(d.equation),
-                      Selection("full|drift|diffusion"),
+                      Selection(selection_of(equation_names)),
                       "full: dQ/dt = D_liq lap(gdot Q) (Eq. 6.1; Eq. 6.3 with Reduction = 1d). "
                       "drift / diffusion: only the drift or only the diffusion term of the "
                       "transformed Eq. 6.5 (Eqs. 6.8 and 6.14), written back in x: "
@@ -196,33 +175,37 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "= 1d (Eq. 6.5 transforms the 1D Eq. 6.3).");
     prm.declare_entry("Reduction",
                       to_string(d.reduction),
-                      Selection("none|1d"),
+                      Selection(selection_of(reduction_names)),
                       "none: the x-z (r-z) field. 1d: x (r) only, one independent problem at each "
                       "of the Front heights (Eq. 6.3, no diffusion in z).");
     prm.declare_entry("Liquid diffusivity",
-                      str(d.liquid_diffusivity),
+                      number_string(d.liquid_diffusivity, 10),
                       Double(),
                       "D_liq [m^2] of Eq. 6.1 (Sec. 6.3.1 fitted 2e-5). Must be > 0.");
     prm.declare_entry("Initial liquid density",
-                      str(d.initial_density),
+                      number_string(d.initial_density, 10),
                       Double(),
                       "Q_0 [-], liquid volume per unit volume at t = 0 (and the threshold of "
                       "Eq. 6.2). Must be > 0.");
     prm.declare_entry("Initial condition",
-                      "uniform",
-                      Selection("uniform|gaussian pulse"),
+                      enum_name(d.initial_condition, initial_condition_names),
+                      Selection(selection_of(initial_condition_names)),
                       "uniform: Q = Q_0. gaussian pulse: Q = Q_0 + A exp(-|x - x_0|^2/(2 "
                       "sigma_0^2)) (verification against the spreading Gaussian).");
+    prm.declare_entry("Pulse amplitude",
+                      number_string(d.pulse_amplitude, 10),
+                      Double(0),
+                      "Gaussian pulse: amplitude A [-].");
     prm.declare_entry(
-        "Pulse amplitude", str(d.pulse_amplitude), Double(0), "Gaussian pulse: amplitude A [-].");
-    prm.declare_entry("Pulse width", str(d.pulse_width), Double(0), "Gaussian pulse: sigma_0 [m].");
-    prm.declare_entry("Pulse x", str(d.pulse_x), Double(), "Gaussian pulse: centre x_0 (r_0) [m].");
+        "Pulse width", number_string(d.pulse_width, 10), Double(0), "Gaussian pulse: sigma_0 [m].");
+    prm.declare_entry(
+        "Pulse x", number_string(d.pulse_x, 10), Double(), "Gaussian pulse: centre x_0 (r_0) [m].");
     prm.declare_entry("Pulse z",
-                      str(d.pulse_z),
+                      number_string(d.pulse_z, 10),
                       Double(),
                       "Gaussian pulse: centre z_0 [m]; negative: the pulse is uniform in z.");
     prm.declare_entry("Conservation tolerance",
-                      str(d.conservation_tolerance),
+                      number_string(d.conservation_tolerance, 10),
                       Double(0, 1),
                       "Largest allowed relative change of the total liquid; checked at every "
                       "output time, a larger change stops the run with an error.");
@@ -231,13 +214,14 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
 
   prm.enter_subsection("Time");
   {
-    prm.declare_entry("End time", str(d.end_time), Double(), "Simulated time [s]. Must be > 0.");
+    prm.declare_entry(
+        "End time", number_string(d.end_time, 10), Double(), "Simulated time [s]. Must be > 0.");
     prm.declare_entry("Time step",
-                      str(d.time_step),
+                      number_string(d.time_step, 10),
                       Double(),
                       "Implicit Euler time step [s]. Must be > 0 and <= End time.");
     prm.declare_entry("Output interval",
-                      str(d.output_interval),
+                      number_string(d.output_interval, 10),
                       Double(),
                       "Time [s] between rows of liquid_front.csv (and conservation checks); "
                       "rounded to a whole number of time steps.");
@@ -247,15 +231,15 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Mesh");
   {
     prm.declare_entry("Cells across",
-                      std::to_string(d.cells_across),
+                      number_string(d.cells_across),
                       Integer(2, 100000),
                       "Uniform cells in x (r) across the cell.");
     prm.declare_entry("Cells vertical",
-                      std::to_string(d.cells_vertical),
+                      number_string(d.cells_vertical),
                       Integer(1, 100000),
                       "Uniform cells in z (unused with Reduction = 1d).");
     prm.declare_entry(
-        "Degree", std::to_string(d.degree), Integer(1, 4), "Polynomial degree of the Q_k field.");
+        "Degree", number_string(d.degree), Integer(1, 4), "Polynomial degree of the Q_k field.");
   }
   prm.leave_subsection();
 
@@ -268,12 +252,12 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "Heights z [m] at which liquid_front.csv reports x_c (Eq. 6.2), the peak "
                       "position and Q_max (0 < z <= H). Fig. 6.3: z = 8 mm and 12 mm.");
     prm.declare_entry("Samples across",
-                      std::to_string(d.samples_across),
+                      number_string(d.samples_across),
                       Integer(10, 1000000),
                       "Samples of Q along x (r) per height for Eq. 6.2.");
     prm.declare_entry("Write fields", "true", Bool(), "Write Q and gdot as vtu + fields.pvd.");
     prm.declare_entry("Fields every",
-                      std::to_string(d.fields_every),
+                      number_string(d.fields_every),
                       Integer(1, 1000000),
                       "Write the fields at every k-th output time (and at the end).");
     prm.declare_entry("Plot",
@@ -291,7 +275,7 @@ void MigrationParameters::declare_parameters(dealii::ParameterHandler &prm)
 void MigrationParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Cell");
-  geometry     = prm.get("Geometry") == "ring" ? Geometry::ring : Geometry::planar;
+  geometry     = parse_enum("Cell/Geometry", prm.get("Geometry"), geometry_names);
   width        = prm.get_double("Width");
   height       = prm.get_double("Height");
   inner_radius = prm.get_double("Inner radius");
@@ -301,11 +285,7 @@ void MigrationParameters::parse_parameters(dealii::ParameterHandler &prm)
 
   prm.enter_subsection("Shear band");
   {
-    const std::string s = prm.get("Source");
-    source              = s == "constant"          ? ShearRateSource::constant
-                          : s == "shear band file" ? ShearRateSource::shear_band_file
-                          : s == "solve"           ? ShearRateSource::solve
-                                                   : ShearRateSource::prescribed;
+    source              = parse_enum("Shear band/Source", prm.get("Source"), source_names);
     velocity_jump       = prm.get_double("Velocity jump");
     rotation_frequency  = prm.get_double("Rotation frequency");
     top_width           = prm.get_double("Top width");
@@ -320,16 +300,12 @@ void MigrationParameters::parse_parameters(dealii::ParameterHandler &prm)
 
   prm.enter_subsection("Migration");
   {
-    const std::string e    = prm.get("Equation");
-    equation               = e == "drift"       ? Equation::drift
-                             : e == "diffusion" ? Equation::diffusion
-                                                : Equation::full;
-    reduction              = prm.get("Reduction") == "1d" ? Reduction::one_dim : Reduction::none;
-    liquid_diffusivity     = prm.get_double("Liquid diffusivity");
-    initial_density        = prm.get_double("Initial liquid density");
-    initial_condition      = prm.get("Initial condition") == "gaussian pulse"
-                                 ? InitialCondition::gaussian_pulse
-                                 : InitialCondition::uniform;
+    equation           = parse_enum("Migration/Equation", prm.get("Equation"), equation_names);
+    reduction          = parse_enum("Migration/Reduction", prm.get("Reduction"), reduction_names);
+    liquid_diffusivity = prm.get_double("Liquid diffusivity");
+    initial_density    = prm.get_double("Initial liquid density");
+    initial_condition  = parse_enum(
+        "Migration/Initial condition", prm.get("Initial condition"), initial_condition_names);
     pulse_amplitude        = prm.get_double("Pulse amplitude");
     pulse_width            = prm.get_double("Pulse width");
     pulse_x                = prm.get_double("Pulse x");
@@ -374,7 +350,8 @@ void MigrationParameters::validate() const
   require_positive("Time/Time step", time_step);
   require_positive("Time/End time", end_time);
   if (time_step > end_time * (1 + 1e-12))
-    out_of_range("Time/Time step", time_step, "must be <= End time = " + str(end_time));
+    throw_out_of_range(
+        "Time/Time step", time_step, "must be <= End time = " + number_string(end_time, 10));
   require_positive("Time/Output interval", output_interval);
   require_positive("Cell/Height", height);
   if (geometry == Geometry::planar)
@@ -383,11 +360,13 @@ void MigrationParameters::validate() const
   {
     require_positive("Cell/Inner radius", inner_radius);
     if (!(split_radius > inner_radius))
-      out_of_range(
-          "Cell/Split radius", split_radius, "must be > Inner radius = " + str(inner_radius));
+      throw_out_of_range("Cell/Split radius",
+                         split_radius,
+                         "must be > Inner radius = " + number_string(inner_radius, 10));
     if (!(outer_radius > split_radius))
-      out_of_range(
-          "Cell/Outer radius", outer_radius, "must be > Split radius = " + str(split_radius));
+      throw_out_of_range("Cell/Outer radius",
+                         outer_radius,
+                         "must be > Split radius = " + number_string(split_radius, 10));
   }
   if (source == ShearRateSource::prescribed)
   {
@@ -399,10 +378,10 @@ void MigrationParameters::validate() const
     {
       require_positive("Shear band/Rotation frequency", rotation_frequency);
       if (!(top_centre > inner_radius && top_centre < outer_radius))
-        out_of_range("Shear band/Top centre",
-                     top_centre,
-                     "must lie inside the cell, " + str(inner_radius) + " < R_c < " +
-                         str(outer_radius));
+        throw_out_of_range("Shear band/Top centre",
+                           top_centre,
+                           "must lie inside the cell, " + number_string(inner_radius, 10) +
+                               " < R_c < " + number_string(outer_radius, 10));
     }
   }
   if (source == ShearRateSource::constant)
@@ -431,8 +410,9 @@ void MigrationParameters::validate() const
     throw InputError("Parameter 'Output/Front heights' is empty: give at least one height.");
   for (const double z : front_heights)
     if (!(z > 0.0 && z <= height * (1 + 1e-12)))
-      out_of_range(
-          "Output/Front heights", z, "each height must satisfy 0 < z <= H = " + str(height));
+      throw_out_of_range("Output/Front heights",
+                         z,
+                         "each height must satisfy 0 < z <= H = " + number_string(height, 10));
 }
 
 

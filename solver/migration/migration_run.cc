@@ -8,6 +8,7 @@
 #include "core/build_info.h"
 #include "core/csv_table.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "core/run_directory.h"
 
 #include <deal.II/base/data_out_base.h>
@@ -31,15 +32,6 @@ namespace granflow::migration
 namespace
 {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-
-
-
-std::string number(const double v, const int digits = 4)
-{
-  std::ostringstream s;
-  s << std::setprecision(digits) << v;
-  return s.str();
-}
 
 
 
@@ -306,13 +298,14 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
     {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::cout << "t = " << number(t) << " s (step " << step << "/" << n_steps << ")";
+      std::cout << "t = " << number_string(t, 4) << " s (step " << step << "/" << n_steps << ")";
       const auto &last = report.fronts.back();
-      std::cout << "  z = " << number(last.z) << ": x_c = " << number(last.front.right.centroid)
-                << " m, Q_max = " << number(last.front.Q_max)
-                << "  |dtotal|/total = " << number(worst, 2);
+      std::cout << "  z = " << number_string(last.z, 4)
+                << ": x_c = " << number_string(last.front.right.centroid, 4)
+                << " m, Q_max = " << number_string(last.front.Q_max, 4)
+                << "  |dtotal|/total = " << number_string(worst, 2);
       if (step > 0)
-        std::cout << "  ETA " << number(elapsed * (n_steps - step) / step, 3) << " s";
+        std::cout << "  ETA " << number_string(elapsed * (n_steps - step) / step, 3) << " s";
       std::cout << std::endl;
     }
     ++output;
@@ -322,11 +315,11 @@ MigrationReport run_migration(const MigrationParameters      &parameters,
       out.write("liquid_front.csv", liquid_front_csv(report.fronts));
       out.write("liquid_profiles.csv", profiles.to_string(profiles_comments));
       out.write("conservation.csv", conservation.to_string(conservation_comments));
-      throw ComputationError("total liquid not conserved: relative change " + number(worst, 3) +
-                             " at t = " + number(t) +
+      throw ComputationError("total liquid not conserved: relative change " +
+                             number_string(worst, 3) + " at t = " + number_string(t, 4) +
                              " s exceeds 'Migration/Conservation "
                              "tolerance' = " +
-                             number(p.conservation_tolerance, 3) + ".");
+                             number_string(p.conservation_tolerance, 3) + ".");
     }
   };
 

@@ -1,6 +1,7 @@
 // Tests of input handling and atomic output (core/).
 #include "core/atomic_file.h"
 #include "core/build_info.h"
+#include "core/csv_table.h"
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
 #include "core/input_paths.h"
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -385,4 +387,44 @@ TEST(InputPaths, RelativeToTheParameterFileOrToTheShellForSet)
     EXPECT_EQ(prm.get("Runs"), root + "/output/a,/data/b," + folder + "/c"); // not overridden
     prm.leave_subsection();
   }
+}
+
+
+
+// Integers of any type print all their digits (defaults of counts and seeds).
+TEST(ParameterHelpers, IntegersPrintAllDigits)
+{
+  EXPECT_EQ(number_string(std::size_t{100}), "100");
+  EXPECT_EQ(number_string(-3), "-3");
+  EXPECT_EQ(number_string(std::uint64_t{20180101}), "20180101");
+  EXPECT_EQ(number_string(true), "true");
+}
+
+
+
+// Files from other programs: header case, extra trailing fields, the line of each row.
+TEST(CsvTable, ReadOptionsForForeignFiles)
+{
+  const auto dir  = fresh_directory("csv_options");
+  const auto path = (dir / "t.csv").string();
+  std::ofstream(path) << "# units\nFrame,X\n\n1,2.5,extra\n# comment\n3,nan\n";
+
+  EXPECT_THROW(CsvTable::read(path), InputError); // 3 fields, the header has 2
+
+  CsvTable::ReadOptions options;
+  options.lower_case_names   = true;
+  options.allow_extra_fields = true;
+  const CsvTable t           = CsvTable::read(path, options);
+  EXPECT_EQ(t.columns(), (std::vector<std::string>{"frame", "x"}));
+  ASSERT_EQ(t.n_rows(), 2u);
+  EXPECT_EQ(t.line_number(0), 4u);
+  EXPECT_EQ(t.line_number(1), 6u);
+  EXPECT_EQ(t.column("x")[0], 2.5);
+  EXPECT_TRUE(std::isnan(t.column("x")[1]));
+
+  double v = 0.0;
+  EXPECT_TRUE(parse_finite_number("2.5", v));
+  EXPECT_EQ(v, 2.5);
+  for (const std::string bad : {"", "nan", "inf", "2.5x", " 2"})
+    EXPECT_FALSE(parse_finite_number(bad, v)) << bad;
 }

@@ -85,7 +85,8 @@ private:
 
 
 /**
- * @brief The finite number spelled by the whole of @p field (no blanks, nothing after it).
+ * @brief The finite number spelled by @p field up to its last character (leading blanks are
+ * skipped, as by strtod; nothing may follow the number).
  * @return false, leaving @p value unspecified, if @p field is empty, not a number, "nan" or
  * infinite.
  */

@@ -425,6 +425,6 @@ TEST(CsvTable, ReadOptionsForForeignFiles)
   double v = 0.0;
   EXPECT_TRUE(parse_finite_number("2.5", v));
   EXPECT_EQ(v, 2.5);
-  for (const std::string bad : {"", "nan", "inf", "2.5x", " 2"})
+  for (const std::string bad : {"", "nan", "inf", "-inf", "2.5x", "2 "})
     EXPECT_FALSE(parse_finite_number(bad, v)) << bad;
 }

@@ -2,6 +2,8 @@
 
 #include "core/input_error.h"
 
+#include <deal.II/base/utilities.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -541,28 +543,6 @@ std::string cg_fields_csv(const CGFields &fields)
 
 namespace
 {
-// RFC 4648 base64 of @p bytes.
-std::string base64(const std::vector<unsigned char> &bytes)
-{
-  static const char *alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string        out;
-  out.reserve(4 * ((bytes.size() + 2) / 3));
-  for (std::size_t i = 0; i < bytes.size(); i += 3)
-  {
-    const std::size_t   n = std::min<std::size_t>(3, bytes.size() - i);
-    const std::uint32_t w = (std::uint32_t(bytes[i]) << 16) |
-                            (n > 1 ? std::uint32_t(bytes[i + 1]) << 8 : 0u) |
-                            (n > 2 ? std::uint32_t(bytes[i + 2]) : 0u);
-    out += alphabet[(w >> 18) & 63];
-    out += alphabet[(w >> 12) & 63];
-    out += n > 1 ? alphabet[(w >> 6) & 63] : '=';
-    out += n > 2 ? alphabet[w & 63] : '=';
-  }
-  return out;
-}
-
-
-
 // One inline binary DataArray: a UInt32 byte count, then the values, base64-encoded together.
 void write_data_array(std::ostream              &out,
                       const std::string         &name,
@@ -575,8 +555,8 @@ void write_data_array(std::ostream              &out,
   std::memcpy(bytes.data(), &n_bytes, sizeof n_bytes);
   std::memcpy(bytes.data() + sizeof n_bytes, values.data(), n_bytes);
   out << "        <DataArray type=\"Float64\" Name=\"" << name << "\" NumberOfComponents=\""
-      << components << "\" format=\"binary\">\n          " << base64(bytes)
-      << "\n        </DataArray>\n";
+      << components << "\" format=\"binary\">\n          "
+      << dealii::Utilities::encode_base64(bytes) << "\n        </DataArray>\n";
 }
 } // namespace
 

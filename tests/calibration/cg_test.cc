@@ -3,8 +3,12 @@
 #include "dem_calibration/calibration/coarse_graining.h"
 #include "snapshot_builders.h"
 
+#include <deal.II/base/utilities.h>
+
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -299,38 +303,18 @@ TEST(CoarseGraining, ContactStressVolumeIntegral)
 
 namespace
 {
-// The bytes of a base64 text (RFC 4648), for reading the DataArrays back.
-std::vector<unsigned char> from_base64(const std::string &text)
-{
-  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::vector<unsigned char> out;
-  unsigned int               bits = 0, n_bits = 0;
-  for (const char c : text)
-  {
-    const auto k = alphabet.find(c);
-    if (k == std::string::npos)
-      continue; // '=' padding and whitespace
-    bits = (bits << 6) | static_cast<unsigned int>(k);
-    n_bits += 6;
-    if (n_bits >= 8)
-    {
-      n_bits -= 8;
-      out.push_back(static_cast<unsigned char>((bits >> n_bits) & 0xFF));
-    }
-  }
-  return out;
-}
-
-
-
 // The Float64 values of the DataArray named @p name in a .vti text.
 std::vector<double> vti_array(const std::string &vti, const std::string &name)
 {
   const auto tag = vti.find("Name=\"" + name + "\"");
   EXPECT_NE(tag, std::string::npos) << name;
-  const auto    begin   = vti.find('>', tag) + 1;
-  const auto    end     = vti.find("</DataArray>", begin);
-  const auto    bytes   = from_base64(vti.substr(begin, end - begin));
+  const auto  begin = vti.find('>', tag) + 1;
+  const auto  end   = vti.find("</DataArray>", begin);
+  std::string text  = vti.substr(begin, end - begin);
+  text.erase(
+      std::remove_if(text.begin(), text.end(), [](unsigned char c) { return std::isspace(c); }),
+      text.end());
+  const auto    bytes   = dealii::Utilities::decode_base64(text);
   std::uint32_t n_bytes = 0;
   std::memcpy(&n_bytes, bytes.data(), sizeof n_bytes);
   EXPECT_EQ(bytes.size(), sizeof n_bytes + n_bytes) << name;

@@ -1,8 +1,8 @@
 #pragma once
 
+#include "solver/run.h"
 #include "solver/shear_band.h"
 #include "solver/solver_parameters.h"
-#include "solver/split_bottom_run.h"
 #include "solver/swirl_solver.h"
 
 #include "core/parameter_input.h"

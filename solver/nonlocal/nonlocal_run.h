@@ -2,8 +2,8 @@
 
 #include "solver/nonlocal/nonlocal_parameters.h"
 #include "solver/nonlocal/nonlocal_solver.h"
+#include "solver/run.h"
 #include "solver/solver_parameters.h"
-#include "solver/split_bottom_run.h"
 
 #include "core/parameter_input.h"
 
@@ -12,7 +12,8 @@
 namespace granflow::solver::nonlocal
 {
 /**
- * @brief `granflow solve` for Rheology/Model = nonlocal: the split-bottom cell of @p parameters
+ * @brief `granflow solve` for Flow model = nonlocal (the run driver of solver/run.cc with the
+ * model of solver/model/nonlocal.cc): the split-bottom cell of @p parameters
  * (geometry, mesh, operating point, rheology, output) with the nonlocal fluidity model in swirl
  * form, and the same run directory as the local solve: summary.json (written last),
  * shear_band.csv, convergence.csv (both residuals per step), solution.pvtu/.vtu (+ .h5/.xdmf)
@@ -42,3 +43,11 @@ void declare_nonlocal_solve_parameters(dealii::ParameterHandler &prm);
 FluidityFloors fluidity_floors(const rheology::RheologyParameters &rheology,
                                const NonlocalSolverParameters     &nonlocal);
 } // namespace granflow::solver::nonlocal
+
+namespace granflow::solver
+{
+/** @brief The nonlocal flow model with its iteration parameters given explicitly. */
+std::unique_ptr<FlowModel> make_nonlocal_model(const SolverParameters                   &parameters,
+                                               const nonlocal::NonlocalSolverParameters &nonlocal,
+                                               MPI_Comm communicator);
+} // namespace granflow::solver

@@ -2,6 +2,7 @@
 
 #include "core/input_error.h"
 #include "core/parameter_helpers.h"
+#include "core/parameter_path.h"
 
 #include <filesystem>
 
@@ -9,18 +10,6 @@ namespace granflow
 {
 namespace
 {
-std::vector<std::string> split_entry(const std::string &entry)
-{
-  std::vector<std::string> parts;
-  std::size_t              begin = 0;
-  for (std::size_t slash; (slash = entry.find('/', begin)) != std::string::npos; begin = slash + 1)
-    parts.push_back(entry.substr(begin, slash - begin));
-  parts.push_back(entry.substr(begin));
-  return parts;
-}
-
-
-
 std::string trimmed(const std::string &s)
 {
   const auto b = s.find_first_not_of(" \t");
@@ -47,7 +36,7 @@ bool set_on_command_line(const ParameterInput &input, const std::string &entry)
 template <typename Action>
 void at_entry(dealii::ParameterHandler &prm, const std::string &entry, const Action &action)
 {
-  const auto parts = split_entry(entry);
+  const auto parts = split_parameter_path(entry);
   for (std::size_t k = 0; k + 1 < parts.size(); ++k)
     prm.enter_subsection(parts[k]);
   action(parts.back());

@@ -1,6 +1,7 @@
 #include "parameter_input.h"
 
 #include "input_error.h"
+#include "parameter_path.h"
 
 #include <deal.II/base/exceptions.h>
 
@@ -12,6 +13,18 @@
 
 namespace granflow
 {
+std::vector<std::string> split_parameter_path(const std::string &path)
+{
+  std::vector<std::string> parts;
+  std::size_t              begin = 0;
+  for (std::size_t slash; (slash = path.find('/', begin)) != std::string::npos; begin = slash + 1)
+    parts.push_back(path.substr(begin, slash - begin));
+  parts.push_back(path.substr(begin));
+  return parts;
+}
+
+
+
 namespace
 {
 // deal.II exceptions carry a long banner; users need only the sentence that says what is wrong.
@@ -24,18 +37,6 @@ std::string exception_text(const dealii::ExceptionBase &e)
   text = std::regex_replace(text, std::regex("\\s+"), " ");
   text = std::regex_replace(text, std::regex("^ +| +$"), "");
   return text;
-}
-
-
-
-std::vector<std::string> split_path(const std::string &path)
-{
-  std::vector<std::string> parts;
-  std::string              part;
-  std::istringstream       in(path);
-  while (std::getline(in, part, '/'))
-    parts.push_back(part);
-  return parts;
 }
 
 
@@ -129,7 +130,7 @@ void apply_override(dealii::ParameterHandler &prm, const std::string &assignment
   };
   const std::string        path  = trim(assignment.substr(0, eq));
   const std::string        value = trim(assignment.substr(eq + 1));
-  std::vector<std::string> parts = split_path(path);
+  std::vector<std::string> parts = split_parameter_path(path);
   for (auto &p : parts)
     p = trim(p);
   const std::string name = parts.back();

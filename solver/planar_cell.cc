@@ -1,6 +1,7 @@
 #include "solver/planar_cell.h"
 
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "solver/planar_mesh.h"
 #include "solver/split_bottom_mesh.h"
 
@@ -16,25 +17,6 @@
 
 namespace granflow::solver
 {
-namespace
-{
-std::string str(const double x)
-{
-  std::ostringstream s;
-  s.precision(12);
-  s << x;
-  return s.str();
-}
-
-
-
-void require_positive(const std::string &entry, const double value)
-{
-  if (!(value > 0.0))
-    throw InputError("Parameter 'Planar cell/" + entry + "' = " + str(value) +
-                     " is out of range: it must be > 0.");
-}
-} // namespace
 
 
 
@@ -44,17 +26,17 @@ void PlanarCellGeometry::declare_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Planar cell");
   {
     prm.declare_entry("Width",
-                      str(d.width),
+                      number_string(d.width),
                       dealii::Patterns::Double(),
                       "Cell = planar: width L_x of the linear split-bottom cell across the split "
                       "[m]; the material fills -L_x/2 < x < L_x/2 (Table 6.1: 30 d). Must be > 0.");
     prm.declare_entry("Height",
-                      str(d.height),
+                      number_string(d.height),
                       dealii::Patterns::Double(),
                       "Cell = planar: filling height H [m]; flat free surface at z = H (Table 6.1: "
                       "8 d). Must be > 0.");
     prm.declare_entry("Wall velocity",
-                      str(d.wall_velocity),
+                      number_string(d.wall_velocity),
                       dealii::Patterns::Double(),
                       "Cell = planar: relative velocity v of the two 'L' shapes [m/s]; the bottom "
                       "x < 0 and the wall x = -L_x/2 move with v_y = -v/2, the bottom x > 0 and "
@@ -82,9 +64,9 @@ void PlanarCellGeometry::parse_parameters(dealii::ParameterHandler &prm)
 
 void PlanarCellGeometry::validate() const
 {
-  require_positive("Width", width);
-  require_positive("Height", height);
-  require_positive("Wall velocity", wall_velocity);
+  require_positive("Planar cell/Width", width);
+  require_positive("Planar cell/Height", height);
+  require_positive("Planar cell/Wall velocity", wall_velocity);
 }
 
 

@@ -6,6 +6,7 @@ add_library(granflow_rheology STATIC
   friction_laws/constant.cc
   friction_laws/mu_i.cc
   friction_laws/generalized.cc
+  creep_rate_law.cc
   volume_fraction.cc
   shear_viscosity.cc
   rheology_parameters.cc)

@@ -176,6 +176,22 @@ void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
                         number_string(c.a),
                         Double(0),
                         "Bond-number slope a [-] of f_c = 1 + a Bo (Eq. 2.21).");
+      const CreepRateLaw &q = defaults.creep_rate_law;
+      prm.declare_entry("Creep rate exponent",
+                        number_string(q.exponent),
+                        Double(-10, 10),
+                        "Exponent n [-] of the creep rate law I*_eff = I_star (Omega / "
+                        "Omega_ref)^n (Sec. 2.4 after Eq. 2.17: I* scales with the external "
+                        "shear rate), Omega = 2 pi f the imposed rotation rate of the ring "
+                        "[rad/s]; -10..10. 0 (default): constant I* = I_star. With n != 0 the "
+                        "run must give Omega (granflow solve: the ring's Operating "
+                        "conditions/Rotation frequency; granflow rheology: "
+                        "--rotation-frequency), and I_star is the value at Omega_ref.");
+      prm.declare_entry("Creep reference rate",
+                        number_string(q.reference_rate),
+                        Double(0),
+                        "Reference rotation rate Omega_ref [rad/s] of the creep rate law (at "
+                        "which I*_eff = I_star); default 2 pi x 0.01 rev/s. Must be > 0.");
 
       const FactorSwitches &s = defaults.switches;
       auto                  b = [](bool x) { return std::string(x ? "true" : "false"); };
@@ -305,21 +321,23 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
 
     prm.enter_subsection("Friction");
     {
-      friction.mu_o      = prm.get_double("mu_o");
-      friction.mu_inf    = prm.get_double("mu_inf");
-      friction.I_o       = prm.get_double("I_o");
-      friction.I_star    = prm.get_double("I_star");
-      friction.alpha1    = prm.get_double("alpha1");
-      friction.p_o_star  = prm.get_double("p_o_star");
-      friction.beta      = prm.get_double("beta");
-      friction.a_prime   = prm.get_double("a_prime");
-      friction.p_go_star = prm.get_double("p_go_star");
-      friction.a         = prm.get_double("a");
-      switches.inertial  = prm.get_bool("Inertial correction");
-      switches.creep     = prm.get_bool("Creep correction");
-      switches.softness  = prm.get_bool("Softness correction");
-      switches.surface   = prm.get_bool("Surface correction");
-      switches.cohesion  = prm.get_bool("Cohesion correction");
+      friction.mu_o                 = prm.get_double("mu_o");
+      friction.mu_inf               = prm.get_double("mu_inf");
+      friction.I_o                  = prm.get_double("I_o");
+      friction.I_star               = prm.get_double("I_star");
+      friction.alpha1               = prm.get_double("alpha1");
+      friction.p_o_star             = prm.get_double("p_o_star");
+      friction.beta                 = prm.get_double("beta");
+      friction.a_prime              = prm.get_double("a_prime");
+      friction.p_go_star            = prm.get_double("p_go_star");
+      friction.a                    = prm.get_double("a");
+      creep_rate_law.exponent       = prm.get_double("Creep rate exponent");
+      creep_rate_law.reference_rate = prm.get_double("Creep reference rate");
+      switches.inertial             = prm.get_bool("Inertial correction");
+      switches.creep                = prm.get_bool("Creep correction");
+      switches.softness             = prm.get_bool("Softness correction");
+      switches.surface              = prm.get_bool("Surface correction");
+      switches.cohesion             = prm.get_bool("Cohesion correction");
     }
     prm.leave_subsection();
 
@@ -358,6 +376,7 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
   require_positive(friction.p_o_star, "Friction/p_o_star");
   require_positive(friction.beta, "Friction/beta");
   require_positive(friction.p_go_star, "Friction/p_go_star");
+  require_positive(creep_rate_law.reference_rate, "Friction/Creep reference rate");
   require_positive(volume_fraction_coefficients.I_c, "Volume fraction/I_c");
   require_positive(volume_fraction_coefficients.p_c_star, "Volume fraction/p_c_star");
   require_positive(volume_fraction_coefficients.Bo_c, "Volume fraction/Bo_c");
@@ -380,21 +399,42 @@ void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
 
 
 
+void RheologyParameters::set_imposed_rotation_rate(const double omega)
+{
+  if (!(std::isfinite(omega) && omega > 0.0))
+    throw InputError("The imposed rotation rate Omega = " + number_string(omega) +
+                     " rad/s of the creep rate law is out of range: it must be a finite number "
+                     "> 0 (Omega = 2 pi f, f the rotation frequency in rev/s).");
+  imposed_rotation_rate = omega;
+}
+
+
+
+FrictionCoefficients RheologyParameters::effective_friction() const
+{
+  if (!creep_rate_law.active())
+    return friction; // constant I* (Eq. 2.17), unchanged
+  return creep_rate_law.apply(friction, imposed_rotation_rate);
+}
+
+
+
 std::shared_ptr<const FrictionLaw> RheologyParameters::create_friction_law() const
 {
+  const FrictionCoefficients effective = effective_friction();
   if (!is_nonlocal())
-    return rheology::create_friction_law(model, friction, switches);
+    return rheology::create_friction_law(model, effective, switches);
   if (nonlocal.local_law == "generalized")
   {
     FactorSwitches no_creep = switches;
     no_creep.creep          = false;
-    return rheology::create_friction_law("generalized", friction, no_creep);
+    return rheology::create_friction_law("generalized", effective, no_creep);
   }
   if (nonlocal.local_law != "mu(I)")
     throw InputError("Parameter 'Rheology/Nonlocal/Local law' = '" + nonlocal.local_law +
                      "' is not one of the allowed values: mu(I) | generalized.");
   // mu(I) of Henann & Kamrin: mu_s + (mu_2 - mu_s) I / (I + I_0), i.e. Eq. 2.14's form
-  FrictionCoefficients c = friction;
+  FrictionCoefficients c = effective;
   c.mu_o                 = nonlocal.mu_s;
   c.mu_inf               = nonlocal.mu_2;
   c.I_o                  = nonlocal.I_0;

@@ -1,10 +1,12 @@
 #pragma once
 
+#include "rheology/creep_rate_law.h"
 #include "rheology/friction_law.h"
 #include "rheology/material.h"
 #include "rheology/shear_viscosity.h"
 #include "rheology/volume_fraction.h"
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -29,10 +31,19 @@ struct RheologyParameters
     closure   ///< phi(I, p*, Bo) of Eq. 3.4
   };
 
-  std::string                model = "generalized";
-  Material                   material;
-  FrictionCoefficients       friction;
-  FactorSwitches             switches;
+  std::string          model = "generalized";
+  Material             material;
+  FrictionCoefficients friction;
+  FactorSwitches       switches;
+  /** @brief I*_eff = I_star (Omega / Omega_ref)^n (Friction/Creep rate exponent, reference). */
+  CreepRateLaw creep_rate_law;
+  /**
+   * @brief Imposed rotation rate Omega of the run [rad/s] (the ring's 2 pi f), used by the
+   * creep rate law only; NaN: not set (an error if the law is active). Not a parameter of the
+   * block: the solver sets it from its operating conditions, `granflow rheology` from
+   * --rotation-frequency.
+   */
+  double                     imposed_rotation_rate    = std::numeric_limits<double>::quiet_NaN();
   VolumeFractionModel        volume_fraction_model    = VolumeFractionModel::constant;
   double                     constant_volume_fraction = 0.6;
   VolumeFractionCoefficients volume_fraction_coefficients;
@@ -61,8 +72,22 @@ struct RheologyParameters
   /** @brief Read `subsection Rheology`; cross-checks throw granflow::InputError. */
   void parse_parameters(dealii::ParameterHandler &prm);
 
+  /**
+   * @brief Set imposed_rotation_rate to @p omega [rad/s]. @throws granflow::InputError unless
+   * @p omega is a finite number > 0.
+   */
+  void set_imposed_rotation_rate(double omega);
+
+  /**
+   * @brief The friction coefficients the law is built with: `friction` with I_star replaced by
+   * I*_eff of the creep rate law at imposed_rotation_rate (exactly `friction` for exponent 0).
+   * @throws granflow::InputError for an active law without an imposed rate.
+   */
+  FrictionCoefficients effective_friction() const;
+
   /** @brief The local friction law selected by `Model` (for Model = nonlocal: its local part,
-   *  the generalized law without creep or mu(I) with mu_s, mu_2, I_0). */
+   *  the generalized law without creep or mu(I) with mu_s, mu_2, I_0), built from
+   *  effective_friction(). */
   std::shared_ptr<const FrictionLaw> create_friction_law() const;
 
   /** @brief eta_s(gdot, p) with this material, law and regularization. */

@@ -1,4 +1,4 @@
-add_executable(rheology_test rheology_test.cc)
+add_executable(rheology_test rheology_test.cc creep_rate_law_test.cc)
 target_link_libraries(rheology_test granflow_rheology GTest::gtest_main)
 deal_ii_setup_target(rheology_test)
 gtest_discover_tests(rheology_test PROPERTIES LABELS rheology)

@@ -9,6 +9,7 @@ add_library(granflow_calibration STATIC
   cg_run.cc
   least_squares.cc
   rheology_fits.cc
+  ensemble.cc
   shear_bands.cc
   nonlocal_width_fit.cc
   calibration_run.cc)

@@ -158,12 +158,13 @@ FitReport fit_surface(const std::vector<StatePoint>        &pts,
 
 FitReport fit_creep(const std::vector<StatePoint>        &pts,
                     const rheology::FrictionCoefficients &c,
-                    const FitOptions                     &o)
+                    const FitOptions                     &o,
+                    const bool                            fit_alpha1)
 {
   return least_squares(
       "creep f_q",
       "mu / (mu_I f_p f_g) = 1 - exp(-(I/I*)^alpha1) (Eq. 2.17), band centre and tails",
-      {{"I_star", c.I_star, true, true}, {"alpha1", c.alpha1, true, true}},
+      {{"I_star", c.I_star, true, true}, {"alpha1", c.alpha1, true, fit_alpha1}},
       collect(pts,
               [&](const StatePoint &q)
               { return q.mu / (mu_I_of(q.I, c) * f_p_of(q.p_star, c) * f_g_of(q.pg_star, c)); }),

@@ -123,10 +123,12 @@ FitReport fit_mu_I(const std::vector<StatePoint>        &points,
 FitReport fit_surface(const std::vector<StatePoint>        &points,
                       const rheology::FrictionCoefficients &c,
                       const FitOptions                     &options);
-/** @brief mu / (mu_I f_p f_g) = 1 - exp(-(I / I*)^alpha1) (Eq. 2.17). */
+/** @brief mu / (mu_I f_p f_g) = 1 - exp(-(I / I*)^alpha1) (Eq. 2.17); @p fit_alpha1 = false
+ *  holds alpha1 at c.alpha1 and fits I* only. */
 FitReport fit_creep(const std::vector<StatePoint>        &points,
                     const rheology::FrictionCoefficients &c,
-                    const FitOptions                     &options);
+                    const FitOptions                     &options,
+                    bool                                  fit_alpha1 = true);
 /** @brief mu / ((mu_I/mu_o) f_p f_g) = mu_o_wet (1 + a Bo) (Eq. 2.21). */
 FitReport fit_cohesion(const std::vector<StatePoint>        &points,
                        const rheology::FrictionCoefficients &c,

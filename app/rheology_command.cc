@@ -20,6 +20,7 @@ struct RheologyInputs
 {
   std::optional<double> I, p_star, pg_star, Bo;
   std::optional<double> gdot, pressure;
+  std::optional<double> rotation_frequency; ///< f [rev/s] of the creep rate law
 };
 
 
@@ -54,6 +55,11 @@ void run_rheology(const ParameterOptions &options, const RheologyInputs &in)
     return;
   rheology::RheologyParameters parameters;
   parameters.parse_parameters(prm);
+  if (in.rotation_frequency)
+  {
+    require_valid(in.rotation_frequency, "--rotation-frequency", true);
+    parameters.set_imposed_rotation_rate(2.0 * M_PI * *in.rotation_frequency);
+  }
 
   const bool dimensionless = in.I || in.p_star || in.pg_star || in.Bo;
   const bool dimensional   = in.gdot || in.pressure;
@@ -109,6 +115,8 @@ void run_rheology(const ParameterOptions &options, const RheologyInputs &in)
     print_value("deta_dp", viscosity.deta_dp);
     print_value("cohesion", law->cohesion(numbers, parameters.material));
   }
+  // the creep inertial number f_q used (Eq. 2.17; I_star (Omega/Omega_ref)^n with a rate law)
+  print_value("I_star_eff", parameters.effective_friction().I_star);
 }
 } // namespace
 
@@ -128,6 +136,10 @@ void add_rheology_command(CLI::App &app)
   command->add_option("--Bo", inputs->Bo, "Local Bond number Bo [-]");
   command->add_option("--gdot", inputs->gdot, "Strain rate gdot = sqrt(D:D/2) [1/s]");
   command->add_option("--pressure", inputs->pressure, "Pressure p [Pa]");
+  command->add_option("--rotation-frequency",
+                      inputs->rotation_frequency,
+                      "Rotation frequency f [rev/s] of the run: Omega = 2 pi f for the creep "
+                      "rate law (Rheology/Friction/Creep rate exponent != 0 needs it)");
   command->callback([options, inputs]() { run_rheology(*options, *inputs); });
 }
 } // namespace granflow::app

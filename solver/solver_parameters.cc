@@ -6,6 +6,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -432,6 +433,10 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm, std::ostr
   linear.parse_parameters(prm);
   output.parse_parameters(prm);
   rheology.parse_parameters(prm);
+  // The imposed rate of the creep rate law (Rheology/Friction/Creep rate exponent): the ring's
+  // Omega = 2 pi f. The planar cell has no rotation rate (the law then refuses to run).
+  if (cell == Cell::ring)
+    rheology.set_imposed_rotation_rate(2.0 * M_PI * rotation_frequency);
 
   // 'Flow model' replaces 'Mode' and the friction-law value 'Rheology/Model = nonlocal' that
   // switched the solver; files of earlier versions keep working.

@@ -70,6 +70,34 @@ granflow_add_number_test(NAME solver_cli_solve_dry LABEL solver
     --near json:${_dry}:R_c_surface_m 0.073030533758036 1e-6
     --near json:${_dry}:W_surface_m 0.013927433130483 1e-6
   COMMAND ${G} solve ${P}/split_bottom_dry.prm --set "Output/Directory=${O}/cli_dry")
+# The creep rate law in a solve: exponent n = 2 with Omega_ref = Omega / 2 (Omega = 2 pi 0.01
+# rad/s, half of it exactly representable) is the constant-I* solve with I_star = 4.85e-5 x 2^2
+# = 1.94e-4: the same numbers (tolerance 0; the effective I* is bit-equal), and a different
+# solve than the default I* = 4.85e-5 (level 0 of solver_cli_refine, torque 0.0608037 N m; seen
+# 0.0529357 N m, asserted below 0.057):
+# the creep factor is applied. A planar cell has no rotation rate: the law is refused there.
+set(_law ${O}/cli_creep_law/summary.json)
+set(_const ${O}/cli_creep_constant/summary.json)
+granflow_add_number_test(NAME solver_cli_creep_constant LABEL solver
+  CHECKS --match "converged"
+  COMMAND ${G} solve ${P}/refinement_study.prm --set "Rheology/Friction/I_star=1.94e-4"
+          --set "Output/Directory=${O}/cli_creep_constant" --set "Output/Write fields=false")
+set_tests_properties(solver_cli_creep_constant PROPERTIES FIXTURES_SETUP solver_creep_constant)
+set(_law_checks)
+foreach(key torque_rotating_Nm torque_static_Nm newton_iterations final_residual R_c_mid_height_m
+        W_mid_height_m R_c_surface_m W_surface_m)
+  list(APPEND _law_checks --same json:${_law}:${key} json:${_const}:${key} 0)
+endforeach()
+granflow_add_number_test(NAME solver_cli_creep_rate_law LABEL solver
+  CHECKS ${_law_checks} --max json:${_law}:torque_rotating_Nm 0.057
+  COMMAND ${G} solve ${P}/refinement_study.prm --set "Rheology/Friction/Creep rate exponent=2"
+          --set "Rheology/Friction/Creep reference rate=0.031415926535897934"
+          --set "Output/Directory=${O}/cli_creep_law" --set "Output/Write fields=false")
+set_tests_properties(solver_cli_creep_rate_law PROPERTIES FIXTURES_REQUIRED solver_creep_constant)
+granflow_add_cli_test(NAME solver_cli_creep_rate_law_planar EXIT_CODE 2 LABEL solver
+  MATCH "needs the imposed rotation rate"
+  COMMAND ${G} solve ${P}/split_bottom_planar.prm --set "Rheology/Friction/Creep rate exponent=1"
+          --set "Output/Directory=${O}/cli_creep_planar")
 set(_ref ${O}/cli_refine/refinement.csv)
 granflow_add_number_test(NAME solver_cli_refine LABEL solver
   CHECKS --match "converged"

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <sys/stat.h>
 
@@ -51,6 +52,80 @@ nlohmann::json fit_json(const FitReport &f)
                                  {"standard_error", finite_or_null(p.error)},
                                  {"determined", p.determined},
                                  {"note", p.note}};
+  return j;
+}
+
+
+
+nlohmann::json ensemble_json(const EnsembleResult &e, const std::vector<EnsembleRun> &runs)
+{
+  nlohmann::json j;
+  j["conditions"] = nlohmann::json::array();
+  for (const auto &c : e.conditions)
+  {
+    nlohmann::json names = nlohmann::json::array();
+    for (const std::size_t k : c.runs)
+      names.push_back(runs[k].name);
+    j["conditions"].push_back(
+        {{"rotation_frequency_rps", finite_or_null(c.condition.rotation_frequency)},
+         {"fill_height_m", finite_or_null(c.condition.fill_height)},
+         {"gravity_m_s2", finite_or_null(c.condition.gravity)},
+         {"surface_tension_N_m", finite_or_null(c.condition.surface_tension)},
+         {"runs", names}});
+  }
+  j["replicas"]         = e.replicas.size();
+  j["replica_grouping"] = e.replica_grouping;
+  j["replica_runs"]     = nlohmann::json::array();
+  for (const auto &set : e.replicas)
+  {
+    nlohmann::json names = nlohmann::json::array();
+    for (const std::size_t k : set)
+      names.push_back(runs[k].name);
+    j["replica_runs"].push_back(names);
+  }
+  j["coefficients"] = nlohmann::json::object();
+  for (const auto &c : e.coefficients)
+  {
+    nlohmann::json values = nlohmann::json::array();
+    for (const double v : c.replica_values)
+      values.push_back(finite_or_null(v));
+    j["coefficients"][c.name] = {{"value", c.value},
+                                 {"fit_error", finite_or_null(c.fit_error)},
+                                 {"replica_values", values},
+                                 {"seed_spread", finite_or_null(c.seed_spread)},
+                                 {"spread_over_fit_error", finite_or_null(c.spread_over_fit_error)},
+                                 {"spread_exceeds_3_fit_errors", c.spread_exceeds_3_fit_errors},
+                                 {"determined", c.determined},
+                                 {"thesis_value", c.thesis}};
+  }
+  return j;
+}
+
+
+
+nlohmann::json creep_rate_law_json(const CreepRateLawFit &q)
+{
+  nlohmann::json j;
+  j["per_rate"] = nlohmann::json::array();
+  for (const auto &p : q.per_rate)
+    j["per_rate"].push_back({{"rotation_frequency_rps", p.rotation_frequency},
+                             {"Omega_rad_s", p.Omega},
+                             {"I_star", finite_or_null(p.I_star)},
+                             {"I_star_error", finite_or_null(p.I_star_error)},
+                             {"points", p.points},
+                             {"runs", p.runs},
+                             {"determined", p.determined},
+                             {"note", p.note}});
+  j["alpha1_held"]      = finite_or_null(q.alpha1);
+  j["exponent"]         = finite_or_null(q.exponent);
+  j["exponent_error"]   = finite_or_null(q.exponent_error);
+  j["I_star_ref"]       = finite_or_null(q.I_star_ref);
+  j["I_star_ref_error"] = finite_or_null(q.I_star_ref_error);
+  j["Omega_ref_rad_s"]  = finite_or_null(q.Omega_ref);
+  j["reduced_chi2"]     = finite_or_null(q.reduced_chi2);
+  j["rates_fitted"]     = q.rates_fitted;
+  j["used"]             = q.used;
+  j["reason"]           = q.reason;
   return j;
 }
 
@@ -294,8 +369,10 @@ void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
 
 std::string calibrated_rheology_prm(const CalibrationResult  &result,
                                     const rheology::Material &m,
-                                    const std::string        &nonlocal_block)
+                                    const std::string        &nonlocal_block,
+                                    const CreepRateLawFit    *creep)
 {
+  const bool         rate_law = creep != nullptr && creep->used;
   std::ostringstream out;
   out << std::setprecision(10);
   out << "# Rheology calibrated by granflow calibrate from coarse-grained DEM data.\n"
@@ -321,8 +398,29 @@ std::string calibrated_rheology_prm(const CalibrationResult  &result,
               << c.fit << ")";
     else
       comment << "thesis value: " << c.note;
+    if (rate_law && c.name == "I_star")
+    {
+      std::ostringstream law;
+      law << std::setprecision(3) << "I*_ref at Omega_ref +- " << creep->I_star_ref_error << " ("
+          << creep->rates_fitted << " rotation rates; pooled constant fit: " << c.value << " "
+          << comment.str() << ")";
+      out << "    # " << c.name << ": " << law.str() << "\n"
+          << "    set " << std::left << std::setw(9) << c.name << " = " << creep->I_star_ref
+          << "\n";
+      continue;
+    }
     out << "    # " << c.name << ": " << comment.str() << "\n"
         << "    set " << std::left << std::setw(9) << c.name << " = " << c.value << "\n";
+  }
+  if (rate_law)
+  {
+    std::ostringstream comment;
+    comment << std::setprecision(3) << "n = " << creep->exponent << " +- " << creep->exponent_error;
+    out << "    # creep rate law (Sec. 2.4): I*_eff = I_star (Omega/Omega_ref)^n, Omega = 2 pi f "
+           "of the ring;\n"
+        << "    # " << comment.str() << " from I* fitted per rotation rate\n"
+        << "    set Creep rate exponent  = " << creep->exponent << "\n"
+        << "    set Creep reference rate = " << creep->Omega_ref << "\n";
   }
   out << "  end\n\n"
       << "  subsection Volume fraction\n"
@@ -339,6 +437,31 @@ std::string calibrated_rheology_prm(const CalibrationResult  &result,
 
 
 
+std::string ensemble_table(const EnsembleResult &e)
+{
+  auto cell = [](const double x, const int precision)
+  { return std::isfinite(x) ? number_string(x, precision) : std::string("-"); };
+  std::ostringstream out;
+  out << "  " << std::left << std::setw(10) << "coeff" << std::setw(13) << "pooled" << std::setw(11)
+      << "fit error" << std::setw(11) << "spread" << std::setw(9) << "spr/err" << std::setw(6)
+      << ">3err" << std::setw(11) << "thesis"
+      << "replicas\n";
+  for (const auto &c : e.coefficients)
+  {
+    std::string replicas;
+    for (const double v : c.replica_values)
+      replicas += (replicas.empty() ? "" : " ") + cell(v, 4);
+    out << "  " << std::left << std::setw(10) << c.name << std::setw(13) << cell(c.value, 6)
+        << std::setw(11) << (c.determined ? cell(c.fit_error, 3) : "(thesis)") << std::setw(11)
+        << cell(c.seed_spread, 3) << std::setw(9) << cell(c.spread_over_fit_error, 3)
+        << std::setw(6) << (c.spread_exceeds_3_fit_errors ? "YES" : "no") << std::setw(11)
+        << cell(c.thesis, 4) << replicas << "\n";
+  }
+  return out.str();
+}
+
+
+
 CalibrationRunResult run_calibration(const CalibrationParameters    &par,
                                      const ParameterInput           &input,
                                      const dealii::ParameterHandler &prm)
@@ -348,6 +471,7 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
   nlohmann::json           first_summary;
   std::vector<RunData>     runs;
   std::vector<std::string> run_names;
+  std::vector<EnsembleRun> ensemble_runs;
   int                      run_index = 0;
   for (const auto *list : {&par.dry_runs, &par.wet_runs})
     for (const auto &dir : *list)
@@ -360,6 +484,28 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
       (is_wet ? wet : dry).insert((is_wet ? wet : dry).end(), pts.begin(), pts.end());
       if (first_summary.is_null())
         first_summary = r.summary;
+      EnsembleRun e;
+      e.name   = dir;
+      e.wet    = is_wet;
+      e.points = std::move(pts);
+      {
+        // operating condition and seed; entries older cg summaries lack stay NaN / unset
+        const auto number = [&](const char *section, const char *key)
+        {
+          const auto &j = r.summary;
+          return j.contains(section) && j.at(section).contains(key) &&
+                         j.at(section).at(key).is_number()
+                     ? j.at(section).at(key).get<double>()
+                     : std::numeric_limits<double>::quiet_NaN();
+        };
+        e.condition.rotation_frequency = number("geometry", "rotation_frequency");
+        e.condition.fill_height        = number("geometry", "H");
+        e.condition.gravity            = number("geometry", "gravity");
+        e.condition.surface_tension    = number("material", "surface_tension");
+        if (r.summary.contains("dem_seed") && r.summary.at("dem_seed").is_number_integer())
+          e.dem_seed = r.summary.at("dem_seed").get<long long>();
+      }
+      ensemble_runs.push_back(std::move(e));
       run_names.push_back(dir);
       runs.push_back(std::move(r));
     }
@@ -417,6 +563,9 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
   }
 
   result.rheology = calibrate_rheology(dry, wet, par.fits);
+  // Seed spread (replica sets refitted) and I* per rotation rate; the pooled fit is unchanged.
+  result.ensemble       = calibrate_ensemble(ensemble_runs, result.rheology, par.fits);
+  result.creep_rate_law = fit_creep_rate_law(ensemble_runs, result.rheology.coefficients, par.fits);
 
   // DEM shear bands of the band run.
   const RunData *band = &runs.front();
@@ -466,7 +615,8 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
   else
     std::cerr << "calibrate: the band run's cg_summary.json has no geometry/rotation_frequency; "
                  "dem_omega_profiles.csv is not written\n";
-  dir.write("calibrated_rheology.prm", calibrated_rheology_prm(result.rheology, result.material));
+  dir.write("calibrated_rheology.prm",
+            calibrated_rheology_prm(result.rheology, result.material, "", &result.creep_rate_law));
 
   std::ostringstream data;
   data << "# units: r, z [m]; I, p_star, pg_star, Bo, mu [-]; p, tau [Pa]; gdot [1/s]; gdot_ratio "
@@ -524,8 +674,10 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
     result.has_nonlocal_fit = true;
     dir.write("nonlocal_width_fit.csv", nonlocal_width_fit_csv(result.nonlocal_fit));
     dir.write("calibrated_rheology.prm",
-              calibrated_rheology_prm(
-                  result.rheology, result.material, nonlocal_rheology_block(result.nonlocal_fit)));
+              calibrated_rheology_prm(result.rheology,
+                                      result.material,
+                                      nonlocal_rheology_block(result.nonlocal_fit),
+                                      &result.creep_rate_law));
   }
 
   nlohmann::json j;
@@ -558,6 +710,8 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
                      {"thesis_beta", 0.6}};
   if (result.has_nonlocal_fit)
     j["nonlocal_fit"] = nonlocal_fit_json(result.nonlocal_fit, par.nonlocal_fit);
+  j["ensemble"]       = ensemble_json(result.ensemble, ensemble_runs);
+  j["creep_rate_law"] = creep_rate_law_json(result.creep_rate_law);
   add_build_info(j);
   dir.write("calibration.json", j.dump(2) + "\n");
 
@@ -577,6 +731,21 @@ CalibrationRunResult run_calibration(const CalibrationParameters    &par,
               << "\n";
     if (!f.converged)
       std::cerr << "calibrate: warning: the fit of A did not converge: " << f.status << std::endl;
+  }
+  std::cout << "calibrate: ensemble of " << result.ensemble.conditions.size()
+            << " operating condition(s), " << result.ensemble.replicas.size() << " replica set(s) ("
+            << result.ensemble.replica_grouping << "):\n"
+            << ensemble_table(result.ensemble);
+  {
+    const auto &q = result.creep_rate_law;
+    std::cout << "calibrate: creep rate law: ";
+    for (const auto &p : q.per_rate)
+      std::cout << "I*(" << p.rotation_frequency << " rev/s) = "
+                << (p.determined
+                        ? number_string(p.I_star, 4) + " +- " + number_string(p.I_star_error, 2)
+                        : "not determined")
+                << "; ";
+    std::cout << q.reason << "\n";
   }
   std::cout << "calibrate: " << result.bands.size() << " band heights; wrote "
             << dir.file("calibration.json") << std::endl;

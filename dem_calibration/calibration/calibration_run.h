@@ -1,6 +1,7 @@
 #pragma once
 
 #include "core/parameter_input.h"
+#include "dem_calibration/calibration/ensemble.h"
 #include "dem_calibration/calibration/nonlocal_width_fit.h"
 #include "dem_calibration/calibration/rheology_fits.h"
 #include "dem_calibration/calibration/shear_bands.h"
@@ -53,16 +54,26 @@ struct CalibrationRunResult
   std::size_t            n_dry_points = 0, n_wet_points = 0;
   bool                   has_nonlocal_fit = false;
   NonlocalWidthFitOutput nonlocal_fit; ///< the A fit (if Nonlocal fit/Enabled)
+  /// operating conditions, replica sets and the seed spread of every coefficient
+  EnsembleResult ensemble;
+  /// I* per rotation rate and the exponent of I* ~ Omega^n
+  CreepRateLawFit creep_rate_law;
 };
 
 /**
  * @brief The `subsection Rheology` block with the calibrated coefficients (comments give the
  * standard errors), parseable by rheology::RheologyParameters; @p nonlocal_block (from
- * nonlocal_rheology_block()) goes inside it when not empty.
+ * nonlocal_rheology_block()) goes inside it when not empty. With @p creep_rate_law used, I_star
+ * is I*_ref and the block sets `Creep rate exponent` and `Creep reference rate`; otherwise
+ * (or nullptr) the block is that of a constant I*.
  */
 std::string calibrated_rheology_prm(const CalibrationResult  &result,
                                     const rheology::Material &material,
-                                    const std::string        &nonlocal_block = "");
+                                    const std::string        &nonlocal_block = "",
+                                    const CreepRateLawFit    *creep_rate_law = nullptr);
+
+/** @brief The per-coefficient ensemble table printed at the end of `granflow calibrate`. */
+std::string ensemble_table(const EnsembleResult &ensemble);
 
 /**
  * @brief Run the calibration: read each run's cg_fields.csv and cg_summary.json, select the

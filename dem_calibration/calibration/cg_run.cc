@@ -17,9 +17,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <optional>
+#include <regex>
 #include <sstream>
 
 namespace granflow::calibration
@@ -741,6 +745,28 @@ LiquidFrontTables liquid_front_tables(const std::vector<WindowFields> &windows,
 
 
 
+namespace
+{
+// The `Seed` of the granflow dem run whose snapshots these are: its parameters.prm sits next to
+// the snapshots folder. Nothing (no error) when that file or entry is missing.
+std::optional<long long> dem_seed_of(const std::string &snapshot_file)
+{
+  const auto    run = std::filesystem::path(snapshot_file).parent_path().parent_path();
+  std::ifstream in(run / "parameters.prm");
+  if (!in)
+    return std::nullopt;
+  const std::regex entry(R"(^\s*set\s+Seed\s*=\s*([0-9]+)\s*(#.*)?$)");
+  std::string      line;
+  std::smatch      m;
+  while (std::getline(in, line))
+    if (std::regex_match(line, m, entry))
+      return std::stoll(m[1].str());
+  return std::nullopt;
+}
+} // namespace
+
+
+
 CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
                                 const ParameterInput           &input,
                                 const dealii::ParameterHandler &prm)
@@ -902,6 +928,9 @@ CGRunResult run_coarse_graining(const CGRunParameters          &parameters,
   j["material"] = {{"contact_stiffness", s.material.contact_stiffness},
                    {"surface_tension", s.material.surface_tension},
                    {"contact_angle_deg", parameters.contact_angle_deg}};
+  if (!files.empty())
+    if (const auto seed = dem_seed_of(files.front()))
+      j["dem_seed"] = *seed; // replicas of one condition are grouped by it (calibrate)
   add_build_info(j);
   dir.write("cg_summary.json", j.dump(2) + "\n");
   std::cout << "cg: averaged " << result.fields.n_snapshots << " of " << result.snapshots_read

@@ -5,7 +5,7 @@ find_program(GRANFLOW_LAMMPS_EXECUTABLE NAMES lmp lmp_serial lmp_mpi)
 if(NOT GRANFLOW_LAMMPS_EXECUTABLE)
   set(GRANFLOW_LAMMPS_EXECUTABLE lmp)
 endif()
-add_executable(calibration_test cg_test.cc fit_test.cc import_test.cc nonlocal_fit_test.cc
+add_executable(calibration_test cg_test.cc fit_test.cc ensemble_test.cc import_test.cc nonlocal_fit_test.cc
   lammps_written_test.cc)
 target_include_directories(calibration_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(calibration_test PRIVATE
@@ -134,6 +134,60 @@ set_tests_properties(calibration_calibrate_different_materials PROPERTIES
   FIXTURES_REQUIRED synthetic_cg)
 granflow_add_cli_test(NAME calibration_calibrate_no_runs EXIT_CODE 2 LABEL calibration
   MATCH "Dry runs" COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm --set "Input/Dry runs=")
+
+# Calibration ensemble: three rotation rates (0.04, 0.16, 0.64 rev/s) x three seeds (21-23,
+# written as dem_seed) of the synthetic run with a rate-dependent creep number I* = 4.85e-5
+# (f / 0.01 rev/s)^1. calibrate groups them into 3 conditions and 3 replica sets (by seed),
+# reports the seed spread of every coefficient (the ensemble's pooled value is the pooled fit's,
+# exactly) and fits I* per rate: the exponent n = 1 within 0.2 (seen 1.040 +- 0.013), used,
+# with Omega_ref the geometric mean of the three rates, 2 pi 0.16 rad/s. The pooled fit has one
+# I* for all rates and is biased by the rate-dependent creep tails: mu_o = 0.1489 (-7%), I_o
+# 0.096 (+38%) seen; mu_o is checked within 10% only. The calibrated block carries the law: `granflow rheology` at
+# 0.16 rev/s gives I*_eff = I_star_ref (1e-8 relative: the block has 10 digits), at 0.64 rev/s 4^n times it (I* (0.64) = 4.85e-5 x 64 =
+# 3.104e-3 true, within 25%; seen 2.72e-3), and without a rate it is an input error.
+set(_ens_runs)
+foreach(_f 0.04 0.16 0.64)
+  foreach(_seed 21 22 23)
+    set(_name synthetic_cg_rate_${_f}_seed_${_seed})
+    add_test(NAME calibration_make_${_name}
+      COMMAND make_synthetic_cg ${B}/${_name} 0 ${_seed} 0.0022 0 ${_f} 1)
+    set_tests_properties(calibration_make_${_name} PROPERTIES LABELS calibration
+      FIXTURES_SETUP synthetic_ensemble)
+    list(APPEND _ens_runs ${B}/${_name})
+  endforeach()
+endforeach()
+string(REPLACE ";" ", " _ens_list "${_ens_runs}")
+set(_ens ${B}/synthetic_calibration_ensemble)
+set(_e json:${_ens}/calibration.json:ensemble)
+set(_q json:${_ens}/calibration.json:creep_rate_law)
+granflow_add_number_test(NAME calibration_calibrate_ensemble LABEL calibration
+  CHECKS --match "3 operating condition\\(s\\), 3 replica set\\(s\\) \\(dem_seed\\)"
+    --match "creep rate law: I\\*\\(0.04 rev/s\\)"
+    --near ${_e}.replicas 3 0 --near ${_e}.conditions.2.rotation_frequency_rps 0.64 0
+    --near ${_e}.coefficients.mu_o.value 0.16 10%
+    --same ${_e}.coefficients.mu_o.value json:${_ens}/calibration.json:coefficients.mu_o.value 0
+    --min ${_e}.coefficients.mu_o.seed_spread 1e-9
+    --near ${_q}.exponent 1 0.2 --near ${_q}.used 1 0
+    --near ${_q}.Omega_ref_rad_s 1.0053096491487339 1e-9
+    --near ${_q}.per_rate.2.I_star 3.104e-3 25%
+  COMMAND ${G} calibrate ${D}/calibrate_synthetic.prm --set "Input/Dry runs=${_ens_list}"
+          --set "Output/Directory=${_ens}")
+set_tests_properties(calibration_calibrate_ensemble PROPERTIES FIXTURES_REQUIRED synthetic_ensemble
+  FIXTURES_SETUP synthetic_calibration_ensemble)
+granflow_add_number_test(NAME calibration_ensemble_block_at_reference_rate LABEL calibration
+  CHECKS --same "out:^I_star_eff = ([0-9.eE+-]+)" ${_q}.I_star_ref 1e-6%
+  COMMAND ${G} rheology ${_ens}/calibrated_rheology.prm --rotation-frequency 0.16
+          --I 0.001 --p-star 0.002 --pg-star 5 --Bo 0)
+granflow_add_number_test(NAME calibration_ensemble_block_at_high_rate LABEL calibration
+  CHECKS --near "out:^I_star_eff = ([0-9.eE+-]+)" 3.104e-3 25%
+  COMMAND ${G} rheology ${_ens}/calibrated_rheology.prm --rotation-frequency 0.64
+          --I 0.001 --p-star 0.002 --pg-star 5 --Bo 0)
+granflow_add_cli_test(NAME calibration_ensemble_block_needs_rate EXIT_CODE 2 LABEL calibration
+  MATCH "needs the imposed rotation rate"
+  COMMAND ${G} rheology ${_ens}/calibrated_rheology.prm --I 0.001 --p-star 0.002 --pg-star 5 --Bo 0)
+set_tests_properties(calibration_ensemble_block_at_reference_rate
+  calibration_ensemble_block_at_high_rate calibration_ensemble_block_needs_rate PROPERTIES
+  FIXTURES_REQUIRED synthetic_calibration_ensemble)
 
 # End to end, with the shipped files' default paths: granflow dem (tiny cell) -> cg -> calibrate
 # (-> solve with the calibrated block -> compare).

@@ -4,10 +4,14 @@
 // pressure, and mu from the generalized law with the thesis coefficients (rheology/
 // friction_law.h defaults) plus 1% noise. Used by the command-line tests of `granflow calibrate`,
 // which assert the recovered coefficients and band against these true values.
-//   make_synthetic_cg DIRECTORY [SURFACE_TENSION [SEED [DIAMETER [R_C_SHIFT]]]]
+//   make_synthetic_cg DIRECTORY [SURFACE_TENSION [SEED [DIAMETER [R_C_SHIFT [FREQUENCY
+//                     [CREEP_EXPONENT]]]]]]
 // SURFACE_TENSION > 0 makes a wet run (Bo = pi d sigma cos 20deg / (p d^2), f_c = 1 + a Bo);
 // DIAMETER changes the particle diameter written to cg_summary.json (a different material);
-// R_C_SHIFT [m] moves the band centre to R_c = 85 mm + R_C_SHIFT - 0.4 z.
+// R_C_SHIFT [m] moves the band centre to R_c = 85 mm + R_C_SHIFT - 0.4 z. FREQUENCY [rev/s]
+// (default 0.01) is the rotation rate (gdot and I scale with it); CREEP_EXPONENT n makes the
+// creep number rate dependent, I* = 4.85e-5 (FREQUENCY / 0.01)^n (Sec. 2.4); with FREQUENCY
+// given, cg_summary.json also carries dem_seed = SEED.
 #include "rheology/friction_law.h"
 #include "rheology/material.h"
 
@@ -20,10 +24,10 @@
 
 int main(int argc, char **argv)
 {
-  if (argc < 2 || argc > 6)
+  if (argc < 2 || argc > 8)
   {
-    std::cerr
-        << "usage: make_synthetic_cg DIRECTORY [SURFACE_TENSION [SEED [DIAMETER [R_C_SHIFT]]]]\n";
+    std::cerr << "usage: make_synthetic_cg DIRECTORY [SURFACE_TENSION [SEED [DIAMETER "
+                 "[R_C_SHIFT [FREQUENCY [CREEP_EXPONENT]]]]]]\n";
     return 2;
   }
   const std::string dir = argv[1];
@@ -34,10 +38,14 @@ int main(int argc, char **argv)
     m.surface_tension = std::stod(argv[2]);
   if (argc > 4)
     m.particle_diameter = std::stod(argv[4]);
-  const double              shift = argc > 5 ? std::stod(argv[5]) : 0.0;
-  const GeneralizedFriction law(FrictionCoefficients{}, FactorSwitches{});
-  const double              H = 0.04, f = 0.01, R_i = 0.0147, R_o = 0.11, W_top = 0.012, beta = 0.6;
-  std::mt19937              gen(argc > 3 ? std::stoi(argv[3]) : 3);
+  const double         shift = argc > 5 ? std::stod(argv[5]) : 0.0;
+  const double         f     = argc > 6 ? std::stod(argv[6]) : 0.01;
+  FrictionCoefficients coefficients; // thesis values
+  if (argc > 7)
+    coefficients.I_star *= std::pow(f / 0.01, std::stod(argv[7]));
+  const GeneralizedFriction        law(coefficients, FactorSwitches{});
+  const double                     H = 0.04, R_i = 0.0147, R_o = 0.11, W_top = 0.012, beta = 0.6;
+  std::mt19937                     gen(argc > 3 ? std::stoi(argv[3]) : 3);
   std::normal_distribution<double> noise(0.0, 0.01);
 
   std::ofstream csv(dir + "/cg_fields.csv");
@@ -67,7 +75,10 @@ int main(int argc, char **argv)
        << "},\n \"material\": {\"contact_stiffness\": " << m.contact_stiffness
        << ", \"surface_tension\": " << m.surface_tension
        << ", \"contact_angle_deg\": 20},\n \"grid\": {\"r_min\": " << R_i << ", \"r_max\": " << R_o
-       << "}}\n";
+       << "}";
+  if (argc > 6)
+    json << ",\n \"dem_seed\": " << (argc > 3 ? std::stoi(argv[3]) : 3);
+  json << "}\n";
   std::cout << "wrote " << dir << "/cg_fields.csv\n";
   return 0;
 }

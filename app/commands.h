@@ -67,6 +67,9 @@ void declare_solve_parameters(dealii::ParameterHandler &prm);
 /** @brief `granflow sweep` (sweep_command.cc; needs the solver). */
 void add_sweep_command(CLI::App &app);
 
+/** @brief `granflow study` (study_command.cc; needs the solver, the DEM and the calibration). */
+void add_study_command(CLI::App &app);
+
 /** @brief `granflow migrate` (migrate_command.cc; continuum liquid migration). */
 void add_migrate_command(CLI::App &app);
 

@@ -16,8 +16,9 @@ namespace
 {
 struct CompareOptions
 {
-  std::string continuum_dir, dem_dir, experiment_file, output_dir;
-  bool        plot = true;
+  std::string continuum_dir, dem_dir, experiment_file, output_dir, dem_run_dir;
+  double      dem_torque_start = -1.0;
+  bool        plot             = true;
 };
 
 
@@ -71,8 +72,19 @@ void run_compare(const CompareOptions &o)
     experiment = compare::read_surface_bands(o.experiment_file, continuum.z_max());
 
   const auto torque_continuum = compare::read_torque(o.continuum_dir);
-  const auto torque_dem       = o.dem_dir.empty() ? std::nullopt : compare::read_torque(o.dem_dir);
+  auto       torque_dem       = o.dem_dir.empty() ? std::nullopt : compare::read_torque(o.dem_dir);
+  std::optional<compare::DemTorque> dem_torque;
+  if (!o.dem_run_dir.empty())
+  {
+    dem_torque = compare::read_dem_torque(o.dem_run_dir, o.dem_torque_start);
+    torque_dem = dem_torque->torque_Nm;
+  }
   auto result = compare::compare_bands(continuum, dem, experiment, torque_continuum, torque_dem);
+  if (dem_torque)
+    result.summary["dem_torque"] = {{"run_directory", o.dem_run_dir},
+                                    {"shear_time_start_s", dem_torque->start_s},
+                                    {"shear_time_end_s", dem_torque->end_s},
+                                    {"rows", dem_torque->n_rows}};
   result.summary["continuum_directory"] = o.continuum_dir;
   result.summary["dem_directory"]       = o.dem_dir;
   result.summary["experiment_file"]     = o.experiment_file;
@@ -116,6 +128,15 @@ void add_compare_command(CLI::App &app)
                       o->experiment_file,
                       "Surface band CSV: granflow ptv surface_band.csv (R_c,W in m) or a table "
                       "with H_mm,R_c_mm,W_mm columns");
+  command->add_option("--dem-run",
+                      o->dem_run_dir,
+                      "Output directory of granflow dem: the DEM torque is the mean "
+                      "|torque_rotating_full_cell| of its torque.csv (instead of a "
+                      "torque_rotating_Nm in the --dem directory)");
+  command->add_option("--dem-torque-start",
+                      o->dem_torque_start,
+                      "Shear time from which --dem-run's torque is averaged [s] (default: the "
+                      "second half of the shear)");
   command->add_option("--out", o->output_dir, "Output directory")->required();
   command->add_flag("!--no-plot", o->plot, "Do not call the plotting script");
   command->callback([o]() { run_compare(*o); });

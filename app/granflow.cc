@@ -56,6 +56,9 @@ int main(int argc, char **argv)
 #ifdef GRANFLOW_WITH_PTV
   granflow::app::add_ptv_commands(app);
 #endif
+#ifdef GRANFLOW_WITH_STUDY
+  granflow::app::add_study_command(app);
+#endif
 
   const std::string command_name = argc > 1 ? argv[1] : "";
   try

@@ -10,9 +10,9 @@
 
 namespace granflow
 {
-int run_process(const std::string              &who,
-                const std::vector<std::string> &command,
-                const std::string              &log_file)
+int start_process(const std::string              &who,
+                  const std::vector<std::string> &command,
+                  const std::string              &log_file)
 {
   if (command.empty())
     throw ComputationError(who + ": no command to run.");
@@ -41,13 +41,34 @@ int run_process(const std::string              &who,
     ::execvp(argv[0], argv.data());
     ::_exit(127);
   }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR)
+  return pid;
+}
+
+
+
+std::optional<int> wait_for_process(const int pid, const bool block)
+{
+  int   status = 0;
+  pid_t done   = 0;
+  while ((done = ::waitpid(pid, &status, block ? 0 : WNOHANG)) < 0 && errno == EINTR)
   {
   }
+  if (done == 0)
+    return std::nullopt; // still running
+  if (done < 0)
+    return 128; // not our child any more (reaped elsewhere): treat as killed
   if (WIFEXITED(status))
     return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+
+
+int run_process(const std::string              &who,
+                const std::vector<std::string> &command,
+                const std::string              &log_file)
+{
+  return *wait_for_process(start_process(who, command, log_file), true);
 }
 
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,25 @@ namespace granflow
 int run_process(const std::string              &who,
                 const std::vector<std::string> &command,
                 const std::string              &log_file);
+
+
+
+/**
+ * @brief Start @p command as run_process() does, but do not wait: returns the child's process
+ * id, to be passed to wait_for_process() (several children can run at once).
+ * @throws ComputationError when the child process cannot be created (message starts with `who`).
+ */
+int start_process(const std::string              &who,
+                  const std::vector<std::string> &command,
+                  const std::string              &log_file);
+
+
+
+/**
+ * @brief The exit code of the child @p pid started by start_process() (128 + signal number when
+ * it was killed, 127 when execvp failed). With @p block false, std::nullopt while it still runs.
+ */
+std::optional<int> wait_for_process(int pid, bool block);
 
 
 

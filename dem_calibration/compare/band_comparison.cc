@@ -2,6 +2,7 @@
 
 #include "core/input_error.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -136,9 +137,10 @@ BandComparison compare_bands(const BandTable                &continuum,
   }
   s["torque_continuum_Nm"] = torque_continuum ? nlohmann::json(*torque_continuum) : nullptr;
   s["torque_dem_Nm"]       = torque_dem ? nlohmann::json(*torque_dem) : nullptr;
-  s["torque_ratio_continuum_over_dem"] = (torque_continuum && torque_dem && *torque_dem != 0.0)
-                                             ? nlohmann::json(*torque_continuum / *torque_dem)
-                                             : nlohmann::json(nullptr);
+  s["torque_ratio_continuum_over_dem"] =
+      (torque_continuum && torque_dem && *torque_dem != 0.0)
+          ? nlohmann::json(std::abs(*torque_continuum) / std::abs(*torque_dem))
+          : nlohmann::json(nullptr);
 
   nlohmann::json exp = nlohmann::json::array();
   for (const auto &band : experiment)
@@ -175,5 +177,35 @@ std::optional<double> read_torque(const std::string &directory)
     }
   }
   return std::nullopt;
+}
+
+
+
+DemTorque read_dem_torque(const std::string &directory, const double start_time)
+{
+  const std::string path  = (std::filesystem::path(directory) / "torque.csv").string();
+  const CsvTable    table = CsvTable::read(path);
+  const auto        t     = table.column("shear_time");
+  const auto        T     = table.column("torque_rotating_full_cell");
+  double            t_end = 0.0;
+  for (const double x : t)
+    if (std::isfinite(x))
+      t_end = std::max(t_end, x);
+  DemTorque result;
+  result.start_s = start_time < 0.0 ? 0.5 * t_end : start_time;
+  result.end_s   = t_end;
+  double sum     = 0.0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= result.start_s && std::isfinite(T[i]))
+    {
+      sum += std::abs(T[i]);
+      ++result.n_rows;
+    }
+  if (result.n_rows == 0)
+    throw InputError(
+        "'" + path + "' has no row with shear_time >= " + std::to_string(result.start_s) +
+        " s (the run sheared for " + std::to_string(t_end) + " s); lower the torque start time.");
+  result.torque_Nm = sum / result.n_rows;
+  return result;
 }
 } // namespace granflow::compare

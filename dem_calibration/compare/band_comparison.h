@@ -51,6 +51,7 @@ struct BandComparison
  * @brief Interpolate both band tables to the continuum heights inside the common height range
  * and measure the differences: max and RMS |dR_c|, mean relative width error |W_c - W_d|/W_d.
  * Either reference may be absent; @p experiment bands are compared at the continuum surface.
+ * The torque ratio is that of the magnitudes, |torque_continuum| / |torque_dem|.
  */
 BandComparison compare_bands(const BandTable                &continuum,
                              const std::optional<BandTable> &dem,
@@ -65,4 +66,25 @@ BandComparison compare_bands(const BandTable                &continuum,
  * `torque_rotating_Nm` of its summary.json or calibration.json, if any.
  */
 std::optional<double> read_torque(const std::string &directory);
+
+
+
+/** @brief Mean DEM torque of a shear window (read_dem_torque()). */
+struct DemTorque
+{
+  double      torque_Nm = 0.0;            ///< mean |torque_rotating_full_cell| [N m]
+  double      start_s = 0.0, end_s = 0.0; ///< shear-time window averaged [s]
+  std::size_t n_rows = 0;
+};
+
+
+
+/**
+ * @brief The torque on the rotating walls of a `granflow dem` run [N m, full 2 pi cell, as a
+ * magnitude]: the mean of |torque_rotating_full_cell| in @p directory/torque.csv over the rows
+ * with shear_time >= @p start_time [s]; a negative @p start_time means the second half of the
+ * shear (as the validation report averages).
+ * @throws InputError if the file is missing or no row lies in the window.
+ */
+DemTorque read_dem_torque(const std::string &directory, double start_time);
 } // namespace granflow::compare

@@ -741,8 +741,9 @@ void Study::run_step(Step &step, const std::string &marker, const std::vector<st
 {
   if (reusable(step, marker, inputs))
   {
-    step.status = "reused";
-    step.note   = "outputs newer than the inputs, same command as before";
+    step.status    = "reused";
+    step.note      = "outputs newer than the inputs, same command as before";
+    step.wall_time = previous["steps"][step.key].value("wall_time_s", 0.0); // when it ran
     std::cout << "study: " << step.key << ": reused (finished before)" << std::endl;
     write_json("running");
     return;
@@ -792,6 +793,14 @@ void Study::run_dem_and_cg()
       {
         dem.status = "reused";
         dem.note   = "summary.json present: finished run, parameters checked";
+        try
+        {
+          // the run's own wall time (also for runs made outside the study)
+          dem.wall_time = read_json(dem_dir(r) + "/summary.json").value("wall_time_s", 0.0);
+        }
+        catch (const std::exception &)
+        {
+        }
         std::cout << "study: " << dem.key << ": reused (finished run)" << std::endl;
         write_json("running");
         job.stage = 1;
@@ -808,8 +817,9 @@ void Study::run_dem_and_cg()
         }
         if (reusable(cg, cg_dir(r) + "/cg_summary.json", {dem_dir(r) + "/summary.json", p.cg_file}))
         {
-          cg.status = "reused";
-          cg.note   = "outputs newer than the inputs, same command as before";
+          cg.status    = "reused";
+          cg.note      = "outputs newer than the inputs, same command as before";
+          cg.wall_time = previous["steps"][cg.key].value("wall_time_s", 0.0);
           std::cout << "study: " << cg.key << ": reused (finished before)" << std::endl;
           write_json("running");
           job.stage = 2;
@@ -1133,7 +1143,20 @@ void Study::write_json(const std::string &status)
     failed += s.status == "failed" ? 1 : 0;
   }
   j["failed_steps"] = failed;
-  j["timings_s"]    = timings;
+  // DEM cost: wall time x threads of every finished DEM run (its summary.json)
+  double core_seconds = 0.0;
+  for (const auto &r : rows)
+    if (fs::exists(dem_dir(r) + "/summary.json"))
+      try
+      {
+        const auto s = read_json(dem_dir(r) + "/summary.json");
+        core_seconds += s.value("wall_time_s", 0.0) * s.value("threads", 1.0);
+      }
+      catch (const std::exception &)
+      {
+      }
+  j["dem_core_hours"] = core_seconds / 3600.0;
+  j["timings_s"]      = timings; // reused steps: the time they took when they ran
   j["timings_s"]["total"] =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // The coefficient table as calibrate wrote it (with its ensemble statistics, if any).

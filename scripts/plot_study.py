@@ -110,8 +110,9 @@ def main():
     ax_t = axes[n_rows][1]
     timings = {k: v for k, v in (study.get("timings_s") or {}).items() if k != "total"}
     ax_t.barh(list(timings), [v / 60.0 for v in timings.values()], color="0.5")
-    ax_t.set_xlabel("wall time of the steps run now [min]")
-    ax_t.set_title(f"study: {study.get('status')}, {study.get('failed_steps', 0)} failed step(s)")
+    ax_t.set_xlabel("wall time of the steps [min] (reused: when they ran)")
+    ax_t.set_title(f"study: {study.get('status')}, {study.get('failed_steps', 0)} failed step(s), "
+                   f"DEM {number(study.get('dem_core_hours')):.2f} core-hours")
     ax_t.grid(alpha=0.3)
     fig.tight_layout()
     gio.save_figure(fig, args.out or os.path.join(args.study, "study.png"), dpi=100)

@@ -1,7 +1,8 @@
 add_executable(compare_test compare_test.cc)
 target_link_libraries(compare_test granflow_compare GTest::gtest_main)
 target_compile_definitions(compare_test PRIVATE
-  GRANFLOW_COMPARE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  GRANFLOW_COMPARE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  GRANFLOW_COMPARE_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}")
 deal_ii_setup_target(compare_test)
 gtest_discover_tests(compare_test PROPERTIES LABELS compare)
 

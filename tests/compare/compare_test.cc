@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 using namespace granflow;
 using namespace granflow::compare;
@@ -87,4 +89,35 @@ TEST(CsvTable, RoundTripAndErrors)
   EXPECT_EQ(back.column("b")[1], 2e-300);
   EXPECT_TRUE(std::isnan(back.column("b")[0]));
   EXPECT_THROW(back.column("c"), InputError);
+}
+
+
+
+TEST(BandComparison, DemTorqueFromTorqueCsv)
+{
+  // torque.csv of a granflow dem run: full-cell torques -1, -2, -3, -4 N m at shear times 0,
+  // 0.1, 0.2, 0.3 s. From 0.15 s: mean |T| = 3.5; default (second half, >= 0.15 s): the same;
+  // from 0: 2.5. A window past the end is an input error.
+  const std::string dir = std::string(GRANFLOW_COMPARE_TEST_WORK) + "/dem_torque_run";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/torque.csv")
+      << "# units: t, shear_time [s]; torque_* [N m]\n"
+      << "t,torque_rotating,torque_static,torque_rotating_full_cell,torque_static_full_cell,"
+         "shear_time\n"
+      << "0.5,-0.1,0.1,-1,1,0\n0.6,-0.2,0.2,-2,2,0.1\n0.7,-0.3,0.3,-3,3,0.2\n"
+      << "0.8,-0.4,0.4,-4,4,0.3\n";
+  const auto late = read_dem_torque(dir, 0.15);
+  EXPECT_NEAR(late.torque_Nm, 3.5, 1e-15);
+  EXPECT_EQ(late.n_rows, 2u);
+  const auto half = read_dem_torque(dir, -1.0);
+  EXPECT_NEAR(half.start_s, 0.15, 1e-15);
+  EXPECT_NEAR(half.torque_Nm, 3.5, 1e-15);
+  EXPECT_NEAR(read_dem_torque(dir, 0.0).torque_Nm, 2.5, 1e-15);
+  EXPECT_THROW(read_dem_torque(dir, 0.5), InputError);
+  // the ratio of the magnitudes: a continuum torque of +2.8 N m against that DEM run
+  const auto continuum = BandTable::read(data + "/continuum/shear_band.csv");
+  const auto result    = compare_bands(continuum, std::nullopt, {}, 2.8, late.torque_Nm);
+  EXPECT_NEAR(result.summary["torque_ratio_continuum_over_dem"].get<double>(), 0.8, 1e-15);
+  const auto negative = compare_bands(continuum, std::nullopt, {}, 2.8, -late.torque_Nm);
+  EXPECT_NEAR(negative.summary["torque_ratio_continuum_over_dem"].get<double>(), 0.8, 1e-15);
 }

@@ -4,7 +4,7 @@
 add_test(NAME study_tiny_chain
   COMMAND ${GRANFLOW_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/study_test.py
           ${CMAKE_BINARY_DIR}/granflow ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/tiny)
-set_tests_properties(study_tiny_chain PROPERTIES LABELS "study;pipeline" TIMEOUT 600
+set_tests_properties(study_tiny_chain PROPERTIES LABELS "study;pipeline" TIMEOUT 1500
   ENVIRONMENT "GRANFLOW_PLOTS=0")
 granflow_add_cli_test(NAME study_print_parameters EXIT_CODE 0 LABEL study
   MATCH "Nonlocal band run" COMMAND ${CMAKE_BINARY_DIR}/granflow study --print-parameters)

@@ -18,7 +18,8 @@ Asserts:
   DEM run's torque.csv (mean |torque_rotating_full_cell| for shear_time >= cg start time, 1e-9
   relative) and the ratio |T_solve| / T_DEM from the solve's summary.json (1e-9), each target
   flag equal to its inequality;
-- the coefficient table of study.json is calibrate/calibration.json's;
+- the coefficient table of study.json is calibrate/calibration.json's; plot_study.py draws
+  study.png from it (unless matplotlib is missing);
 - second invocation: exit 0, every step reused, no DEM summary.json or cg_summary.json touched
   (modification times unchanged);
 - a runs table whose seed of f1_s2 differs from the finished run is refused (exit 2) with a

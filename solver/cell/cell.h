@@ -50,10 +50,11 @@ public:
   {
     return coordinates() == SwirlSolver::CoordinateSystem::axisymmetric ? x[0] : 1.0;
   }
-  /** @brief The mesh step: fill the empty @p triangulation (boundary ids, refinements). */
-  virtual void make_mesh(dealii::Triangulation<2> &triangulation) const = 0;
-  /** @brief make_mesh() as a SwirlSolver::MeshGenerator (copies what it needs). */
+  /** @brief The mesh step as a SwirlSolver::MeshGenerator: fills an empty triangulation
+   * (boundary ids, refinements); copies what it needs, so it outlives the cell. */
   virtual SwirlSolver::MeshGenerator mesh_generator() const = 0;
+  /** @brief The mesh step applied to the empty @p triangulation. */
+  void make_mesh(dealii::Triangulation<2> &triangulation) const { mesh_generator()(triangulation); }
   /** @brief Whether the mesh has curved boundaries (fields are written with curved cells). */
   virtual bool curved() const = 0;
 

@@ -38,11 +38,6 @@ public:
     return SwirlSolver::CoordinateSystem::axisymmetric;
   }
 
-  void make_mesh(Triangulation<2> &triangulation) const override
-  {
-    make_split_bottom_mesh(triangulation, geo, parameters.mesh);
-  }
-
   SwirlSolver::MeshGenerator mesh_generator() const override
   {
     return [geo = geo, mesh = parameters.mesh](Triangulation<2> &tria)

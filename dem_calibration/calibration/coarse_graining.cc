@@ -75,20 +75,31 @@ CoarseGrainer::CoarseGrainer(const CGSettings &s)
 
 
 
+// The grid nodes within the kernel support of the point (r, z): i0..i1 in r, k0..k1 in z.
+CoarseGrainer::NodeWindow CoarseGrainer::kernel_window(const double r, const double z) const
+{
+  const Grid  &g   = settings.grid;
+  const double cut = kernel.cutoff();
+  NodeWindow   w;
+  w.i0 = std::max(0, static_cast<int>(std::ceil((r - cut - g.r_min) / g.dr())));
+  w.i1 = std::min(static_cast<int>(g.n_r) - 1,
+                  static_cast<int>(std::floor((r + cut - g.r_min) / g.dr())));
+  w.k0 = std::max(0, static_cast<int>(std::ceil((z - cut - g.z_min) / g.dz())));
+  w.k1 = std::min(static_cast<int>(g.n_z) - 1,
+                  static_cast<int>(std::floor((z + cut - g.z_min) / g.dz())));
+  return w;
+}
+
+
+
 // Call f(node, psi) for every node within the kernel support of the point (r, z).
 template <typename F>
 void CoarseGrainer::deposit(const double r, const double z, const F &f)
 {
-  const Grid  &g   = settings.grid;
-  const double cut = kernel.cutoff();
-  const int    i0  = std::max(0, static_cast<int>(std::ceil((r - cut - g.r_min) / g.dr())));
-  const int    i1  = std::min(static_cast<int>(g.n_r) - 1,
-                          static_cast<int>(std::floor((r + cut - g.r_min) / g.dr())));
-  const int    k0  = std::max(0, static_cast<int>(std::ceil((z - cut - g.z_min) / g.dz())));
-  const int    k1  = std::min(static_cast<int>(g.n_z) - 1,
-                          static_cast<int>(std::floor((z + cut - g.z_min) / g.dz())));
-  for (int k = k0; k <= k1; ++k)
-    for (int i = i0; i <= i1; ++i)
+  const Grid      &g = settings.grid;
+  const NodeWindow w = kernel_window(r, z);
+  for (int k = w.k0; k <= w.k1; ++k)
+    for (int i = w.i0; i <= w.i1; ++i)
     {
       const double psi = kernel.value(g.r(i) - r, g.z(k) - z);
       if (psi > 0.0)
@@ -101,16 +112,10 @@ void CoarseGrainer::deposit(const double r, const double z, const F &f)
 template <typename F>
 void CoarseGrainer::deposit_with_gradient(const double r, const double z, const F &f)
 {
-  const Grid  &g   = settings.grid;
-  const double cut = kernel.cutoff();
-  const int    i0  = std::max(0, static_cast<int>(std::ceil((r - cut - g.r_min) / g.dr())));
-  const int    i1  = std::min(static_cast<int>(g.n_r) - 1,
-                          static_cast<int>(std::floor((r + cut - g.r_min) / g.dr())));
-  const int    k0  = std::max(0, static_cast<int>(std::ceil((z - cut - g.z_min) / g.dz())));
-  const int    k1  = std::min(static_cast<int>(g.n_z) - 1,
-                          static_cast<int>(std::floor((z + cut - g.z_min) / g.dz())));
-  for (int k = k0; k <= k1; ++k)
-    for (int i = i0; i <= i1; ++i)
+  const Grid      &g = settings.grid;
+  const NodeWindow w = kernel_window(r, z);
+  for (int k = w.k0; k <= w.k1; ++k)
+    for (int i = w.i0; i <= w.i1; ++i)
     {
       double psi, dR, dZ;
       kernel.value_and_gradient(g.r(i) - r, g.z(k) - z, psi, dR, dZ);

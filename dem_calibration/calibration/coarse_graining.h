@@ -183,6 +183,11 @@ private:
     double                films = 0, bridges = 0, carried = 0, contacts = 0, wet_contacts = 0;
   };
 
+  struct NodeWindow
+  {
+    int i0 = 0, i1 = -1, k0 = 0, k1 = -1;
+  };
+  NodeWindow kernel_window(double r, double z) const;
   template <typename F>
   void deposit(double r, double z, const F &f);
   template <typename F>

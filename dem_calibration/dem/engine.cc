@@ -329,6 +329,25 @@ void Engine::sort_particles(const std::vector<std::uint32_t> &order)
 
 
 
+// The pairs in which each particle is j (a counting sort by j), for liquid redistribution.
+void Engine::build_reverse_index()
+{
+  const std::size_t n = size();
+  reverse_first.assign(n + 1, 0);
+  for (const Pair &p : pairs)
+    ++reverse_first[p.j + 1];
+  for (std::size_t i = 0; i < n; ++i)
+    reverse_first[i + 1] += reverse_first[i];
+  reverse_pairs.resize(pairs.size());
+  {
+    std::vector<std::uint32_t> fill(reverse_first.begin(), reverse_first.end() - 1);
+    for (std::size_t k = 0; k < pairs.size(); ++k)
+      reverse_pairs[fill[pairs[k].j]++] = k;
+  }
+}
+
+
+
 void Engine::build_lists()
 {
   const std::size_t  n = size();
@@ -632,17 +651,7 @@ void Engine::build_lists()
                            " active contacts (a particle moved more than the skin in one step)");
 
   // 8. Reverse index (pairs in which a particle is j), for liquid redistribution.
-  reverse_first.assign(n + 1, 0);
-  for (const Pair &p : pairs)
-    ++reverse_first[p.j + 1];
-  for (std::size_t i = 0; i < n; ++i)
-    reverse_first[i + 1] += reverse_first[i];
-  reverse_pairs.resize(pairs.size());
-  {
-    std::vector<std::uint32_t> fill(reverse_first.begin(), reverse_first.end() - 1);
-    for (std::size_t k = 0; k < pairs.size(); ++k)
-      reverse_pairs[fill[pairs[k].j]++] = k;
-  }
+  build_reverse_index();
 
   pair_force.assign(pairs.size(), V3{});
   list_position = position;
@@ -1604,17 +1613,7 @@ void Engine::restore_derived_state()
   for (std::size_t a = 0; a < n; ++a)
     for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)
       pair_owner[k] = a;
-  reverse_first.assign(n + 1, 0);
-  for (const Pair &p : pairs)
-    ++reverse_first[p.j + 1];
-  for (std::size_t i = 0; i < n; ++i)
-    reverse_first[i + 1] += reverse_first[i];
-  reverse_pairs.resize(pairs.size());
-  {
-    std::vector<std::uint32_t> fill(reverse_first.begin(), reverse_first.end() - 1);
-    for (std::size_t k = 0; k < pairs.size(); ++k)
-      reverse_pairs[fill[pairs[k].j]++] = k;
-  }
+  build_reverse_index();
   for (unsigned int t = 0; t < n_threads; ++t)
   {
     thread_force[t].assign(n, V3{});

@@ -284,6 +284,8 @@ public:
   void build_lists();
 
 private:
+  /** @brief The pairs in which each particle is j (reverse_first, reverse_pairs). */
+  void build_reverse_index();
   /** @brief An active pair carried over a list build, keyed by ids and image. */
   struct History
   {

@@ -70,17 +70,24 @@ struct Oblique
   double normal_change, tangential_change, contact_velocity_before, contact_velocity_after;
 };
 
-/** A sphere hits a large fixed (wall) sphere, locally a plane, with normal speed vn and
- * tangential speed vt. */
-Oblique oblique(const double mu, const double vn, const double vt)
+/** No gravity, no damping, sliding friction @p mu, k_t = 2/7 k_n (the elastic tangential
+ * stiffness of a solid sphere, for which the tangential rebound is undamped). */
+void make_elastic_frictional(Engine &e, const double mu)
 {
-  Engine e(1);
   e.gravity                      = {0, 0, 0};
   e.contact.normal_damping       = 0;
   e.contact.tangential_damping   = 0;
   e.contact.sliding_friction     = mu;
   e.contact.tangential_stiffness = 2.0 / 7.0 * e.contact.normal_stiffness;
-  const double wall              = 1.0;
+}
+
+/** A sphere hits a large fixed (wall) sphere, locally a plane, with normal speed vn and
+ * tangential speed vt. */
+Oblique oblique(const double mu, const double vn, const double vt)
+{
+  Engine e(1);
+  make_elastic_frictional(e, mu);
+  const double wall = 1.0;
   e.add_particle({0, 0, 0}, wall, particle_flags::fixed);
   e.add_particle({wall + radius + 1e-6, 0, 0}, radius, 0, {-vn, vt, 0});
   e.set_time_step(e.smallest_collision_time() / 4000);
@@ -178,11 +185,7 @@ struct WallImpulse
 WallImpulse sliding_wall_collision(const double X_w, const double R_w, const double mu)
 {
   Engine e(1);
-  e.gravity                      = {0, 0, 0};
-  e.contact.normal_damping       = 0;
-  e.contact.tangential_damping   = 0;
-  e.contact.sliding_friction     = mu;
-  e.contact.tangential_stiffness = 2.0 / 7.0 * e.contact.normal_stiffness;
+  make_elastic_frictional(e, mu);
   const double vn = 0.05, vt = 0.5;
   e.add_particle({X_w, 0, 0}, R_w, particle_flags::fixed);
   e.add_particle({X_w + R_w + radius + 1e-6, 0, 0}, radius, 0, {-vn, vt, 0});

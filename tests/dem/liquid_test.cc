@@ -23,32 +23,48 @@ ContactParameters willett()
   c.bridge_volume        = 75e-12;
   return c;
 }
-} // namespace
 
-TEST(DemLiquidBridge, WillettForceRuptureAndHysteresis)
+// A fixed particle 0 and a free particle 1 on the x axis; force_at(S) places particle 1 at
+// the surface gap S (the integrator would move it, so it is put back every step) and returns
+// the force on it towards particle 0 (attraction > 0).
+class PairProbe
 {
-  // fixed particles never interact, so make the pair one wall and one free particle that we
-  // place by hand (the integrator would move it: undo with the reference each step)
-  ContactParameters c = willett();
-  Engine            e(1);
-  e.contact = c;
-  e.gravity = {0, 0, 0};
-  e.add_particle({0, 0, 0}, r1, particle_flags::fixed);
-  e.add_particle({r1 + r2 + 2e-4, 0, 0}, r2);
-  e.skin = 4e-3;
-  e.set_time_step(1e-7);
-  auto force_at = [&](double S)
+public:
+  PairProbe(const ContactParameters &c, const double initial_gap)
+      : e(1)
+  {
+    e.contact = c;
+    e.gravity = {0, 0, 0};
+    e.add_particle({0, 0, 0}, r1, particle_flags::fixed);
+    e.add_particle({r1 + r2 + initial_gap, 0, 0}, r2);
+    e.skin = 4e-3;
+    e.set_time_step(1e-7);
+  }
+  double force_at(const double S)
   {
     const std::size_t b = e.index_of(1);
     e.position[b]       = {r1 + r2 + S, 0, 0};
     e.velocity[b]       = {};
     e.force[b]          = {}; // no half kick: the particle stays where we put it
     e.step();
-    return -e.force[e.index_of(1)].x; // on particle 1 towards particle 0: attraction > 0
-  };
-  const double reff = 2 * r1 * r2 / (r1 + r2);
-  const double fmax = 2 * M_PI * reff * c.surface_tension * std::cos(c.contact_angle);
-  const double Sc   = (1 + c.contact_angle / 2) * std::cbrt(c.bridge_volume);
+    return -e.force[e.index_of(1)].x;
+  }
+
+private:
+  Engine e;
+};
+} // namespace
+
+TEST(DemLiquidBridge, WillettForceRuptureAndHysteresis)
+{
+  // fixed particles never interact, so make the pair one wall and one free particle that we
+  // place by hand (the integrator would move it: undo with the reference each step)
+  const ContactParameters c = willett();
+  PairProbe               probe(c, 2e-4);
+  auto                    force_at = [&](double S) { return probe.force_at(S); };
+  const double            reff     = 2 * r1 * r2 / (r1 + r2);
+  const double            fmax = 2 * M_PI * reff * c.surface_tension * std::cos(c.contact_angle);
+  const double            Sc   = (1 + c.contact_angle / 2) * std::cbrt(c.bridge_volume);
   // approach: no force before contact (no bridge yet)
   EXPECT_EQ(force_at(1e-4), 0.0);
   EXPECT_EQ(force_at(1e-6), 0.0);
@@ -75,24 +91,10 @@ TEST(DemLiquidBridge, LinearIrreversibleAdhesion)
   c.adhesion                  = AdhesionModel::linear;
   c.linear_max_force          = 1e-4;
   c.linear_adhesive_stiffness = 0.5;
-  Engine e(1);
-  e.contact = c;
-  e.gravity = {0, 0, 0};
-  e.add_particle({0, 0, 0}, r1, particle_flags::fixed);
-  e.add_particle({r1 + r2 + 1e-4, 0, 0}, r2);
-  e.skin = 4e-3;
-  e.set_time_step(1e-7);
-  auto force_at = [&](double S)
-  {
-    const std::size_t b = e.index_of(1);
-    e.position[b]       = {r1 + r2 + S, 0, 0};
-    e.velocity[b]       = {};
-    e.force[b]          = {}; // no half kick: the particle stays where we put it
-    e.step();
-    return -e.force[e.index_of(1)].x;
-  };
-  const double Sc = c.linear_max_force / c.linear_adhesive_stiffness; // Eq. 4.16
-  EXPECT_EQ(force_at(0.5 * Sc), 0.0);                                 // approach: nothing
+  PairProbe    probe(c, 1e-4);
+  auto         force_at = [&](double S) { return probe.force_at(S); };
+  const double Sc       = c.linear_max_force / c.linear_adhesive_stiffness; // Eq. 4.16
+  EXPECT_EQ(force_at(0.5 * Sc), 0.0);                                       // approach: nothing
   EXPECT_NEAR(force_at(-1e-6), c.linear_max_force - c.normal_stiffness * 1e-6, 1e-15);
   for (const double S : {0.1 * Sc, 0.5 * Sc, 0.99 * Sc}) // Eq. 4.15, delta = -S
     EXPECT_NEAR(force_at(S), c.linear_max_force - c.linear_adhesive_stiffness * S, 1e-15);

@@ -63,6 +63,16 @@ std::vector<double> linspace(const double a, const double b, const unsigned int 
     x[k] = a + (b - a) * k / (n - 1.0);
   return x;
 }
+
+// Step @p problem to time T with dt ~ h^2 (the diffusion-limited step of the convergence
+// studies: the time error then falls like the spatial one).
+void run_to(MigrationProblem &problem, const double T, const double h)
+{
+  const unsigned steps = static_cast<unsigned>(std::lround(T / (h * h)));
+  problem.set_time_step(T / steps);
+  for (unsigned k = 0; k < steps; ++k)
+    problem.step();
+}
 } // namespace
 
 
@@ -118,11 +128,7 @@ TEST(MigrationDiffusion, SpreadingGaussian1DSecondOrder)
     s.initial            = [&](double x, double)
     { return Q_0 + A * std::exp(-x * x / (2 * sigma0 * sigma0)); };
     MigrationProblem problem(s);
-    const double     h     = 2.0 / n;
-    const unsigned   steps = static_cast<unsigned>(std::lround(T / (h * h)));
-    problem.set_time_step(T / steps);
-    for (unsigned k = 0; k < steps; ++k)
-      problem.step();
+    run_to(problem, T, 2.0 / n);
     errors.push_back(
         problem.l2_error([&](double x, double)
                          { return analytic::spreading_gaussian(x * x, T, D, sigma0, A, Q_0, 1); }));
@@ -152,11 +158,7 @@ TEST(MigrationDiffusion, SpreadingGaussian2DSecondOrder)
     s.initial            = [&](double x, double z)
     { return Q_0 + A * std::exp(-(x * x + z * z) / (2 * sigma0 * sigma0)); };
     MigrationProblem problem(s);
-    const double     h     = 2.0 / n;
-    const unsigned   steps = static_cast<unsigned>(std::lround(T / (h * h)));
-    problem.set_time_step(T / steps);
-    for (unsigned k = 0; k < steps; ++k)
-      problem.step();
+    run_to(problem, T, 2.0 / n);
     errors.push_back(problem.l2_error(
         [&](double x, double z)
         { return analytic::spreading_gaussian(x * x + z * z, T, D, sigma0, A, Q_0, 2); }));

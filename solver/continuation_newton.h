@@ -23,6 +23,7 @@
 #include <cmath>
 #include <functional>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -217,7 +218,8 @@ void solve_continuation(NewtonSystem<VectorType>         &system,
     log({0, floors.front(), 0, "newtonian", 0.0, 1.0, its, timer.wall_time()});
   }
 
-  double ratio = 0.0;
+  double ratio        = 0.0;
+  double update_ratio = 0.0;
   for (unsigned int stage = 0; stage < floors.size(); ++stage)
   {
     const double       floor     = floors[stage];
@@ -256,9 +258,16 @@ void solve_continuation(NewtonSystem<VectorType>         &system,
           system.solve_linear(state.newton_update, state.system_rhs, ratio, absolute);
       stats.total_linear_iterations += its;
 
+      // ||dx|| / ||x|| of the full Newton update, for the step criterion below.
+      owned                      = state.present_solution;
+      const double solution_norm = owned.l2_norm();
+      update_ratio = solution_norm > 0.0 ? state.newton_update.l2_norm() / solution_norm
+                                         : std::numeric_limits<double>::infinity();
+
       // Backtracking line search on the interior residual (Armijo).
-      const double norm0 = state.system_rhs.l2_norm();
-      double       alpha = 1.0;
+      const double norm0   = state.system_rhs.l2_norm();
+      double       alpha   = 1.0;
+      bool         descent = true;
       while (true)
       {
         owned = state.present_solution;
@@ -272,8 +281,23 @@ void solve_continuation(NewtonSystem<VectorType>         &system,
         if (std::isfinite(norm) && norm <= (1.0 - 1e-4 * alpha) * norm0)
           break;
         if (alpha * 0.5 < nonlinear.min_step_length)
+        {
+          descent = false;
           break;
+        }
         alpha *= 0.5;
+      }
+      // At the round-off floor of the residual the Newton direction is noise and no step
+      // decreases ||R||: the iterate is then accepted if the full update is below 'Step
+      // tolerance' of the solution (the relative step criterion of PETSc's SNES, stol) and
+      // the residual is within 'Step tolerance residual factor' of the criterion.
+      if (!picard && !descent && update_ratio < nonlinear.step_tolerance &&
+          ratio < nonlinear.step_residual_factor * tolerance)
+      {
+        stage_converged = true;
+        ++stats.step_converged_stages;
+        log({stage, floor, it, "converged_step", ratio, 0.0, its, timer.wall_time()});
+        break;
       }
       state.present_solution = evaluation_point;
       if (picard)
@@ -292,6 +316,9 @@ void solve_continuation(NewtonSystem<VectorType>         &system,
           << " (strain-rate floor " << floor << " 1/s): residual ratio " << ratio << " after "
           << nonlinear.max_iterations << " iterations, criterion 'Nonlinear solver/"
           << (last ? "Tolerance" : "Stage tolerance") << "' = " << tolerance
+          << "; the last Newton update was " << update_ratio
+          << " of the solution ('Nonlinear solver/Step tolerance' = " << nonlinear.step_tolerance
+          << ")"
           << ". Try more 'Nonlinear solver/Maximum iterations', a gentler 'Continuation "
              "factor' (closer to 1), more 'Picard iterations', or a larger "
              "'Rheology/Regularization/Strain rate floor'.";

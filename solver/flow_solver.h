@@ -36,6 +36,7 @@ struct SolveStatistics
   unsigned int                 stages                  = 0;
   unsigned int                 total_linear_iterations = 0;
   double                       final_residual          = 0.0;
+  unsigned int                 step_converged_stages   = 0; ///< stages ended by the step criterion
   std::vector<IterationRecord> history;
 };
 

@@ -65,8 +65,9 @@ void LithostaticPressure::integrate()
 std::string convergence_csv(const SolveStatistics &stats)
 {
   std::ostringstream out;
-  out << "# units: stage, iteration [-]; strain_rate_floor [1/s]; kind [-] (newtonian, picard "
-         "or newton); residual [-] (residual ratio before the step); step_length [-]; "
+  out << "# units: stage, iteration [-]; strain_rate_floor [1/s]; kind [-] (newtonian, picard, "
+         "newton, converged or converged_step); residual [-] (residual ratio before the step); "
+         "step_length [-]; "
          "linear_iterations [-]; time_s [s] (wall time since the start of the solve)\n"
       << "stage,strain_rate_floor,iteration,kind,residual,step_length,linear_iterations,time_s\n"
       << std::setprecision(8);

@@ -189,6 +189,20 @@ void NonlinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm
                       Double(0, 1),
                       "Smallest step length of the line search before the step is taken "
                       "anyway [-].");
+    prm.declare_entry("Step tolerance",
+                      number_string(d.step_tolerance),
+                      Double(0),
+                      "Relative step criterion ||dx|| / ||x|| [-] for a residual at its "
+                      "round-off floor: when the line search finds no decrease along the Newton "
+                      "direction, the iterate is accepted as converged if the full Newton update "
+                      "is below this fraction of the solution and the residual ratio is below "
+                      "'Step tolerance residual factor' times the criterion (a "
+                      "'converged_step' row in convergence.csv). 0 disables it.");
+    prm.declare_entry("Step tolerance residual factor",
+                      number_string(d.step_residual_factor),
+                      Double(1),
+                      "How far above 'Tolerance' (or 'Stage tolerance') the residual ratio may "
+                      "be for the step criterion to apply [-], >= 1.");
     prm.declare_entry("Pressure iterations",
                       number_string(d.pressure_iterations),
                       Integer(1, 1000),
@@ -218,6 +232,8 @@ void NonlinearSolverParameters::parse_parameters(dealii::ParameterHandler &prm)
     continuation_factor      = prm.get_double("Continuation factor");
     line_search              = prm.get_bool("Line search");
     min_step_length          = prm.get_double("Minimum step length");
+    step_tolerance           = prm.get_double("Step tolerance");
+    step_residual_factor     = prm.get_double("Step tolerance residual factor");
     pressure_iterations      = prm.get_integer("Pressure iterations");
     pressure_tolerance       = prm.get_double("Pressure tolerance");
   }
@@ -408,8 +424,7 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm)
   // Deprecation notes once, on rank 0.
   std::ostringstream notes;
   parse_parameters(prm, notes);
-  if (!notes.str().empty() &&
-      dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+  if (!notes.str().empty() && dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
     std::cerr << notes.str();
 }
 

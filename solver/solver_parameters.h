@@ -69,7 +69,9 @@ struct NonlinearSolverParameters
   double       continuation_factor      = 0.1;  ///< floor ratio of successive stages
   bool         line_search              = true;
   double       min_step_length          = 1e-3;
-  unsigned int pressure_iterations      = 20; ///< volume-fraction closure iterations
+  double       step_tolerance           = 1e-10; ///< ||dx|| / ||x|| at the round-off floor
+  double       step_residual_factor     = 10.0;  ///< ... if ratio < factor x tolerance
+  unsigned int pressure_iterations      = 20;    ///< volume-fraction closure iterations
   double       pressure_tolerance       = 1e-6;
 
   static void declare_parameters(dealii::ParameterHandler &prm);

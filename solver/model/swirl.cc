@@ -84,8 +84,9 @@ void add_local_model_summary(nlohmann::json         &j,
   j["linear_iterations_total"] = st.total_linear_iterations;
   j["linear_iterations_per_newton_step"] =
       steps > 0 ? static_cast<double>(st.total_linear_iterations) / steps : 0.0;
-  j["final_residual"]          = st.final_residual;
-  j["strain_rate_floor_per_s"] = parameters.rheology.regularization.strain_rate_floor;
+  j["final_residual"]           = st.final_residual;
+  j["stages_converged_on_step"] = st.step_converged_stages;
+  j["strain_rate_floor_per_s"]  = parameters.rheology.regularization.strain_rate_floor;
 }
 
 

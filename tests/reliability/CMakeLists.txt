@@ -28,6 +28,12 @@ add_test(NAME reliability_solve_killed_keeps_results
 add_test(NAME reliability_solve_not_converged
   COMMAND bash ${S}/not_converged.sh ${G} ${P}/split_bottom_dry.prm ${O}/not_converged ${COARSE})
 
+# The Newton step criterion at the round-off floor: a tolerance no machine reaches fails
+# without it and converges with it (round_off_floor.py says what it asserts).
+add_test(NAME reliability_solve_round_off_floor
+  COMMAND ${PY} ${S}/round_off_floor.py ${G} ${P}/split_bottom_dry.prm ${O}/round_off_floor
+          ${COARSE})
+
 # Determinism: two identical runs give bitwise-identical summary numbers and band tables.
 add_test(NAME reliability_solve_deterministic_1_rank
   COMMAND ${PY} ${S}/run_twice.py ${O}/deterministic_1 --dir-entry Output/Directory
@@ -38,7 +44,8 @@ add_test(NAME reliability_solve_band_outside_cell
   COMMAND bash ${S}/no_band.sh ${G} ${P}/split_bottom_dry.prm ${O}/no_band
           --set "Output/Write fields=false")
 set(_reliability_tests reliability_bad_input reliability_solve_killed_keeps_results
-  reliability_solve_not_converged reliability_solve_deterministic_1_rank
+  reliability_solve_not_converged reliability_solve_round_off_floor
+  reliability_solve_deterministic_1_rank
   reliability_solve_band_outside_cell)
 find_program(GRANFLOW_RELIABILITY_MPIEXEC NAMES mpirun mpiexec)
 if(GRANFLOW_RELIABILITY_MPIEXEC)

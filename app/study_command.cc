@@ -78,14 +78,16 @@ constexpr double window_low = 0.1, window_high = 0.9; // height window, fraction
 /** @brief `granflow study` parameters: the study, its base files and per-step overrides. */
 struct StudyParameters
 {
-  std::string        output_directory = "output/study";
-  std::string        runs_table;
-  std::vector<Model> models        = {Model::local};
-  unsigned int       parallel_runs = 1;
-  std::string        python        = "/usr/bin/python3";
-  bool               plot          = true;
-  std::string        nonlocal_band_run;
-  std::string        dem_file, cg_file, calibration_file, local_solve_file, nonlocal_solve_file;
+  std::string              output_directory = "output/study";
+  std::string              runs_table;
+  std::vector<Model>       models        = {Model::local};
+  unsigned int             parallel_runs = 1;
+  std::string              python        = "/usr/bin/python3";
+  bool                     plot          = true;
+  std::string              nonlocal_band_run;
+  std::string              dem_directory; ///< empty: <output_directory>/dem
+  std::vector<std::string> excluded_runs;
+  std::string dem_file, cg_file, calibration_file, local_solve_file, nonlocal_solve_file;
   std::vector<std::string> dem_overrides, cg_overrides, calibration_overrides,
       local_solve_overrides, nonlocal_solve_overrides;
 
@@ -164,6 +166,18 @@ void StudyParameters::declare_parameters(dealii::ParameterHandler &prm)
                       "header is a DEM parameter below DEM/ (e.g. 'Geometry/Rotation "
                       "frequency', Seed, 'Geometry/Fill height', 'End time'), set on the DEM base "
                       "file for that run; an empty field keeps the base file's value.");
+    prm.declare_entry("DEM directory",
+                      "",
+                      FileName(),
+                      "Folder of the DEM runs, dem/<name>/ of the runs (relative to the working "
+                      "directory); empty: <Output directory>/dem. Studies that share it share "
+                      "their finished DEM runs (e.g. a second calibration on a subset of them).");
+    prm.declare_entry("Exclude runs",
+                      "",
+                      Anything(),
+                      "Comma-separated names of runs of the runs table that this study leaves "
+                      "out (not simulated, not fitted, not predicted); each must be a name of the "
+                      "table.");
     prm.declare_entry("Models",
                       "local",
                       MultipleSelection("local|nonlocal"),
@@ -241,6 +255,8 @@ void StudyParameters::parse_parameters(dealii::ParameterHandler &prm)
   prm.enter_subsection("Study");
   output_directory = prm.get("Output directory");
   runs_table       = prm.get("Runs table");
+  dem_directory    = prm.get("DEM directory");
+  excluded_runs    = split_list(prm.get("Exclude runs"));
   models.clear();
   for (const auto &name : split_list(prm.get("Models")))
     models.push_back(parse_enum("Study/Models", name, model_names));
@@ -504,8 +520,11 @@ public:
   void run();
 
 private:
-  std::string              dir(const std::string &step) const { return out.file(step); }
-  std::string              dem_dir(const RunRow &r) const { return dir("dem/" + r.name); }
+  std::string dir(const std::string &step) const { return out.file(step); }
+  std::string dem_dir(const RunRow &r) const
+  {
+    return p.dem_directory.empty() ? dir("dem/" + r.name) : p.dem_directory + "/" + r.name;
+  }
   std::string              cg_dir(const RunRow &r) const { return dir("cg/" + r.name); }
   std::vector<std::string> dem_command(const RunRow &r) const;
   std::vector<std::string> cg_command(const RunRow &r) const;
@@ -1122,6 +1141,8 @@ void Study::write_json(const std::string &status)
     models.push_back(enum_name(m, model_names));
   j["models"]        = models;
   j["parallel_runs"] = p.parallel_runs;
+  j["dem_directory"] = p.dem_directory.empty() ? dir("dem") : p.dem_directory;
+  j["excluded_runs"] = p.excluded_runs;
   j["targets"]       = {{"max_abs_dR_c_diameters", target_dR_c_diameters},
                         {"mean_relative_width_error", target_width_error},
                         {"torque_ratio_deviation", target_torque_deviation},
@@ -1259,7 +1280,18 @@ void run_study(const ParameterOptions &options)
     return;
   StudyParameters parameters;
   parameters.parse_parameters(prm);
-  const auto  rows  = read_runs_table(parameters.runs_table);
+  auto rows = read_runs_table(parameters.runs_table);
+  for (const auto &name : parameters.excluded_runs)
+  {
+    const auto it =
+        std::find_if(rows.begin(), rows.end(), [&](const RunRow &r) { return r.name == name; });
+    if (it == rows.end())
+      throw InputError("Parameter 'Study/Exclude runs': '" + name +
+                       "' is not the name of a run "
+                       "of '" +
+                       parameters.runs_table + "'.");
+    rows.erase(it);
+  }
   std::size_t n_fit = 0, n_heldout = 0;
   for (const auto &r : rows)
     (r.role == Role::fit ? n_fit : n_heldout) += 1;

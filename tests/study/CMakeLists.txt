@@ -20,3 +20,9 @@ granflow_add_cli_test(NAME study_bad_dem_value EXIT_CODE 2 LABEL study
           ${CMAKE_SOURCE_DIR}/parameter_files/calibrate_and_predict_tiny.prm
           --set "Study/Runs table=${CMAKE_CURRENT_SOURCE_DIR}/data/bad_dem_value_runs.csv"
           --set "Study/Output directory=${CMAKE_CURRENT_BINARY_DIR}/bad")
+granflow_add_cli_test(NAME study_bad_excluded_run EXIT_CODE 2 LABEL study
+  MATCH "Study/Exclude runs': 'r9' is not the name of a run"
+  COMMAND ${CMAKE_BINARY_DIR}/granflow study
+          ${CMAKE_SOURCE_DIR}/parameter_files/calibrate_and_predict_tiny.prm
+          --set "Study/Exclude runs=r9"
+          --set "Study/Output directory=${CMAKE_CURRENT_BINARY_DIR}/bad")

@@ -23,7 +23,9 @@ Asserts:
 - second invocation: exit 0, every step reused, no DEM summary.json or cg_summary.json touched
   (modification times unchanged);
 - a runs table whose seed of f1_s2 differs from the finished run is refused (exit 2) with a
-  message naming the run and 'DEM/Seed', and leaves that run untouched.
+  message naming the run and 'DEM/Seed', and leaves that run untouched;
+- a second study with Study/Exclude runs = f1_s2 and Study/DEM directory = the first study's
+  dem/: exit 0, no step for f1_s2, every DEM run reused and untouched, excluded_runs recorded.
 """
 import csv
 import json
@@ -160,6 +162,26 @@ check(p.returncode == 2 and "run 'f1_s2'" in message and "'DEM/Seed' = 2" in mes
       and "asks for 7" in message, "mismatched seed refused: " + message.strip()[-300:])
 check(os.stat(os.path.join(OUT, "dem", "f1_s2", "summary.json")).st_mtime_ns ==
       before[os.path.join(OUT, "dem", "f1_s2", "summary.json")], "f1_s2 untouched")
+
+# 6. a second study on a subset of the same DEM runs: Exclude runs and a shared DEM directory
+SUB = os.path.join(WORK, "output", "study_tiny_subset")
+p = study("--set", "Study/Output directory=output/study_tiny_subset",
+          "--set", "Study/DEM directory=output/study_tiny/dem", "--set", "Study/Exclude runs=f1_s2")
+check(p.returncode == 0, f"subset study: exit {p.returncode}")
+s3 = json.load(open(os.path.join(SUB, "study.json")))
+subset = [n for n in RUNS if n != "f1_s2"]
+check(sorted(k for k in s3["steps"] if k.startswith("dem/")) == sorted(f"dem/{n}" for n in subset),
+      "subset study: no step for the excluded run")
+check(all(s3["steps"][f"dem/{n}"]["status"] == "reused" for n in subset),
+      "subset study: every DEM run reused from the shared DEM directory")
+check(all(os.stat(m).st_mtime_ns == t for m, t in before.items()),
+      "subset study: no DEM output rewritten")
+check(s3["excluded_runs"] == ["f1_s2"] and not os.path.exists(os.path.join(SUB, "dem")),
+      f"subset study: excluded_runs {s3['excluded_runs']}, no dem/ of its own")
+fitted = sorted(os.path.basename(run) for replica in
+                json.load(open(os.path.join(SUB, "calibrate", "calibration.json")))["ensemble"][
+                    "replica_runs"] for run in replica)
+check(fitted == ["f0.5_s1", "f0.5_s2", "f1_s1"], f"subset study: calibrated on {fitted}")
 
 if failures:
     sys.exit(f"{len(failures)} check(s) failed")

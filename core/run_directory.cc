@@ -111,7 +111,8 @@ void commit_staged_results(const RunDirectory &output,
     {
       const std::string extension = std::filesystem::path(name).extension().string();
       return extension == ".csv" || extension == ".json" || extension == ".vtu" ||
-             extension == ".pvtu" || extension == ".h5" || extension == ".xdmf";
+             extension == ".pvtu" || extension == ".pvd" || extension == ".h5" ||
+             extension == ".xdmf";
     };
     output.replace_results(staging, "summary.json", is_result);
   }

@@ -6,6 +6,7 @@ option(GRANFLOW_USE_PETSC "Use PETSc instead of Trilinos for the solver's linear
 
 add_library(granflow_solver STATIC
   solver_parameters.cc
+  adaptive_refinement.cc
   split_bottom_mesh.cc
   swirl_solver.cc
   full_solver.cc

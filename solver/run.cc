@@ -4,8 +4,10 @@
 
 #include "core/build_info.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "core/progress.h"
 #include "core/run_directory.h"
+#include "solver/adaptive_refinement.h"
 #include "solver/cell/cell.h"
 #include "solver/run_output.h"
 
@@ -51,7 +53,15 @@ SolveReport run_solve(const SolverParameters    &parameters,
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
   ConditionalOStream pcout(std::cout, rank == 0 && !parameters.output.quiet);
 
-  const std::unique_ptr<Cell> cell = make_cell(parameters);
+  const std::unique_ptr<Cell>         cell     = make_cell(parameters);
+  const AdaptiveRefinementParameters &adaptive = parameters.adaptive_refinement;
+  if (adaptive.cycles > 0 && !model->supports_adaptive_refinement())
+    throw InputError(
+        "Parameter 'Mesh/Adaptive refinement/Cycles' = " + std::to_string(adaptive.cycles) +
+        " is not available with 'Flow model' = " + model->name() +
+        ": adaptive refinement is implemented for 'Flow model' = swirl. Set Cycles "
+        "= 0 (graded and split refinement, or 'granflow refine' for global "
+        "refinement).");
   model->setup(*cell, timings);
 
   const RunDirectory output(parameters.output.directory);
@@ -63,36 +73,20 @@ SolveReport run_solve(const SolverParameters    &parameters,
     dir.record_parameters(input, prm);
 
   SolveReport report;
-  report.mpi_ranks = Utilities::MPI::n_mpi_processes(comm);
-  report.n_cells   = model->triangulation().n_global_active_cells();
-  report.n_dofs    = model->n_dofs();
-  report.h_min     = model->minimal_cell_diameter();
+  report.mpi_ranks     = Utilities::MPI::n_mpi_processes(comm);
+  auto mesh_statistics = [&]()
+  {
+    report.n_cells = model->triangulation().n_global_active_cells();
+    report.n_dofs  = model->n_dofs();
+    report.h_min   = model->minimal_cell_diameter();
+  };
+  mesh_statistics();
   pcout << "granflow solve: " << model->description() << ", " << cell->description() << ", "
         << report.n_cells << " cells, " << report.n_dofs << " DoFs, " << report.mpi_ranks
         << " MPI rank(s)" << std::endl;
 
-  try
-  {
-    model->solve(report);
-  }
-  catch (const ComputationError &)
-  {
-    record_failed_run(output, dir, model->failed_convergence_csv(), comm);
-    throw;
-  }
-  report.torques = model->torques();
-  std::optional<TimerOutput::Scope> output_timing(std::in_place, timings, "output");
-
-  const auto pressure    = model->pressure();
-  report.bottom_pressure = pressure(0.0);
-  report.bands           = cell->shear_bands(model->velocity_dofs(),
-                                   model->mapping(),
-                                   model->velocity(),
-                                   pressure,
-                                   model->band_viscosity());
-  const auto profiles =
-      cell->velocity_profiles(model->velocity_dofs(), model->mapping(), model->velocity());
-  if (parameters.output.write_fields)
+  // The fields of the present solution (velocity, the model's derived fields, the rank).
+  auto write_fields = [&](const std::string &name, const bool hdf5)
   {
     DataOut<2> data_out;
     data_out.attach_triangulation(model->triangulation());
@@ -101,12 +95,104 @@ SolveReport run_solve(const SolverParameters    &parameters,
     for (auto &s : subdomain)
       s = model->triangulation().locally_owned_subdomain();
     data_out.add_data_vector(subdomain, "subdomain");
+    Vector<float> level(model->triangulation().n_active_cells());
+    if (adaptive.cycles > 0)
+    {
+      for (const auto &c : model->triangulation().active_cell_iterators())
+        level(c->active_cell_index()) = c->level();
+      data_out.add_data_vector(level, "level");
+    }
     data_out.build_patches(model->mapping(),
                            model->velocity_dofs().get_fe().degree,
                            cell->curved() ? DataOut<2>::curved_inner_cells
                                           : DataOut<2>::no_curved_cells);
-    write_field_files(data_out, dir, parameters.output.write_hdf5, comm);
+    write_field_files(data_out, dir, hdf5, comm, name);
+  };
+
+  // Solve; with 'Mesh/Adaptive refinement/Cycles' > 0 then estimate, refine and coarsen, and
+  // solve again from the transferred solution, each cycle one row of refinement.csv and its
+  // fields solution_cycle_K.pvtu (solution_cycles.pvd: all of them, time = cycle).
+  const auto                                  pressure = model->pressure();
+  std::vector<AdaptiveCycle>                  cycles;
+  std::vector<std::pair<double, std::string>> pvd;
+  double                                      cycle_start = 0.0;
+  unsigned int                                newton_all  = 0;
+  const double                                H           = cell->height();
+  for (unsigned int cycle = 0;; ++cycle)
+  {
+    if (cycle > 0)
+      pcout << "granflow solve: adaptive cycle " << cycle << " / " << adaptive.cycles << ": "
+            << report.n_cells << " cells, " << report.n_dofs << " DoFs" << std::endl;
+    try
+    {
+      model->solve(report);
+    }
+    catch (const ComputationError &e)
+    {
+      record_failed_run(output, dir, model->failed_convergence_csv(), comm);
+      if (adaptive.cycles == 0)
+        throw;
+      throw ComputationError("adaptive refinement cycle " + std::to_string(cycle) + " of " +
+                             std::to_string(adaptive.cycles) + " (" +
+                             std::to_string(report.n_dofs) + " DoFs): " + e.what());
+    }
+    newton_all += report.statistics.newton_iterations;
+    report.torques = model->torques();
+    std::optional<TimerOutput::Scope> cycle_output(std::in_place, timings, "output");
+    report.bands = cell->shear_bands(model->velocity_dofs(),
+                                     model->mapping(),
+                                     model->velocity(),
+                                     pressure,
+                                     model->band_viscosity());
+    if (adaptive.cycles == 0)
+      break;
+
+    const std::string name = "solution_cycle_" + std::to_string(cycle);
+    if (parameters.output.write_fields)
+    {
+      write_fields(name, false);
+      pvd.emplace_back(cycle, name + ".pvtu");
+      if (rank == 0)
+      {
+        std::ostringstream record;
+        DataOutBase::write_pvd_record(record, pvd);
+        dir.write("solution_cycles.pvd", record.str());
+      }
+    }
+    AdaptiveCycle row;
+    row.cycle             = cycle;
+    row.n_cells           = report.n_cells;
+    row.n_dofs            = report.n_dofs;
+    row.newton_iterations = report.statistics.newton_iterations;
+    row.h_min             = report.h_min;
+    row.torque            = report.torques.rotating;
+    for (const double z : {0.25 * H, 0.5 * H, 0.75 * H})
+      row.bands.push_back(interpolate_band(report.bands, z));
+    row.bands.push_back(report.bands.back());
+    row.band_cells = count_band_cells(model->triangulation(), report.bands, comm);
+    row.elapsed    = timer.wall_time();
+    row.wall_time  = row.elapsed - cycle_start;
+    cycles.push_back(row);
+    if (rank == 0)
+      dir.write("refinement.csv", adaptive_refinement_csv(cycles));
+    if (cycle == adaptive.cycles)
+      break;
+    cycle_output.reset();
+
+    cycle_start = timer.wall_time();
+    model->refine_mesh(
+        refinement_indicator(
+            adaptive.indicator, *cell, model->velocity_dofs(), model->mapping(), model->velocity()),
+        adaptive);
+    mesh_statistics();
   }
+
+  std::optional<TimerOutput::Scope> output_timing(std::in_place, timings, "output");
+  report.bottom_pressure = pressure(0.0);
+  const auto profiles =
+      cell->velocity_profiles(model->velocity_dofs(), model->mapping(), model->velocity());
+  if (parameters.output.write_fields)
+    write_fields("solution", parameters.output.write_hdf5);
   output_timing.reset();
   report.wall_time = timer.wall_time();
 
@@ -127,6 +213,23 @@ SolveReport run_solve(const SolverParameters    &parameters,
     j["heights_without_band"] = heights_without_band(report.bands);
     cell->add_summary(j, report);
     model->add_summary(j, report);
+    if (adaptive.cycles > 0)
+    {
+      nlohmann::json a;
+      a["cycles"] = adaptive.cycles;
+      a["indicator"] =
+          enum_name(adaptive.indicator, AdaptiveRefinementParameters::indicator_names());
+      a["strategy"] = enum_name(adaptive.strategy, AdaptiveRefinementParameters::strategy_names());
+      a["refine_fraction"]              = adaptive.refine_fraction;
+      a["coarsen_fraction"]             = adaptive.coarsen_fraction;
+      a["maximum_level"]                = adaptive.maximum_level;
+      a["newton_iterations_all_cycles"] = newton_all;
+      std::vector<unsigned int> dofs;
+      for (const auto &c : cycles)
+        dofs.push_back(c.n_dofs);
+      a["n_dofs_per_cycle"]    = dofs;
+      j["adaptive_refinement"] = a;
+    }
     add_linear_algebra(j, model->linear_solver());
     add_timings(j, timings);
     add_build_info(j);

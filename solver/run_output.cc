@@ -110,30 +110,31 @@ void record_failed_run(const RunDirectory &output,
 void write_field_files(DataOut<2>         &data_out,
                        const RunDirectory &dir,
                        const bool          hdf5,
-                       const MPI_Comm      comm)
+                       const MPI_Comm      comm,
+                       const std::string  &name)
 {
   const unsigned int rank    = Utilities::MPI::this_mpi_process(comm);
   const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
   std::ostringstream piece;
   data_out.write_vtu(piece);
-  dir.write("solution." + std::to_string(rank) + ".vtu", piece.str());
+  dir.write(name + "." + std::to_string(rank) + ".vtu", piece.str());
   if (rank == 0)
   {
     std::vector<std::string> names;
     for (unsigned int i = 0; i < n_ranks; ++i)
-      names.push_back("solution." + std::to_string(i) + ".vtu");
+      names.push_back(name + "." + std::to_string(i) + ".vtu");
     std::ostringstream record;
     data_out.write_pvtu_record(record, names);
-    dir.write("solution.pvtu", record.str());
+    dir.write(name + ".pvtu", record.str());
   }
   if (hdf5)
   {
     DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
     data_out.write_filtered_data(filter);
-    data_out.write_hdf5_parallel(filter, dir.file("solution.h5"), comm);
+    data_out.write_hdf5_parallel(filter, dir.file(name + ".h5"), comm);
     const std::vector<XDMFEntry> entries{
-        data_out.create_xdmf_entry(filter, "solution.h5", 0.0, comm)};
-    data_out.write_xdmf_file(entries, dir.file("solution.xdmf"), comm);
+        data_out.create_xdmf_entry(filter, name + ".h5", 0.0, comm)};
+    data_out.write_xdmf_file(entries, dir.file(name + ".xdmf"), comm);
   }
 }
 

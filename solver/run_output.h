@@ -123,13 +123,14 @@ void record_failed_run(const RunDirectory &output,
                        MPI_Comm            comm);
 
 /**
- * @brief The field files of @p data_out (patches built): solution.<rank>.vtu, solution.pvtu and,
- * with @p hdf5, solution.h5 + solution.xdmf. Collective.
+ * @brief The field files of @p data_out (patches built): NAME.<rank>.vtu, NAME.pvtu and, with
+ * @p hdf5, NAME.h5 + NAME.xdmf, NAME = @p name. Collective.
  */
 void write_field_files(dealii::DataOut<2> &data_out,
                        const RunDirectory &dir,
                        bool                hdf5,
-                       MPI_Comm            comm);
+                       MPI_Comm            comm,
+                       const std::string  &name = "solution");
 
 /**
  * @brief summary.json entry timings_s: the wall times [s] of the sections "assembly", "linear

@@ -146,6 +146,112 @@ void MeshParameters::parse_parameters(dealii::ParameterHandler &prm)
 
 
 
+const std::vector<std::pair<std::string, AdaptiveRefinementParameters::Indicator>> &
+AdaptiveRefinementParameters::indicator_names()
+{
+  static const std::vector<std::pair<std::string, Indicator>> names{
+      {"kelly", Indicator::kelly},
+      {"strain rate", Indicator::strain_rate},
+      {"band", Indicator::band}};
+  return names;
+}
+
+
+
+const std::vector<std::pair<std::string, AdaptiveRefinementParameters::Strategy>> &
+AdaptiveRefinementParameters::strategy_names()
+{
+  static const std::vector<std::pair<std::string, Strategy>> names{
+      {"fixed fraction", Strategy::fixed_fraction}, {"fixed number", Strategy::fixed_number}};
+  return names;
+}
+
+
+
+void AdaptiveRefinementParameters::declare_parameters(dealii::ParameterHandler &prm)
+{
+  const AdaptiveRefinementParameters d;
+  prm.enter_subsection("Mesh");
+  prm.enter_subsection("Adaptive refinement");
+  {
+    prm.declare_entry("Cycles",
+                      number_string(d.cycles),
+                      Integer(0, 100),
+                      "Adaptive refinement cycles after the first solve on the generated mesh "
+                      "(0 = off): estimate, refine and coarsen, solve again with Newton started "
+                      "from the transferred solution. Each cycle K writes "
+                      "solution_cycle_K.pvtu (all cycles: solution_cycles.pvd) and one row of "
+                      "refinement.csv; the last cycle also the usual outputs. Flow model = swirl "
+                      "only.");
+    prm.declare_entry("Refine fraction",
+                      number_string(d.refine_fraction),
+                      Double(0, 1),
+                      "Share of the cells ('Strategy = fixed number') or of the summed "
+                      "indicator ('fixed fraction') that is refined per cycle [-], 0..1.");
+    prm.declare_entry("Coarsen fraction",
+                      number_string(d.coarsen_fraction),
+                      Double(0, 1),
+                      "The same for coarsening (cells of the smallest indicator; only cells "
+                      "made by refinement can be coarsened) [-], 0..1; Refine fraction + "
+                      "Coarsen fraction <= 1.");
+    prm.declare_entry("Indicator",
+                      enum_name(d.indicator, indicator_names()),
+                      Selection(selection_of(indicator_names())),
+                      "Cell-wise indicator: 'kelly' (Kelly estimator of u_theta, v_y on the "
+                      "planar cell; zero normal derivative on the free surface), 'strain rate' "
+                      "(cell diameter h_K times the rms strain rate gdot of the cell, Eq. 2.4: "
+                      "the velocity difference across the cell) or 'band' (max - min of the "
+                      "normalised velocity omega = u_theta / (2 pi r f), v_y / v on the planar "
+                      "cell, in the cell: the share of the 0..1 band profile the erf fit of "
+                      "Eq. 2.28 sees in one cell).");
+    prm.declare_entry("Strategy",
+                      enum_name(d.strategy, strategy_names()),
+                      Selection(selection_of(strategy_names())),
+                      "Cell selection (parallel::distributed::GridRefinement): 'fixed number' "
+                      "(refine the 'Refine fraction' of the cells with the largest indicator: "
+                      "the cells grow by a known factor, about 1 + 3 x fraction) or 'fixed "
+                      "fraction' (refine the cells whose indicators sum to 'Refine fraction' of "
+                      "the total).");
+    prm.declare_entry("Maximum level",
+                      number_string(d.maximum_level),
+                      Integer(1, 20),
+                      "No cell is refined beyond this refinement level of the coarse mesh "
+                      "(Mesh/Global and Split refinements count), 1..20.");
+  }
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+
+
+void AdaptiveRefinementParameters::parse_parameters(dealii::ParameterHandler &prm)
+{
+  prm.enter_subsection("Mesh");
+  prm.enter_subsection("Adaptive refinement");
+  {
+    cycles           = prm.get_integer("Cycles");
+    refine_fraction  = prm.get_double("Refine fraction");
+    coarsen_fraction = prm.get_double("Coarsen fraction");
+    indicator =
+        parse_enum("Mesh/Adaptive refinement/Indicator", prm.get("Indicator"), indicator_names());
+    strategy =
+        parse_enum("Mesh/Adaptive refinement/Strategy", prm.get("Strategy"), strategy_names());
+    maximum_level = prm.get_integer("Maximum level");
+  }
+  prm.leave_subsection();
+  prm.leave_subsection();
+  if (!(refine_fraction >= 0.0 && refine_fraction <= 1.0))
+    throw_out_of_range(
+        "Mesh/Adaptive refinement/Refine fraction", refine_fraction, "it must lie in [0, 1]");
+  if (!(coarsen_fraction >= 0.0 && coarsen_fraction <= 1.0 - refine_fraction))
+    throw_out_of_range("Mesh/Adaptive refinement/Coarsen fraction",
+                       coarsen_fraction,
+                       "it must lie in [0, 1 - 'Refine fraction'] = [0, " +
+                           number_string(1.0 - refine_fraction) + "]");
+}
+
+
+
 void NonlinearSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
   const NonlinearSolverParameters d;
@@ -385,6 +491,7 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler &prm)
   CellGeometry::declare_parameters(prm);
   PlanarCellGeometry::declare_parameters(prm);
   MeshParameters::declare_parameters(prm);
+  AdaptiveRefinementParameters::declare_parameters(prm);
   NonlinearSolverParameters::declare_parameters(prm);
   LinearSolverParameters::declare_parameters(prm);
   OutputParameters::declare_parameters(prm);
@@ -429,6 +536,7 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm, std::ostr
   geometry.parse_parameters(prm);
   planar.parse_parameters(prm);
   mesh.parse_parameters(prm);
+  adaptive_refinement.parse_parameters(prm);
   nonlinear.parse_parameters(prm);
   linear.parse_parameters(prm);
   output.parse_parameters(prm);

@@ -57,6 +57,45 @@ struct MeshParameters
 
 
 /**
+ * @brief Adaptive mesh refinement (subsection Mesh/Adaptive refinement): solve, estimate,
+ * refine and coarsen, re-solve from the transferred solution, 'Cycles' times.
+ */
+struct AdaptiveRefinementParameters
+{
+  /** @brief The cell-wise refinement indicator. */
+  enum class Indicator
+  {
+    kelly,       ///< Kelly estimator of u_theta (v_y): jumps of the normal gradient over faces
+    strain_rate, ///< h_K times the rms strain rate gdot of the cell (Eq. 2.4)
+    band         ///< max - min of the normalised velocity (omega, v_y / v) in the cell
+  };
+  /** @brief How the indicator selects cells (parallel::distributed::GridRefinement). */
+  enum class Strategy
+  {
+    fixed_fraction, ///< refine the cells that carry 'Refine fraction' of the indicator sum
+    fixed_number    ///< refine 'Refine fraction' of the cells
+  };
+
+  unsigned int cycles           = 0;   ///< refinement cycles after the first solve (0: off)
+  double       refine_fraction  = 0.3; ///< [-], see Strategy
+  double       coarsen_fraction = 0.0; ///< [-], see Strategy
+  Indicator    indicator        = Indicator::band;
+  Strategy     strategy         = Strategy::fixed_number;
+  unsigned int maximum_level    = 8; ///< no cell is refined beyond this level of the coarse mesh
+
+  /** @brief The names of Indicator and Strategy in the parameter file. */
+  static const std::vector<std::pair<std::string, Indicator>> &indicator_names();
+  static const std::vector<std::pair<std::string, Strategy>>  &strategy_names();
+
+  /** @brief Declare `subsection Mesh/Adaptive refinement`. */
+  static void declare_parameters(dealii::ParameterHandler &prm);
+  /** @brief Read it; InputError naming the entry for fractions outside [0, 1] or summing > 1. */
+  void parse_parameters(dealii::ParameterHandler &prm);
+};
+
+
+
+/**
  * @brief Newton iteration with line search and continuation in the strain-rate floor.
  */
 struct NonlinearSolverParameters
@@ -157,6 +196,7 @@ struct SolverParameters
   CellGeometry                 geometry;
   PlanarCellGeometry           planar;
   MeshParameters               mesh;
+  AdaptiveRefinementParameters adaptive_refinement;
   NonlinearSolverParameters    nonlinear;
   LinearSolverParameters       linear;
   OutputParameters             output;

@@ -6,6 +6,8 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/distributed/grid_refinement.h>
+#include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_tools.h>
@@ -156,6 +158,41 @@ void SwirlSolver::refine_global()
   tria.refine_global(1);
   have_solution = false;
   setup();
+}
+
+
+
+void SwirlSolver::refine_adaptively(const Vector<float>                &indicator,
+                                    const AdaptiveRefinementParameters &refinement)
+{
+  AssertThrow(have_solution,
+              ExcMessage("SwirlSolver::refine_adaptively: no solution to transfer (solve first)."));
+  AssertThrow(indicator.size() == tria.n_active_cells(),
+              ExcMessage("SwirlSolver::refine_adaptively: one indicator per active cell needed."));
+  namespace GR = parallel::distributed::GridRefinement;
+  if (refinement.strategy == AdaptiveRefinementParameters::Strategy::fixed_number)
+    GR::refine_and_coarsen_fixed_number(
+        tria, indicator, refinement.refine_fraction, refinement.coarsen_fraction);
+  else
+    GR::refine_and_coarsen_fixed_fraction(
+        tria, indicator, refinement.refine_fraction, refinement.coarsen_fraction);
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->is_locally_owned() &&
+        static_cast<unsigned int>(cell->level()) >= refinement.maximum_level)
+      cell->clear_refine_flag();
+
+  parallel::distributed::SolutionTransfer<2, LA::MPI::Vector> transfer(dofs);
+  tria.prepare_coarsening_and_refinement();
+  transfer.prepare_for_coarsening_and_refinement(present_solution);
+  tria.execute_coarsening_and_refinement();
+  setup();
+  LA::MPI::Vector owned(locally_owned, mpi_communicator);
+  transfer.interpolate(owned);
+  // The interpolant is continuous on the new mesh only once the hanging nodes are constrained;
+  // the boundary values are the prescribed ones exactly (Newton updates keep them).
+  nonzero_boundary_constraints.distribute(owned);
+  present_solution = owned;
+  have_solution    = true;
 }
 
 

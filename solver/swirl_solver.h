@@ -14,6 +14,7 @@
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/vector.h>
 
 #include <functional>
 #include <map>
@@ -97,6 +98,16 @@ public:
 
   /** @brief Refine all cells once (keeps nothing of the solution). */
   void refine_global();
+
+  /**
+   * @brief Refine and coarsen by the cell-wise @p indicator (one entry per active cell, the
+   * locally owned ones set) as @p refinement says ('Strategy', fractions, 'Maximum level'),
+   * transfer the present solution onto the new mesh (parallel::distributed::SolutionTransfer)
+   * and impose the boundary values and hanging-node constraints on it, so that solve(true)
+   * starts Newton there. Collective.
+   */
+  void refine_adaptively(const dealii::Vector<float>        &indicator,
+                         const AdaptiveRefinementParameters &refinement);
 
   /** @brief Distribute DoFs, build constraints, sparsity, vectors (after any mesh change). */
   void setup();

@@ -15,12 +15,14 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/mapping.h>
 #include <deal.II/grid/tria.h>
+#include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 
 #include <nlohmann/json.hpp>
 
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -64,6 +66,21 @@ public:
    * @throws ComputationError if it does not converge (then failed_convergence_csv() applies)
    */
   virtual void solve(SolveReport &report) = 0;
+  /** @brief Whether refine_mesh() is implemented ('Mesh/Adaptive refinement/Cycles' > 0). */
+  virtual bool supports_adaptive_refinement() const { return false; }
+  /**
+   * @brief After solve(): refine and coarsen the mesh by the cell-wise @p indicator
+   * (triangulation().n_active_cells() entries, the locally owned ones set) as @p refinement
+   * says and transfer the solution onto the new mesh; the next solve() starts Newton from it.
+   * @throws std::logic_error unless supports_adaptive_refinement()
+   */
+  virtual void refine_mesh(const dealii::Vector<float>        &indicator,
+                           const AdaptiveRefinementParameters &refinement)
+  {
+    (void)indicator;
+    (void)refinement;
+    throw std::logic_error("FlowModel '" + name() + "': no adaptive refinement");
+  }
   /** @brief convergence.csv of the completed solve of @p report. */
   virtual std::string convergence_csv(const SolveReport &report) const = 0;
   /** @brief failed_convergence.csv: the iterations of the solve that failed. */

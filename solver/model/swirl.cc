@@ -173,7 +173,8 @@ public:
 
   void solve(SolveReport &report) override
   {
-    report.statistics = solver->solve(false);
+    // After refine_mesh() Newton starts from the transferred solution (final floor only).
+    report.statistics = solver->solve(warm_start);
     if (!closure)
       return;
     const auto &nonlinear = parameters.nonlinear;
@@ -201,6 +202,14 @@ public:
         std::to_string(nonlinear.pressure_iterations) +
         " (criterion 'Nonlinear solver/Pressure tolerance'). Try more iterations, a "
         "looser tolerance, or 'Rheology/Volume fraction/Model = constant'.");
+  }
+
+  bool supports_adaptive_refinement() const override { return true; }
+  void refine_mesh(const Vector<float>                &indicator,
+                   const AdaptiveRefinementParameters &refinement) override
+  {
+    solver->refine_adaptively(indicator, refinement);
+    warm_start = true;
   }
 
   std::string convergence_csv(const SolveReport &report) const override
@@ -251,8 +260,9 @@ private:
   std::shared_ptr<StagedViscosity>     staged;
   std::shared_ptr<LithostaticPressure> lithostatic;
   ConditionalOStream                   pcout;
-  const Cell                          *cell    = nullptr;
-  bool                                 closure = false;
+  const Cell                          *cell       = nullptr;
+  bool                                 closure    = false;
+  bool                                 warm_start = false;
   std::unique_ptr<SwirlSolver>         solver;
   std::unique_ptr<LocalRheologyFields> fields;
 };

@@ -132,4 +132,72 @@ granflow_add_cli_test(NAME solver_cli_not_converged EXIT_CODE 3 LABEL solver
   MATCH "did not converge.*Try"
   COMMAND ${G} solve ${P}/refinement_study.prm --set "Nonlinear solver/Maximum iterations=1"
           --set "Output/Directory=${O}/not_converged_cli")
+# Adaptive refinement (Mesh/Adaptive refinement), parameter_files/refinement_adaptive.prm
+# with 2 cycles (246 cells, 1063 DoFs at cycle 0; about 5 s per run). Strategy 'fixed number',
+# Refine fraction 0.3: each cycle refines round(0.3 N) cells, N -> N + 3 round(0.3 N) plus the
+# few cells of the 2:1 balance (seen +0 and +6), so cells and Q2 DoFs grow by a factor 1.8-2.0
+# per cycle (seen 1.90, 1.91). The band indicator puts the new cells into the band: cells per
+# area inside |r - R_c(z)| < W(z) over those outside grow from 1.75 (cycle 0, graded mesh) to
+# 10.0 (cycle 2), 669 of the 894 cells (75 %) lie in it. The band centre at H/2 moves from
+# 75.845 mm (cycle 0, 0.170 mm off level 3 of the graded study, 75.675 mm,
+# tests/solver/data/split_bottom_dry_reference.csv) by 0.129 mm towards it (asserted: by less
+# than 0.2 mm, and to within 0.06 mm of the reference). The warm start (Newton from the
+# transferred solution, final stage only) takes 6 Newton steps instead of the 15 of cycle 0.
+set(_ad ${O}/cli_adaptive/refinement.csv)
+granflow_add_number_test(NAME solver_cli_adaptive LABEL solver
+  CHECKS --match "adaptive cycle 2 / 2"
+    --near csv:${_ad}:n_cells:0 246 0 --near csv:${_ad}:n_dofs:0 1063 0
+    --min csv:${_ad}:n_cells:1 468 --max csv:${_ad}:n_cells:1 492
+    --min csv:${_ad}:n_cells:2 888 --max csv:${_ad}:n_cells:2 933
+    --min csv:${_ad}:n_dofs:1 1913 --max csv:${_ad}:n_dofs:1 2126
+    --min csv:${_ad}:n_dofs:2 3638 --max csv:${_ad}:n_dofs:2 4042
+    --max csv:${_ad}:band_cell_density_ratio:0 3 --min csv:${_ad}:band_cell_density_ratio:2 5
+    --min csv:${_ad}:cells_in_band:2 447
+    --near csv:${_ad}:R_c_half:0 0.07567537296 0.0002
+    --near csv:${_ad}:R_c_half:2 0.07567537296 0.00006
+    --same csv:${_ad}:R_c_half:2 csv:${_ad}:R_c_half:0 0.0002
+    --near csv:${_ad}:R_c_surface:2 0.07302209124 0.00006
+    --near csv:${_ad}:W_quarter:2 0.008091531781 0.00006
+    --max csv:${_ad}:newton_iterations:1 8 --max csv:${_ad}:newton_iterations:2 8
+    --file ${O}/cli_adaptive/solution_cycles.pvd --file ${O}/cli_adaptive/solution_cycle_2.pvtu
+    --file ${O}/cli_adaptive/summary.json
+  COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
+          --set "Output/Directory=${O}/cli_adaptive")
+set_tests_properties(solver_cli_adaptive PROPERTIES FIXTURES_SETUP solver_cli_adaptive)
+if(GRANFLOW_MPIEXEC)
+  # The same on 2 ranks: the same cells and DoFs in every cycle, torque and band to 1e-6
+  # relative (seen 1e-10: the marking thresholds are global, only round-off differs).
+  set(_ad2 ${O}/cli_adaptive_two_ranks/refinement.csv)
+  set(_ad_checks)
+  foreach(row 0 1 2)
+    list(APPEND _ad_checks --same csv:${_ad2}:n_cells:${row} csv:${_ad}:n_cells:${row} 0
+                           --same csv:${_ad2}:n_dofs:${row} csv:${_ad}:n_dofs:${row} 0)
+    foreach(column torque R_c_quarter W_quarter R_c_half W_half R_c_surface W_surface)
+      list(APPEND _ad_checks --same csv:${_ad2}:${column}:${row} csv:${_ad}:${column}:${row} 1e-4%)
+    endforeach()
+  endforeach()
+  granflow_add_number_test(NAME solver_cli_adaptive_two_ranks LABEL solver
+    CHECKS ${_ad_checks}
+    COMMAND ${GRANFLOW_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+            ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
+            --set "Output/Directory=${O}/cli_adaptive_two_ranks" --set "Output/Quiet=true"
+            --set "Output/Write fields=false")
+  set_tests_properties(solver_cli_adaptive_two_ranks PROPERTIES TIMEOUT 120 PROCESSORS 2
+    FIXTURES_REQUIRED solver_cli_adaptive)
+endif()
+# Cycle 0 converges within 5 Newton steps per stage, the warm start of cycle 1 needs 6: the
+# run stops there, says which cycle failed and exits 3.
+granflow_add_cli_test(NAME solver_cli_adaptive_not_converged EXIT_CODE 3 LABEL solver
+  MATCH "adaptive refinement cycle 1 of 2.*did not converge.*Try"
+  COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
+          --set "Nonlinear solver/Maximum iterations=5" --set "Output/Write fields=false"
+          --set "Output/Directory=${O}/adaptive_not_converged")
+granflow_add_cli_test(NAME solver_cli_adaptive_full_model EXIT_CODE 2 LABEL solver
+  MATCH "Mesh/Adaptive refinement/Cycles' = 2 is not available with 'Flow model' = full"
+  COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
+          --set "Flow model=full" --set "Output/Directory=${O}/bad")
+granflow_add_cli_test(NAME solver_cli_adaptive_fractions EXIT_CODE 2 LABEL solver
+  MATCH "Mesh/Adaptive refinement/Coarsen fraction.*1 - 'Refine fraction'"
+  COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Coarsen fraction=0.8"
+          --set "Output/Directory=${O}/bad")
 granflow_tests_without_plots()

@@ -99,8 +99,10 @@ add_subdirectory(rheology)
 add_subdirectory(dem_calibration/compare)
 if(GRANFLOW_WITH_SOLVER)
   add_subdirectory(solver)
-  # Continuum liquid migration (Ch. 6) builds on the solver's mesh and flow fields.
-  if(EXISTS ${CMAKE_SOURCE_DIR}/solver/migration/CMakeLists.txt)
+  # Continuum liquid migration (Ch. 6) builds on the solver's mesh and flow fields. It uses no
+  # solver linear algebra: the PETSc build (scripts/run_petsc_tests.sh) leaves it out.
+  option(GRANFLOW_WITH_MIGRATION "Build continuum liquid migration (solver/migration)" ON)
+  if(GRANFLOW_WITH_MIGRATION AND EXISTS ${CMAKE_SOURCE_DIR}/solver/migration/CMakeLists.txt)
     add_subdirectory(solver/migration)
   endif()
   # Nonlocal granular fluidity (Rheology/Model = nonlocal) on the solver's mesh.

@@ -4,12 +4,17 @@
 #include "core/build_info.h"
 #include "core/input_error.h"
 
+#ifdef GRANFLOW_WITH_SOLVER
+#include "solver/backend.h"
+#endif
+
 #include <deal.II/base/exceptions.h>
 #include <deal.II/base/mpi.h>
 
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <string>
 
 namespace
 {
@@ -32,7 +37,12 @@ int main(int argc, char **argv)
                "split-bottom shear cells (generalized local rheology).",
                "granflow"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", granflow::version_string(), "Print version and git hash");
+  std::string version = granflow::version_string();
+#ifdef GRANFLOW_WITH_SOLVER
+  // "granflow 0.1.0 (git 0123456789ab, Trilinos)": the solver's linear-algebra backend.
+  version.insert(version.size() - 1, std::string(", ") + granflow::solver::linear_algebra_name());
+#endif
+  app.set_version_flag("--version", version, "Print version, git hash and linear-algebra backend");
   app.footer("Run 'granflow <command> --help' for the options of one command, and "
              "'granflow <command> --print-parameters' for all its parameters.\n"
              "Exit codes: 0 success, 2 bad input, 3 computation failed (e.g. not converged), "

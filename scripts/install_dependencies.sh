@@ -12,6 +12,9 @@ packages=(
   cmake g++ make
   # deal.II 9.4 with PETSc, Trilinos, METIS, Open MPI, HDF5, p4est, GSL
   libdeal.ii-dev openmpi-bin libhdf5-openmpi-dev
+  # the PETSc build of the solver (scripts/run_petsc_tests.sh): PETSc 3.18 with hypre and MUMPS
+  # (libdeal.ii-dev pulls it in through petsc-dev; named so that the PETSc build's needs are seen)
+  libpetsc-real-dev
   # libraries used directly
   libcli11-dev nlohmann-json3-dev libgsl-dev
   # tests: LAMMPS runs the exported DEM decks and writes dumps for the importer tests

@@ -6,6 +6,7 @@
 #include "core/input_error.h"
 #include "core/progress.h"
 #include "core/run_directory.h"
+#include "solver/backend.h"
 #include "solver/cell/cell.h"
 #include "solver/run_output.h"
 
@@ -69,7 +70,7 @@ SolveReport run_solve(const SolverParameters    &parameters,
   report.h_min     = model->minimal_cell_diameter();
   pcout << "granflow solve: " << model->description() << ", " << cell->description() << ", "
         << report.n_cells << " cells, " << report.n_dofs << " DoFs, " << report.mpi_ranks
-        << " MPI rank(s)" << std::endl;
+        << " MPI rank(s), " << linear_algebra_name() << " linear algebra" << std::endl;
 
   try
   {

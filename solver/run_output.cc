@@ -1,6 +1,7 @@
 #include "solver/run_output.h"
 
 #include "rheology/material.h"
+#include "solver/backend.h"
 #include "solver/linear_algebra.h"
 
 #include <deal.II/base/utilities.h>
@@ -242,13 +243,20 @@ void add_timings(nlohmann::json &j, const TimerOutput &timings)
 
 
 
-void add_linear_algebra(nlohmann::json &j, const std::string &linear_solver)
+const char *linear_algebra_name()
 {
 #ifdef GRANFLOW_LA_PETSC
-  j["linear_algebra"] = "PETSc";
+  return "PETSc";
 #else
-  j["linear_algebra"] = "Trilinos";
+  return "Trilinos";
 #endif
-  j["linear_solver"] = linear_solver;
+}
+
+
+
+void add_linear_algebra(nlohmann::json &j, const std::string &linear_solver)
+{
+  j["linear_algebra"] = linear_algebra_name();
+  j["linear_solver"]  = linear_solver;
 }
 } // namespace granflow::solver

@@ -18,9 +18,9 @@ done
 
 version=$("$bin" --version) || fail "granflow --version failed"
 echo "$version"
-echo "$version" | grep -Eq '^granflow [0-9]+\.[0-9]+\.[0-9]+ \(git ([0-9a-f]{12}|unknown)\)$' \
+echo "$version" | grep -Eq '^granflow [0-9]+\.[0-9]+\.[0-9]+ \(git ([0-9a-f]{12}|unknown), (Trilinos|PETSc)\)$' \
   || fail "unexpected --version output '$version'"
-hash=$(echo "$version" | sed -E 's/.*\(git (.*)\)$/\1/')
+hash=$(echo "$version" | sed -E 's/.*\(git ([^,]*), .*\)$/\1/')
 
 # The installed granflow must call the installed scripts: mark the installed band plot.
 echo 'open(os.path.join(sys.argv[-1], "installed_script_was_used"), "w").close()' \

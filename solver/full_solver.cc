@@ -572,7 +572,11 @@ unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
   data.constant_modes        = constant_modes;
   data.elliptic              = true;
   data.higher_order_elements = true;
-  data.smoother_sweeps       = 2;
+  // Chebyshev of degree 4 (ML's default smoother; degree 2 before): on the graded split-bottom
+  // mesh FGMRES needs 19 instead of 31 iterations per solve at 2e5 DoFs (docs/performance.md).
+  // Aggregation thresholds 0.001 and 0.1, a W-cycle, symmetric Gauss-Seidel and an inner GMRES
+  // solve to 1e-2 were tried there and helped less or not at all.
+  data.smoother_sweeps       = 4;
   data.aggregation_threshold = 0.02;
 #endif
   amg.initialize(system_matrix.block(0, 0), data);

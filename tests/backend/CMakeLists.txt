@@ -7,9 +7,9 @@
 # Newton iterations stop at residual ratios below 1e-9 (swirl 1e-11), so only round-off and the
 # linear-solver tolerances separate them (seen: torques 6e-14 / 3e-12, band centres <= 6e-11,
 # widths <= 1.9e-9 relative); a different discretization or rheology moves the torque by far
-# more (one mesh level: 3.5e-4 relative). The Trilinos runs of the shipped files need the
-# solve's first line, so the full case sets Output/Quiet=false. scripts/run_petsc_tests.sh sets
-# this up (CI); label petsc.
+# more (one mesh level: 3.5e-4 relative). The tests match the solve's first line (it names the
+# backend), which a quiet run does not print: the full case sets Output/Quiet=false.
+# scripts/run_petsc_tests.sh sets this up (CI); label petsc.
 set(GRANFLOW_BACKEND_REFERENCE "" CACHE FILEPATH
   "granflow executable of a Trilinos build: the PETSc build's backend tests compare with it")
 if(NOT GRANFLOW_USE_PETSC)

@@ -6,13 +6,14 @@ target_compile_definitions(solver_test PRIVATE
   GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   GRANFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 deal_ii_setup_target(solver_test)
-# In a PETSc build (-DGRANFLOW_USE_PETSC=ON) the unit tests also carry the label petsc: CI runs
-# them there (scripts/run_petsc_tests.sh, `ctest -L petsc`).
-set(_labels solver)
+# In a PETSc build (-DGRANFLOW_USE_PETSC=ON) the unit tests carry the label petsc instead: CI
+# runs them there (scripts/run_petsc_tests.sh, `ctest -L petsc`). (One label: the discovered
+# tests' properties do not take a list.)
+set(_label solver)
 if(GRANFLOW_USE_PETSC)
-  list(APPEND _labels petsc)
+  set(_label petsc)
 endif()
-gtest_discover_tests(solver_test PROPERTIES LABELS "${_labels}" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(solver_test PROPERTIES LABELS ${_label} DISCOVERY_TIMEOUT 60)
 
 find_program(GRANFLOW_MPIEXEC NAMES mpirun mpiexec)
 if(GRANFLOW_MPIEXEC)

@@ -8,6 +8,7 @@
 #include "core/progress.h"
 #include "core/run_directory.h"
 #include "solver/adaptive_refinement.h"
+#include "solver/backend.h"
 #include "solver/cell/cell.h"
 #include "solver/run_output.h"
 
@@ -83,7 +84,7 @@ SolveReport run_solve(const SolverParameters    &parameters,
   mesh_statistics();
   pcout << "granflow solve: " << model->description() << ", " << cell->description() << ", "
         << report.n_cells << " cells, " << report.n_dofs << " DoFs, " << report.mpi_ranks
-        << " MPI rank(s)" << std::endl;
+        << " MPI rank(s), " << linear_algebra_name() << " linear algebra" << std::endl;
 
   // The fields of the present solution (velocity, the model's derived fields, the rank).
   auto write_fields = [&](const std::string &name, const bool hdf5)

@@ -63,6 +63,8 @@ void add_solver_commands(CLI::App &app);
 /** @brief Everything `granflow solve` reads (solver_commands.cc; with the nonlocal solver when
  *  it is built). */
 void declare_solve_parameters(dealii::ParameterHandler &prm);
+/** @brief The input paths of the solve parameters (Mesh/File), resolved by prepare_parameters. */
+const std::vector<PathEntry> &solve_input_paths();
 
 /** @brief `granflow sweep` (sweep_command.cc; needs the solver). */
 void add_sweep_command(CLI::App &app);

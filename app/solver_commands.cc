@@ -46,6 +46,14 @@ void plot_band(const std::string              &who,
 
 
 
+const std::vector<PathEntry> &solve_input_paths()
+{
+  static const std::vector<PathEntry> paths{{"Mesh/File", PathKind::input}};
+  return paths;
+}
+
+
+
 void declare_solve_parameters(dealii::ParameterHandler &prm)
 {
 #ifdef GRANFLOW_WITH_NONLOCAL
@@ -71,7 +79,7 @@ void add_solver_commands(CLI::App &app)
         [options]()
         {
           dealii::ParameterHandler prm;
-          if (!prepare_parameters(*options, prm, declare_solve_parameters))
+          if (!prepare_parameters(*options, prm, declare_solve_parameters, solve_input_paths()))
             return;
           solver::SolverParameters parameters;
           parameters.parse_parameters(prm);
@@ -103,7 +111,7 @@ void add_solver_commands(CLI::App &app)
         [options, levels]()
         {
           dealii::ParameterHandler prm;
-          if (!prepare_parameters(*options, prm, declare_solve_parameters))
+          if (!prepare_parameters(*options, prm, declare_solve_parameters, solve_input_paths()))
             return;
           solver::SolverParameters parameters;
           parameters.parse_parameters(prm);

@@ -7,6 +7,8 @@ option(GRANFLOW_USE_PETSC "Use PETSc instead of Trilinos for the solver's linear
 add_library(granflow_solver STATIC
   solver_parameters.cc
   split_bottom_mesh.cc
+  distributed_mesh.cc
+  mesh_file.cc
   swirl_solver.cc
   full_solver.cc
   shear_band.cc

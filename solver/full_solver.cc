@@ -167,15 +167,14 @@ FullSolver::FullSolver(MPI_Comm                         communicator,
     , nonlinear(nonlinear_)
     , linear(linear_)
     , pcout(std::cout, !quiet && Utilities::MPI::this_mpi_process(communicator) == 0)
-    , tria(communicator,
-           Triangulation<2>::MeshSmoothing(Triangulation<2>::smoothing_on_refinement |
-                                           Triangulation<2>::smoothing_on_coarsening))
+    , tria(make_distributed_triangulation(communicator, mesh.partitioner))
     , fe(FE_Q<2>(mesh.velocity_degree), 3, FE_Q<2>(mesh.velocity_degree - 1), 1)
     , map(1)
-    , dofs(tria)
+    , dofs(*tria)
     , pressure_function([](double) { return 0.0; })
 {
-  geometry.validate();
+  // R_i = 0 only with a mesh generator (a mesh file with the axis); checked in make_mesh().
+  geometry.validate(true);
   if (mesh.velocity_degree < 2)
     throw InputError("Parameter 'Mesh/Velocity degree' = " + std::to_string(mesh.velocity_degree) +
                      " is out of range: full mode needs >= 2 (Taylor-Hood).");
@@ -257,8 +256,14 @@ void FullSolver::set_mass_source(std::function<double(const Point<2> &)> source)
 
 void FullSolver::make_mesh()
 {
-  tria.clear();
-  make_split_bottom_mesh(tria, geometry, mesh_parameters);
+  if (mesh_generator)
+    fill_distributed_triangulation(*tria, mesh_generator);
+  else
+  {
+    geometry.validate(false);
+    fill_distributed_triangulation(
+        *tria, [&](Triangulation<2> &t) { make_split_bottom_mesh(t, geometry, mesh_parameters); });
+  }
   setup();
 }
 
@@ -266,7 +271,7 @@ void FullSolver::make_mesh()
 
 void FullSolver::refine_global()
 {
-  tria.refine_global(1);
+  refine_distributed_triangulation(*tria);
   setup();
 }
 
@@ -274,7 +279,7 @@ void FullSolver::refine_global()
 
 double FullSolver::minimal_cell_diameter() const
 {
-  return GridTools::minimal_cell_diameter(tria);
+  return GridTools::minimal_cell_diameter(*tria);
 }
 
 
@@ -688,7 +693,7 @@ FullSolver::l2_errors(const std::function<Tensor<1, 3>(const Point<2> &)> &veloc
 void FullSolver::extract_swirl(DoFHandler<2> &scalar_dofs, LA::MPI::Vector &u_theta) const
 {
   const FE_Q<2> scalar_fe(mesh_parameters.velocity_degree);
-  scalar_dofs.reinit(tria);
+  scalar_dofs.reinit(*tria);
   scalar_dofs.distribute_dofs(scalar_fe);
   const IndexSet     owned    = scalar_dofs.locally_owned_dofs();
   const IndexSet     relevant = DoFTools::extract_locally_relevant_dofs(scalar_dofs);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "solver/continuation_newton.h"
+#include "solver/distributed_mesh.h"
 #include "solver/flow_solver.h"
 #include "solver/linear_algebra.h"
 #include "solver/solver_parameters.h"
@@ -9,7 +10,7 @@
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/timer.h>
-#include <deal.II/distributed/tria.h>
+#include <deal.II/distributed/tria_base.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_system.h>
@@ -19,6 +20,7 @@
 #include <array>
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 
 namespace granflow::solver
@@ -69,6 +71,12 @@ public:
   /** @brief Right-hand side of the continuity equation (manufactured solutions). */
   void set_mass_source(std::function<double(const dealii::Point<2> &)> source);
 
+  /**
+   * @brief Mesh the cell with @p generator (e.g. a Cell's, for a mesh file) instead of the
+   * generated split-bottom mesh of the geometry; call before make_mesh().
+   */
+  void set_mesh_generator(MeshGenerator generator) { mesh_generator = std::move(generator); }
+  /** @brief Make the mesh (the generator's, or the generated split-bottom mesh) and setup(). */
   void make_mesh();
   void refine_global();
   void setup();
@@ -93,10 +101,11 @@ public:
    */
   double jacobian_check(double floor, double epsilon) const;
 
-  double                                                 minimal_cell_diameter() const;
-  const dealii::parallel::distributed::Triangulation<2> &triangulation() const { return tria; }
-  const dealii::DoFHandler<2>                           &dof_handler() const { return dofs; }
-  const dealii::Mapping<2>                              &mapping() const { return map; }
+  double minimal_cell_diameter() const;
+  /** @brief The mesh: p4est or METIS-partitioned (Mesh/Partitioner), by its base class. */
+  const dealii::parallel::DistributedTriangulationBase<2> &triangulation() const { return *tria; }
+  const dealii::DoFHandler<2>                             &dof_handler() const { return dofs; }
+  const dealii::Mapping<2>                                &mapping() const { return map; }
   const LA::MPI::BlockVector &solution() const { return present_solution; }
   MPI_Comm                    communicator() const override { return mpi_communicator; }
 
@@ -139,16 +148,17 @@ private:
   }
 
 
-  MPI_Comm                                        mpi_communicator;
-  CellGeometry                                    geometry;
-  MeshParameters                                  mesh_parameters;
-  NonlinearSolverParameters                       nonlinear;
-  LinearSolverParameters                          linear;
-  dealii::ConditionalOStream                      pcout;
-  dealii::parallel::distributed::Triangulation<2> tria;
-  dealii::FESystem<2>                             fe;
-  dealii::MappingQ<2>                             map;
-  dealii::DoFHandler<2>                           dofs;
+  MPI_Comm                                                           mpi_communicator;
+  CellGeometry                                                       geometry;
+  MeshParameters                                                     mesh_parameters;
+  NonlinearSolverParameters                                          nonlinear;
+  LinearSolverParameters                                             linear;
+  dealii::ConditionalOStream                                         pcout;
+  MeshGenerator                                                      mesh_generator;
+  std::unique_ptr<dealii::parallel::DistributedTriangulationBase<2>> tria;
+  dealii::FESystem<2>                                                fe;
+  dealii::MappingQ<2>                                                map;
+  dealii::DoFHandler<2>                                              dofs;
 
   std::function<dealii::Tensor<1, 3>(const dealii::Point<2> &)> boundary_velocity;
   std::set<dealii::types::boundary_id>                          dirichlet_ids, surface_ids;

@@ -4,9 +4,11 @@
 
 #include "core/build_info.h"
 #include "core/input_error.h"
+#include "core/parameter_helpers.h"
 #include "core/progress.h"
 #include "core/run_directory.h"
 #include "solver/cell/cell.h"
+#include "solver/distributed_mesh.h"
 #include "solver/run_output.h"
 
 #include <deal.II/base/timer.h>
@@ -65,11 +67,19 @@ SolveReport run_solve(const SolverParameters    &parameters,
   SolveReport report;
   report.mpi_ranks = Utilities::MPI::n_mpi_processes(comm);
   report.n_cells   = model->triangulation().n_global_active_cells();
-  report.n_dofs    = model->n_dofs();
-  report.h_min     = model->minimal_cell_diameter();
+  // The partition (Mesh/Partitioner) for summary.json: owned active cells of every rank.
+  const auto *distributed =
+      dynamic_cast<const parallel::DistributedTriangulationBase<2> *>(&model->triangulation());
+  const std::vector<unsigned int> rank_cells =
+      distributed != nullptr ? cells_per_rank(*distributed)
+                             : std::vector<unsigned int>{model->triangulation().n_active_cells()};
+  report.n_dofs = model->n_dofs();
+  report.h_min  = model->minimal_cell_diameter();
   pcout << "granflow solve: " << model->description() << ", " << cell->description() << ", "
         << report.n_cells << " cells, " << report.n_dofs << " DoFs, " << report.mpi_ranks
-        << " MPI rank(s)" << std::endl;
+        << " MPI rank(s) (partitioner "
+        << enum_name(parameters.mesh.partitioner, MeshParameters::partitioner_names()) << ")"
+        << std::endl;
 
   try
   {
@@ -117,11 +127,14 @@ SolveReport run_solve(const SolverParameters    &parameters,
     for (const auto &[file, text] : profiles)
       dir.write(file, text);
     nlohmann::json j;
-    j["converged"]            = report.statistics.converged;
-    j["n_cells"]              = report.n_cells;
-    j["n_dofs"]               = report.n_dofs;
-    j["h_min_m"]              = report.h_min;
-    j["mpi_ranks"]            = report.mpi_ranks;
+    j["converged"]   = report.statistics.converged;
+    j["n_cells"]     = report.n_cells;
+    j["n_dofs"]      = report.n_dofs;
+    j["h_min_m"]     = report.h_min;
+    j["mpi_ranks"]   = report.mpi_ranks;
+    j["partitioner"] = enum_name(parameters.mesh.partitioner, MeshParameters::partitioner_names());
+    j["cells_per_rank"]       = rank_cells;
+    j["mesh_file"]            = parameters.mesh.file;
     j["wall_time_s"]          = report.wall_time;
     j["bottom_pressure_Pa"]   = report.bottom_pressure;
     j["heights_without_band"] = heights_without_band(report.bands);

@@ -30,7 +30,9 @@ void CellGeometry::declare_parameters(dealii::ParameterHandler &prm)
     prm.declare_entry("Inner radius",
                       number_string(d.inner_radius),
                       Double(),
-                      "Radius R_i of the static inner cylinder [m]. 0 < R_i < R_s.");
+                      "Radius R_i of the static inner cylinder [m]. 0 < R_i < R_s; 0 (no inner "
+                      "cylinder, the disk cell of Fenistein & van Hecke) with a 'Mesh/File' "
+                      "whose inner boundary is the axis r = 0 (boundary id 5).");
     prm.declare_entry("Outer radius",
                       number_string(d.outer_radius),
                       Double(),
@@ -60,15 +62,16 @@ void CellGeometry::parse_parameters(dealii::ParameterHandler &prm)
     filling_height = prm.get_double("Filling height");
   }
   prm.leave_subsection();
-  validate();
+  validate(true);
 }
 
 
 
-void CellGeometry::validate() const
+void CellGeometry::validate(const bool allow_axis) const
 {
-  if (!(inner_radius > 0.0))
-    throw_out_of_range("Geometry/Inner radius", inner_radius, "it must be > 0");
+  if (allow_axis ? !(inner_radius >= 0.0) : !(inner_radius > 0.0))
+    throw_out_of_range(
+        "Geometry/Inner radius", inner_radius, allow_axis ? "it must be >= 0" : "it must be > 0");
   if (!(outer_radius > inner_radius))
     throw_out_of_range("Geometry/Outer radius",
                        outer_radius,
@@ -85,11 +88,36 @@ void CellGeometry::validate() const
 
 
 
+const std::vector<std::pair<std::string, MeshParameters::Partitioner>> &
+MeshParameters::partitioner_names()
+{
+  static const std::vector<std::pair<std::string, Partitioner>> names{
+      {"p4est", Partitioner::p4est}, {"metis", Partitioner::metis}};
+  return names;
+}
+
+
+
 void MeshParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
   const MeshParameters d;
   prm.enter_subsection("Mesh");
   {
+    prm.declare_entry("File",
+                      d.file,
+                      dealii::Patterns::Anything(),
+                      "Gmsh mesh (.msh, format 2.2 or 4.1) of the half plane, points (r, z) (or "
+                      "(x, z) for Cell = planar), physical curve tags = the boundary ids of "
+                      "meshes/README.md; relative to the parameter file's folder. Empty: the "
+                      "generated mesh (Radial/Vertical cells and grading). 'Global refinements' "
+                      "and 'Split refinements' apply to either.");
+    prm.declare_entry("Partitioner",
+                      enum_name(d.partitioner, partitioner_names()),
+                      Selection(selection_of(partitioner_names())),
+                      "How the mesh is distributed among the MPI ranks: 'p4est' (space-filling "
+                      "curve of parallel::distributed::Triangulation) or 'metis' (the serial mesh "
+                      "partitioned by METIS into a parallel::fullydistributed::Triangulation; "
+                      "no refinement after partitioning).");
     prm.declare_entry("Radial cells",
                       number_string(d.radial_cells),
                       Integer(2, 10000),
@@ -133,10 +161,12 @@ void MeshParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
   prm.enter_subsection("Mesh");
   {
-    radial_cells       = prm.get_integer("Radial cells");
-    vertical_cells     = prm.get_integer("Vertical cells");
-    radial_grading     = prm.get_double("Radial grading");
-    vertical_grading   = prm.get_double("Vertical grading");
+    file             = prm.get("File");
+    partitioner      = parse_enum("Mesh/Partitioner", prm.get("Partitioner"), partitioner_names());
+    radial_cells     = prm.get_integer("Radial cells");
+    vertical_cells   = prm.get_integer("Vertical cells");
+    radial_grading   = prm.get_double("Radial grading");
+    vertical_grading = prm.get_double("Vertical grading");
     global_refinements = prm.get_integer("Global refinements");
     split_refinements  = prm.get_integer("Split refinements");
     velocity_degree    = prm.get_integer("Velocity degree");
@@ -480,6 +510,11 @@ void SolverParameters::parse_parameters(dealii::ParameterHandler &prm, std::ostr
         "Parameter " + std::string(given.empty() ? "'Mode' = full" : "'Flow model' = full") +
         " is not available with 'Cell' = planar: the planar "
         "cell solves the out-of-plane velocity v_y(x, z) only; use 'Flow model' = swirl.");
+  if (cell == Cell::ring && mesh.file.empty() && !(geometry.inner_radius > 0.0))
+    throw_out_of_range("Geometry/Inner radius",
+                       geometry.inner_radius,
+                       "the generated mesh needs > 0; R_i = 0 (no inner cylinder) needs a "
+                       "'Mesh/File' whose inner boundary is the axis r = 0 (boundary id 5)");
   if (mode == Mode::full && mesh.velocity_degree < 2)
     throw_out_of_range("Mesh/Velocity degree",
                        mesh.velocity_degree,

@@ -28,20 +28,39 @@ struct CellGeometry
 
   /** @brief Declare `subsection Geometry`. */
   static void declare_parameters(dealii::ParameterHandler &prm);
-  /** @brief Read `subsection Geometry`; throws InputError unless 0 < R_i < R_s < R_o, H > 0. */
+  /**
+   * @brief Read `subsection Geometry`; throws InputError unless 0 <= R_i < R_s < R_o, H > 0
+   * (R_i = 0, a cell without inner cylinder, needs a mesh file with an axis boundary: checked
+   * by SolverParameters::parse_parameters).
+   */
   void parse_parameters(dealii::ParameterHandler &prm);
-  /** @brief The range checks of parse_parameters() (also for programmatic use). */
-  void validate() const;
+  /**
+   * @brief The range checks: 0 < R_i < R_s < R_o, H > 0 (the generated mesh); with
+   * @p allow_axis also R_i = 0 (a mesh file whose inner boundary is the axis r = 0).
+   */
+  void validate(bool allow_axis = false) const;
 };
 
 
 
 /**
- * @brief The generated mesh: a tensor-product mesh graded geometrically towards the split
- * (R_s, 0) and the bottom, plus local refinement of the cells at the split.
+ * @brief The mesh: generated (a tensor-product mesh graded geometrically towards the split
+ * (R_s, 0) and the bottom) or read from a Gmsh file, plus global refinements and local
+ * refinement of the cells at the split; and how it is partitioned among the MPI ranks.
  */
 struct MeshParameters
 {
+  /** @brief How the mesh is distributed among the MPI ranks ('Mesh/Partitioner'). */
+  enum class Partitioner
+  {
+    p4est, ///< parallel::distributed::Triangulation (space-filling curve)
+    metis  ///< METIS graph partition of the serial mesh, parallel::fullydistributed
+  };
+  /** @brief The names of Partitioner in the parameter file. */
+  static const std::vector<std::pair<std::string, Partitioner>> &partitioner_names();
+
+  std::string  file; ///< Gmsh .msh of the cell; empty = generated mesh
+  Partitioner  partitioner        = Partitioner::p4est;
   unsigned int radial_cells       = 48;   ///< coarse cells in r
   unsigned int vertical_cells     = 20;   ///< coarse cells in z
   double       radial_grading     = 1.08; ///< size ratio of neighbouring cells away from R_s

@@ -20,6 +20,7 @@ constexpr dealii::types::boundary_id outer_wall   = 1; ///< r = R_o, rotating
 constexpr dealii::types::boundary_id inner_bottom = 2; ///< z = 0, r < R_s, static
 constexpr dealii::types::boundary_id outer_bottom = 3; ///< z = 0, r > R_s, rotating
 constexpr dealii::types::boundary_id free_surface = 4; ///< z = H, traction free (u_z = 0)
+constexpr dealii::types::boundary_id axis         = 5; ///< r = 0 (mesh files, R_i = 0), u_theta = 0
 } // namespace boundary_id
 
 

@@ -51,12 +51,10 @@ SwirlSolver::SwirlSolver(MPI_Comm                         communicator,
     , nonlinear(nonlinear_)
     , linear(linear_)
     , pcout(std::cout, !quiet && Utilities::MPI::this_mpi_process(communicator) == 0)
-    , tria(communicator,
-           Triangulation<2>::MeshSmoothing(Triangulation<2>::smoothing_on_refinement |
-                                           Triangulation<2>::smoothing_on_coarsening))
+    , tria(make_distributed_triangulation(communicator, mesh.partitioner))
     , fe(mesh.velocity_degree)
     , map(1)
-    , dofs(tria)
+    , dofs(*tria)
     , pressure_function([](double) { return 0.0; })
 {
   geometry.validate();
@@ -141,11 +139,11 @@ void SwirlSolver::set_body_force(std::function<double(const Point<2> &)> force)
 
 void SwirlSolver::make_mesh()
 {
-  tria.clear();
   if (mesh_generator)
-    mesh_generator(tria);
+    fill_distributed_triangulation(*tria, mesh_generator);
   else
-    make_split_bottom_mesh(tria, geometry, mesh_parameters);
+    fill_distributed_triangulation(
+        *tria, [&](Triangulation<2> &t) { make_split_bottom_mesh(t, geometry, mesh_parameters); });
   setup();
 }
 
@@ -153,7 +151,7 @@ void SwirlSolver::make_mesh()
 
 void SwirlSolver::refine_global()
 {
-  tria.refine_global(1);
+  refine_distributed_triangulation(*tria);
   have_solution = false;
   setup();
 }
@@ -162,7 +160,7 @@ void SwirlSolver::refine_global()
 
 double SwirlSolver::minimal_cell_diameter() const
 {
-  return GridTools::minimal_cell_diameter(tria);
+  return GridTools::minimal_cell_diameter(*tria);
 }
 
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "solver/continuation_newton.h"
+#include "solver/distributed_mesh.h"
 #include "solver/flow_solver.h"
 #include "solver/linear_algebra.h"
 #include "solver/solver_parameters.h"
@@ -9,7 +10,7 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/timer.h>
-#include <deal.II/distributed/tria.h>
+#include <deal.II/distributed/tria_base.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/mapping_q.h>
@@ -51,7 +52,7 @@ public:
   };
 
   /** @brief Fills an empty triangulation with the mesh of the cell (boundary ids set). */
-  using MeshGenerator = std::function<void(dealii::Triangulation<2> &)>;
+  using MeshGenerator = solver::MeshGenerator;
 
 
   /** @brief A solver on @p communicator; call make_mesh() (or use triangulation()) and solve(). */
@@ -147,10 +148,11 @@ public:
   /** @brief Smallest cell diameter [m]. */
   double minimal_cell_diameter() const;
 
-  const dealii::parallel::distributed::Triangulation<2> &triangulation() const { return tria; }
-  dealii::parallel::distributed::Triangulation<2>       &triangulation() { return tria; }
-  const dealii::DoFHandler<2>                           &dof_handler() const { return dofs; }
-  const dealii::Mapping<2>                              &mapping() const { return map; }
+  /** @brief The mesh: p4est or METIS-partitioned (Mesh/Partitioner), by its base class. */
+  const dealii::parallel::DistributedTriangulationBase<2> &triangulation() const { return *tria; }
+  dealii::parallel::DistributedTriangulationBase<2>       &triangulation() { return *tria; }
+  const dealii::DoFHandler<2>                             &dof_handler() const { return dofs; }
+  const dealii::Mapping<2>                                &mapping() const { return map; }
   /** @brief The present u_theta with ghost values. */
   const LA::MPI::Vector &solution() const { return present_solution; }
   /** @brief The rheology pressure at height @p z. */
@@ -207,18 +209,18 @@ private:
   dealii::Tensor<1, 2>
   shear_vector(const dealii::Point<2> &x, double u, const dealii::Tensor<1, 2> &grad) const;
 
-  MPI_Comm                                        mpi_communicator;
-  CoordinateSystem                                coordinates = CoordinateSystem::axisymmetric;
-  MeshGenerator                                   mesh_generator;
-  CellGeometry                                    geometry;
-  MeshParameters                                  mesh_parameters;
-  NonlinearSolverParameters                       nonlinear;
-  LinearSolverParameters                          linear;
-  dealii::ConditionalOStream                      pcout;
-  dealii::parallel::distributed::Triangulation<2> tria;
-  dealii::FE_Q<2>                                 fe;
-  dealii::MappingQ<2>                             map;
-  dealii::DoFHandler<2>                           dofs;
+  MPI_Comm                   mpi_communicator;
+  CoordinateSystem           coordinates = CoordinateSystem::axisymmetric;
+  MeshGenerator              mesh_generator;
+  CellGeometry               geometry;
+  MeshParameters             mesh_parameters;
+  NonlinearSolverParameters  nonlinear;
+  LinearSolverParameters     linear;
+  dealii::ConditionalOStream pcout;
+  std::unique_ptr<dealii::parallel::DistributedTriangulationBase<2>> tria;
+  dealii::FE_Q<2>                                                    fe;
+  dealii::MappingQ<2>                                                map;
+  dealii::DoFHandler<2>                                              dofs;
 
   std::function<double(const dealii::Point<2> &)> boundary_velocity;
   std::set<dealii::types::boundary_id>            dirichlet_ids;

@@ -65,6 +65,7 @@ if(GRANFLOW_WITH_SOLVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/CMakeLists
 endif()
 if(GRANFLOW_WITH_SOLVER)
   add_subdirectory(sweep)
+  add_subdirectory(meshes)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/planar/CMakeLists.txt)
     add_subdirectory(planar)
   endif()

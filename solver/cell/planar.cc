@@ -3,6 +3,7 @@
 #include "core/erf_profile_fit.h"
 #include "core/input_error.h"
 #include "solver/cell/cell.h"
+#include "solver/mesh_file.h"
 #include "solver/model/flow_model.h"
 #include "solver/planar_mesh.h"
 #include "solver/planar_run.h"
@@ -67,8 +68,24 @@ public:
 
   SwirlSolver::MeshGenerator mesh_generator() const override
   {
-    return [geo = geo, mesh = parameters.mesh](Triangulation<2> &tria)
-    { make_planar_split_bottom_mesh(tria, geo, mesh); };
+    if (parameters.mesh.file.empty())
+      return [geo = geo, mesh = parameters.mesh](Triangulation<2> &tria)
+      { make_planar_split_bottom_mesh(tria, geo, mesh); };
+    // A Gmsh file of the x-z rectangle (meshes/README.md).
+    namespace id           = planar_boundary_id;
+    const double         a = 0.5 * geo.width, H = geo.height;
+    const MeshFileLayout layout{"x",
+                                {"Planar cell/Width (-Width/2)", -a},
+                                {"Planar cell/Width (Width/2)", a},
+                                {"Planar cell/Height", H},
+                                {{id::left_wall, "left wall x = -L_x/2", 0, -a, 0.0, H},
+                                 {id::right_wall, "right wall x = L_x/2", 0, a, 0.0, H},
+                                 {id::left_bottom, "left bottom z = 0, x < 0", 1, 0.0, -a, 0.0},
+                                 {id::right_bottom, "right bottom z = 0, x > 0", 1, 0.0, 0.0, a},
+                                 {id::free_surface, "free surface z = H", 1, H, -a, a}},
+                                Point<2>(0.0, 0.0)};
+    return [layout, mesh = parameters.mesh](Triangulation<2> &tria)
+    { read_mesh_file(tria, mesh, layout); };
   }
 
   bool curved() const override { return false; }

@@ -2,10 +2,12 @@
 // R_i < r < R_o, 0 < z < H; outer wall and outer bottom rotate, inner wall and inner bottom are
 // static.
 #include "solver/cell/cell.h"
+#include "solver/mesh_file.h"
 #include "solver/run.h"
 #include "solver/split_bottom_mesh.h"
 
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 namespace granflow::solver
@@ -30,6 +32,8 @@ public:
   {
     std::ostringstream s;
     s << "ring cell, R_o = " << geo.outer_radius << " m, H = " << geo.filling_height << " m";
+    if (!parameters.mesh.file.empty())
+      s << ", mesh " << std::filesystem::path(parameters.mesh.file).filename().string();
     return s.str();
   }
 
@@ -40,8 +44,31 @@ public:
 
   SwirlSolver::MeshGenerator mesh_generator() const override
   {
-    return [geo = geo, mesh = parameters.mesh](Triangulation<2> &tria)
-    { make_split_bottom_mesh(tria, geo, mesh); };
+    if (parameters.mesh.file.empty())
+      return [geo = geo, mesh = parameters.mesh](Triangulation<2> &tria)
+      { make_split_bottom_mesh(tria, geo, mesh); };
+    // A Gmsh file of the r-z rectangle (meshes/README.md); with R_i = 0 the inner boundary is
+    // the axis, where u_theta = 0 is imposed (the r-weighted weak form alone would leave it free).
+    const double R_i = geo.inner_radius, R_o = geo.outer_radius, R_s = geo.split_radius,
+                 H = geo.filling_height;
+    MeshFileLayout layout{"r",
+                          {"Geometry/Inner radius", R_i},
+                          {"Geometry/Outer radius", R_o},
+                          {"Geometry/Filling height", H},
+                          {},
+                          Point<2>(R_s, 0.0)};
+    if (R_i > 0.0)
+      layout.boundaries.push_back({boundary_id::inner_wall, "inner wall r = R_i", 0, R_i, 0.0, H});
+    else
+      layout.boundaries.push_back({boundary_id::axis, "axis r = 0", 0, 0.0, 0.0, H});
+    layout.boundaries.push_back({boundary_id::outer_wall, "outer wall r = R_o", 0, R_o, 0.0, H});
+    layout.boundaries.push_back(
+        {boundary_id::inner_bottom, "inner bottom z = 0, r < R_s", 1, 0.0, R_i, R_s});
+    layout.boundaries.push_back(
+        {boundary_id::outer_bottom, "outer bottom z = 0, r > R_s", 1, 0.0, R_s, R_o});
+    layout.boundaries.push_back({boundary_id::free_surface, "free surface z = H", 1, H, R_i, R_o});
+    return [layout, mesh = parameters.mesh](Triangulation<2> &tria)
+    { read_mesh_file(tria, mesh, layout); };
   }
 
   bool curved() const override { return true; }
@@ -69,7 +96,8 @@ public:
     return {boundary_id::inner_wall,
             boundary_id::outer_wall,
             boundary_id::inner_bottom,
-            boundary_id::outer_bottom};
+            boundary_id::outer_bottom,
+            boundary_id::axis};
   }
   std::set<types::boundary_id> moving_boundaries() const override
   {
@@ -77,6 +105,7 @@ public:
   }
   std::set<types::boundary_id> static_boundaries() const override
   {
+    // The axis (id 5) carries no torque (zero lever arm): in neither set.
     return {boundary_id::inner_wall, boundary_id::inner_bottom};
   }
   std::set<types::boundary_id> free_surface() const override { return {boundary_id::free_surface}; }

@@ -37,7 +37,7 @@ public:
                        "swirl mode only; use 'Flow model = swirl' or a constant volume fraction.");
     lithostatic = std::make_shared<LithostaticPressure>(
         c.lithostatic_pressure(LithostaticPressure::Representation::tabulated));
-    // The Taylor-Hood solver meshes the ring itself (it pins p_dyn at the corner (R_o, H)).
+    // The Taylor-Hood solver pins p_dyn at the corner (R_o, H) of the cell's mesh.
     solver = std::make_unique<FullSolver>(comm,
                                           parameters.geometry,
                                           parameters.mesh,
@@ -52,6 +52,7 @@ public:
                          parameters.pressure_model == SolverParameters::PressureModel::mechanical);
     solver->set_density(rh.material.particle_density * rh.constant_volume_fraction);
     solver->set_timer(&timings);
+    solver->set_mesh_generator(c.mesh_generator());
     solver->make_mesh();
   }
 

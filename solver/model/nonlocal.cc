@@ -166,8 +166,9 @@ public:
                                                         parameters.mesh.velocity_degree,
                                                         model,
                                                         nonlocal,
-                                                        parameters.output.quiet);
-    c.make_mesh(solver->triangulation());
+                                                        parameters.output.quiet,
+                                                        parameters.mesh.partitioner);
+    solver->make_mesh(c.mesh_generator());
     solver->set_boundary_velocity(c.boundary_velocity(), c.prescribed_boundaries());
     solver->set_torque_boundaries(c.moving_boundaries(), c.static_boundaries());
     solver->set_pressure([p = lithostatic](const Point<2> &x) { return (*p)(x[1]); });

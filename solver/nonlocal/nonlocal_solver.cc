@@ -54,25 +54,24 @@ private:
 
 
 
-NonlocalSolver::NonlocalSolver(MPI_Comm                        communicator,
-                               const Geometry                  geometry,
-                               const unsigned int              degree,
-                               const FluidityModel            &model,
-                               const NonlocalSolverParameters &parameters,
-                               const bool                      quiet)
+NonlocalSolver::NonlocalSolver(MPI_Comm                          communicator,
+                               const Geometry                    geometry,
+                               const unsigned int                degree,
+                               const FluidityModel              &model,
+                               const NonlocalSolverParameters   &parameters,
+                               const bool                        quiet,
+                               const MeshParameters::Partitioner partitioner)
     : mpi_communicator(communicator)
     , geom(geometry)
     , fluidity(model)
     , prm(parameters)
     , pcout(std::cout, !quiet && Utilities::MPI::this_mpi_process(communicator) == 0)
-    , tria(communicator,
-           Triangulation<2>::MeshSmoothing(Triangulation<2>::smoothing_on_refinement |
-                                           Triangulation<2>::smoothing_on_coarsening))
+    , tria(make_distributed_triangulation(communicator, partitioner))
     // Q_k velocity, Q_1 fluidity: a bilinear g is positive wherever its nodal values are, so
     // the positivity projection of the nodes keeps eta = p/(2g) finite at every point.
     , fe(FE_Q<2>(degree), 1, FE_Q<2>(1), 1)
     , map(1)
-    , dofs(tria)
+    , dofs(*tria)
     , pressure_function([](const Point<2> &) { return 0.0; })
 {
   prm.validate();
@@ -812,7 +811,7 @@ void NonlocalSolver::extract_fields(DoFHandler<2>   &scalar_dofs,
                                     LA::MPI::Vector &u,
                                     LA::MPI::Vector &g) const
 {
-  scalar_dofs.reinit(tria);
+  scalar_dofs.reinit(*tria);
   scalar_dofs.distribute_dofs(FE_Q<2>(fe.base_element(0).degree));
   const IndexSet  owned    = scalar_dofs.locally_owned_dofs();
   const IndexSet  relevant = DoFTools::extract_locally_relevant_dofs(scalar_dofs);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "solver/distributed_mesh.h"
 #include "solver/flow_solver.h"
 #include "solver/linear_algebra.h"
 #include "solver/nonlocal/fluidity_model.h"
@@ -9,7 +10,7 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/timer.h>
-#include <deal.II/distributed/tria.h>
+#include <deal.II/distributed/tria_base.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_q.h>
@@ -18,6 +19,7 @@
 #include <array>
 #include <functional>
 #include <map>
+#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -85,11 +87,17 @@ public:
                  unsigned int                    degree,
                  const FluidityModel            &model,
                  const NonlocalSolverParameters &parameters,
-                 bool                            quiet);
+                 bool                            quiet,
+                 MeshParameters::Partitioner     partitioner = MeshParameters::Partitioner::p4est);
 
-  /** @brief The mesh to fill (before setup()). */
-  dealii::parallel::distributed::Triangulation<2>       &triangulation() { return tria; }
-  const dealii::parallel::distributed::Triangulation<2> &triangulation() const { return tria; }
+  /** @brief The mesh to fill (before setup()); p4est or METIS-partitioned, by its base class. */
+  dealii::parallel::DistributedTriangulationBase<2>       &triangulation() { return *tria; }
+  const dealii::parallel::DistributedTriangulationBase<2> &triangulation() const { return *tria; }
+  /** @brief Fill the mesh with @p generator's (either partitioner; before setup()). */
+  void make_mesh(const MeshGenerator &generator)
+  {
+    fill_distributed_triangulation(*tria, generator);
+  }
 
   /** @brief Prescribe u = @p velocity(x) on the boundaries @p ids. */
   void set_boundary_velocity(std::function<double(const dealii::Point<2> &)> velocity,
@@ -177,15 +185,15 @@ private:
   void
   run_stage(unsigned int stage, double amplitude, double floor, bool last, dealii::Timer &timer);
 
-  MPI_Comm                                        mpi_communicator;
-  Geometry                                        geom;
-  FluidityModel                                   fluidity;
-  NonlocalSolverParameters                        prm;
-  dealii::ConditionalOStream                      pcout;
-  dealii::parallel::distributed::Triangulation<2> tria;
-  dealii::FESystem<2>                             fe;
-  dealii::MappingQ<2>                             map;
-  dealii::DoFHandler<2>                           dofs;
+  MPI_Comm                                                           mpi_communicator;
+  Geometry                                                           geom;
+  FluidityModel                                                      fluidity;
+  NonlocalSolverParameters                                           prm;
+  dealii::ConditionalOStream                                         pcout;
+  std::unique_ptr<dealii::parallel::DistributedTriangulationBase<2>> tria;
+  dealii::FESystem<2>                                                fe;
+  dealii::MappingQ<2>                                                map;
+  dealii::DoFHandler<2>                                              dofs;
 
   std::function<double(const dealii::Point<2> &)> boundary_velocity;
   std::function<double(const dealii::Point<2> &)> pressure_function;

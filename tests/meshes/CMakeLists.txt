@@ -1,6 +1,6 @@
 # Mesh files (Mesh/File, meshes/) and METIS partitioning (Mesh/Partitioner), label `meshes`.
 # Every solve is the coarse dry cell (24 x 10 coarse cells, one global and one split refinement:
-# about 1 s), so the suite stays short; the machinery is under test.
+# about 1 s; the disk cell keeps its file's 48 x 20 cells, about 3 s), so the suite stays short.
 set(G ${CMAKE_BINARY_DIR}/granflow)
 set(P ${CMAKE_SOURCE_DIR}/parameter_files)
 set(M ${CMAKE_SOURCE_DIR}/meshes)
@@ -50,13 +50,18 @@ granflow_add_number_test(NAME meshes_msh41_equals_msh22 LABEL meshes
 set_tests_properties(meshes_msh41_equals_msh22 PROPERTIES FIXTURES_REQUIRED meshes_thesis_file)
 
 # A relative Mesh/File in a parameter file is relative to that file's folder (the disk .prm names
-# ../meshes/disk_cell.msh), and Fenistein & van Hecke's disk cell (R_i = 0, axis id 5) converges.
-# The 5/2 law 1 - R_c/R_s = (H/R_s)^(5/2) (docs/solver.md): see meshes_disk_five_halves_law.
+# ../meshes/disk_cell.msh), and Fenistein & van Hecke's disk cell (R_i = 0, axis id 5) converges
+# with balanced torques. Its surface band centre follows their 5/2 law
+# 1 - R_c/R_s = (H/R_s)^(5/2): R_s = 0.085 m, H = 0.034 m give R_c = 0.0763986 m; asserted within
+# 1.5 mm, 17 % of the displacement R_s - R_c = 8.6 mm and 1/7 of the band width W(H) = 10 mm (the
+# law is an empirical fit to experiments, the local rheology is not expected to match it better
+# than that). Seen: 0.076950 m here (one split refinement), 0.076918 m with the file's 3.
 set(_disk ${O}/disk_coarse)
 granflow_add_number_test(NAME meshes_disk_converges LABEL meshes
   CHECKS --match "converged"
     --near json:${_disk}/summary.json:inner_radius_m 0 0
     --max json:${_disk}/summary.json:torque_relative_imbalance 1e-6
+    --near json:${_disk}/summary.json:R_c_surface_m 0.0763986 0.0015
   COMMAND ${G} solve ${P}/split_bottom_disk.prm ${COARSE} --set "Output/Directory=${_disk}")
 
 # Bad mesh files: exit 2, the message names Mesh/File and says what is wrong.
@@ -94,8 +99,9 @@ granflow_add_cli_test(NAME meshes_bad_disk_mesh_in_ring EXIT_CODE 2 LABEL meshes
           --set "Output/Directory=${O}/bad")
 
 # METIS partitioning equals p4est: the same solve with Mesh/Partitioner = metis on 1 and 2 ranks
-# gives the torques and band centres and widths of the p4est solve (the fixture above, 1 rank;
-# and 2 ranks) to 1e-10 relative. The Newton tolerance is tightened to 1e-12 with the direct
+# gives the torques and the band centres at H/2 and H of the p4est solve (the fixture above,
+# 1 rank) to 1e-10 relative, as does p4est on 2 ranks (seen: metis 1 rank bit-identical; 2 ranks
+# torque 3.5e-14, R_c 1.4e-10 at worst over the 40 heights, the erf fit's round-off). The Newton tolerance is tightened to 1e-12 with the direct
 # linear solver, so that the comparison sees the partition and not where the iteration stopped
 # (the default 1e-9 leaves differences of ~1e-9 between different DoF orderings).
 set(TIGHT --set "Nonlinear solver/Tolerance=1e-12" --set "Linear solver/Type=direct")
@@ -108,9 +114,13 @@ set(_metis_runs metis_1)
 find_program(GRANFLOW_MESHES_MPIEXEC NAMES mpirun mpiexec)
 foreach(run ${_metis_runs} metis_2 p4est_2)
   set(_checks)
-  foreach(key torque_rotating_Nm torque_static_Nm R_c_mid_height_m W_mid_height_m R_c_surface_m
-          W_surface_m)
+  foreach(key torque_rotating_Nm torque_static_Nm R_c_mid_height_m R_c_surface_m)
     list(APPEND _checks --same json:${O}/${run}/summary.json:${key} json:${_p1}/summary.json:${key} 1e-8%)
+  endforeach()
+  # The widths to 1e-8: the erf fit (fit tolerance) amplifies the round-off of the sampled omega
+  # that a different partition gives; p4est's own 2-rank run differs from 1 rank by 4e-9.
+  foreach(key W_mid_height_m W_surface_m)
+    list(APPEND _checks --same json:${O}/${run}/summary.json:${key} json:${_p1}/summary.json:${key} 1e-6%)
   endforeach()
   set(_partitioner metis)
   if(run STREQUAL p4est_2)

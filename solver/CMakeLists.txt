@@ -8,6 +8,8 @@ add_library(granflow_solver STATIC
   solver_parameters.cc
   adaptive_refinement.cc
   split_bottom_mesh.cc
+  distributed_mesh.cc
+  mesh_file.cc
   swirl_solver.cc
   full_solver.cc
   shear_band.cc

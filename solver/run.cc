@@ -10,6 +10,7 @@
 #include "solver/adaptive_refinement.h"
 #include "solver/backend.h"
 #include "solver/cell/cell.h"
+#include "solver/distributed_mesh.h"
 #include "solver/run_output.h"
 
 #include <deal.II/base/timer.h>
@@ -63,6 +64,11 @@ SolveReport run_solve(const SolverParameters    &parameters,
         ": adaptive refinement is implemented for 'Flow model' = swirl. Set Cycles "
         "= 0 (graded and split refinement, or 'granflow refine' for global "
         "refinement).");
+  if (adaptive.cycles > 0 && parameters.mesh.partitioner == MeshParameters::Partitioner::metis)
+    throw InputError(
+        "Parameter 'Mesh/Adaptive refinement/Cycles' = " + std::to_string(adaptive.cycles) +
+        " needs 'Mesh/Partitioner' = p4est: a METIS (fullydistributed) mesh is not "
+        "refined after partitioning. Set Partitioner = p4est or Cycles = 0.");
   model->setup(*cell, timings);
 
   const RunDirectory output(parameters.output.directory);
@@ -74,17 +80,26 @@ SolveReport run_solve(const SolverParameters    &parameters,
     dir.record_parameters(input, prm);
 
   SolveReport report;
-  report.mpi_ranks     = Utilities::MPI::n_mpi_processes(comm);
-  auto mesh_statistics = [&]()
+  report.mpi_ranks = Utilities::MPI::n_mpi_processes(comm);
+  // The partition (Mesh/Partitioner) for summary.json: owned active cells of every rank.
+  std::vector<unsigned int> rank_cells;
+  auto                      mesh_statistics = [&]()
   {
     report.n_cells = model->triangulation().n_global_active_cells();
     report.n_dofs  = model->n_dofs();
     report.h_min   = model->minimal_cell_diameter();
+    const auto *distributed =
+        dynamic_cast<const parallel::DistributedTriangulationBase<2> *>(&model->triangulation());
+    rank_cells = distributed != nullptr
+                     ? cells_per_rank(*distributed)
+                     : std::vector<unsigned int>{model->triangulation().n_active_cells()};
   };
   mesh_statistics();
   pcout << "granflow solve: " << model->description() << ", " << cell->description() << ", "
         << report.n_cells << " cells, " << report.n_dofs << " DoFs, " << report.mpi_ranks
-        << " MPI rank(s), " << linear_algebra_name() << " linear algebra" << std::endl;
+        << " MPI rank(s) (partitioner "
+        << enum_name(parameters.mesh.partitioner, MeshParameters::partitioner_names()) << "), "
+        << linear_algebra_name() << " linear algebra" << std::endl;
 
   // The fields of the present solution (velocity, the model's derived fields, the rank).
   auto write_fields = [&](const std::string &name, const bool hdf5)
@@ -204,11 +219,14 @@ SolveReport run_solve(const SolverParameters    &parameters,
     for (const auto &[file, text] : profiles)
       dir.write(file, text);
     nlohmann::json j;
-    j["converged"]            = report.statistics.converged;
-    j["n_cells"]              = report.n_cells;
-    j["n_dofs"]               = report.n_dofs;
-    j["h_min_m"]              = report.h_min;
-    j["mpi_ranks"]            = report.mpi_ranks;
+    j["converged"]   = report.statistics.converged;
+    j["n_cells"]     = report.n_cells;
+    j["n_dofs"]      = report.n_dofs;
+    j["h_min_m"]     = report.h_min;
+    j["mpi_ranks"]   = report.mpi_ranks;
+    j["partitioner"] = enum_name(parameters.mesh.partitioner, MeshParameters::partitioner_names());
+    j["cells_per_rank"]       = rank_cells;
+    j["mesh_file"]            = parameters.mesh.file;
     j["wall_time_s"]          = report.wall_time;
     j["bottom_pressure_Pa"]   = report.bottom_pressure;
     j["heights_without_band"] = heights_without_band(report.bands);

@@ -203,6 +203,10 @@ granflow_add_cli_test(NAME solver_cli_adaptive_full_model EXIT_CODE 2 LABEL solv
   MATCH "Mesh/Adaptive refinement/Cycles' = 2 is not available with 'Flow model' = full"
   COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
           --set "Flow model=full" --set "Output/Directory=${O}/bad")
+granflow_add_cli_test(NAME solver_cli_adaptive_metis EXIT_CODE 2 LABEL solver
+  MATCH "Cycles' = 2 needs 'Mesh/Partitioner' = p4est"
+  COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
+          --set "Mesh/Partitioner=metis" --set "Output/Directory=${O}/bad")
 granflow_add_cli_test(NAME solver_cli_adaptive_fractions EXIT_CODE 2 LABEL solver
   MATCH "Mesh/Adaptive refinement/Coarsen fraction.*1 - 'Refine fraction'"
   COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Coarsen fraction=0.8"

@@ -44,7 +44,7 @@ for c in $cases; do
     # shellcheck disable=SC2086
     mpirun --oversubscribe -np "$np" bash -c \
       'exec /usr/bin/time -f %M -o "$0.${OMPI_COMM_WORLD_RANK:-0}" "$@"' "$out/$tag.mem" \
-      "$granflow" solve "$root/parameter_files/split_bottom_dry.prm" --set Mode=full \
+      "$granflow" solve "$root/parameter_files/split_bottom_dry.prm" --set "Flow model=full" \
       --set "Mesh/Radial cells=$nr" --set "Mesh/Vertical cells=$nz" \
       --set "Mesh/Global refinements=$gr" --set "Output/Directory=$dir" --set Output/Quiet=true \
       $extra > "$out/$tag.log" 2>&1 || {

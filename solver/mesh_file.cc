@@ -2,6 +2,8 @@
 // cell's declared geometry, then refined like the generated meshes.
 #include "solver/mesh_file.h"
 
+#include "solver/split_bottom_mesh.h"
+
 #include "core/input_error.h"
 #include "core/parameter_helpers.h"
 
@@ -281,20 +283,5 @@ void read_mesh_file(Triangulation<2>     &triangulation,
     triangulation.refine_global(mesh.global_refinements);
   for (unsigned int k = 0; k < mesh.split_refinements; ++k)
     refine_at_vertex(triangulation, layout.split, tol);
-}
-
-
-
-void refine_at_vertex(Triangulation<2> &triangulation, const Point<2> &point, const double tol)
-{
-  for (const auto &cell : triangulation.active_cell_iterators())
-    if (cell->is_locally_owned())
-      for (const unsigned int v : cell->vertex_indices())
-        if (cell->vertex(v).distance(point) < tol)
-        {
-          cell->set_refine_flag();
-          break;
-        }
-  triangulation.execute_coarsening_and_refinement();
 }
 } // namespace granflow::solver

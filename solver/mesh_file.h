@@ -55,10 +55,4 @@ void read_mesh_file(dealii::Triangulation<2> &triangulation,
                     const MeshParameters     &mesh,
                     const MeshFileLayout     &layout);
 
-
-
-/** @brief Refine once every locally owned active cell with a vertex within @p tol of @p point. */
-void refine_at_vertex(dealii::Triangulation<2> &triangulation,
-                      const dealii::Point<2>   &point,
-                      double                    tol);
 } // namespace granflow::solver

@@ -138,16 +138,6 @@ void make_planar_split_bottom_mesh(dealii::Triangulation<2> &triangulation,
   // Extra refinements at the velocity jump (0, 0).
   const dealii::Point<2> split(0.0, 0.0);
   for (unsigned int k = 0; k < mesh.split_refinements; ++k)
-  {
-    for (const auto &cell : triangulation.active_cell_iterators())
-      if (cell->is_locally_owned())
-        for (const unsigned int v : cell->vertex_indices())
-          if (cell->vertex(v).distance(split) < tol)
-          {
-            cell->set_refine_flag();
-            break;
-          }
-    triangulation.execute_coarsening_and_refinement();
-  }
+    refine_at_vertex(triangulation, split, tol);
 }
 } // namespace granflow::solver

@@ -80,12 +80,21 @@ void make_split_bottom_mesh(dealii::Triangulation<2> &triangulation,
 
 void refine_at_split(dealii::Triangulation<2> &triangulation, const CellGeometry &geometry)
 {
-  const dealii::Point<2> split(geometry.split_radius, 0.0);
-  const double           tol = 1e-9 * (geometry.outer_radius - geometry.inner_radius);
+  refine_at_vertex(triangulation,
+                   dealii::Point<2>(geometry.split_radius, 0.0),
+                   1e-9 * (geometry.outer_radius - geometry.inner_radius));
+}
+
+
+
+void refine_at_vertex(dealii::Triangulation<2> &triangulation,
+                      const dealii::Point<2>   &point,
+                      const double              tol)
+{
   for (const auto &cell : triangulation.active_cell_iterators())
     if (cell->is_locally_owned())
       for (const unsigned int v : cell->vertex_indices())
-        if (cell->vertex(v).distance(split) < tol)
+        if (cell->vertex(v).distance(point) < tol)
         {
           cell->set_refine_flag();
           break;

@@ -48,4 +48,9 @@ void make_split_bottom_mesh(dealii::Triangulation<2> &triangulation,
  * @brief Refine once every locally owned active cell that has a vertex at the split (R_s, 0).
  */
 void refine_at_split(dealii::Triangulation<2> &triangulation, const CellGeometry &geometry);
+
+/** @brief Refine once every locally owned active cell with a vertex within @p tol of @p point. */
+void refine_at_vertex(dealii::Triangulation<2> &triangulation,
+                      const dealii::Point<2>   &point,
+                      double                    tol);
 } // namespace granflow::solver

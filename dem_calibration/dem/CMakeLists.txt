@@ -26,3 +26,7 @@ add_executable(dem_scaling ${CMAKE_SOURCE_DIR}/benchmarks/dem/dem_scaling.cc)
 target_link_libraries(dem_scaling granflow_dem)
 deal_ii_setup_target(dem_scaling)
 set_target_properties(dem_scaling PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The engine's force pass, integration and list build run every time step: optimise them fully
+# (deal.II's release flags are -O2).
+set_source_files_properties(engine.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")

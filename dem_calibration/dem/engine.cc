@@ -107,6 +107,7 @@ Engine::Engine(const unsigned int n_threads_)
   sums.resize(n_threads);
   thread_force.resize(n_threads);
   thread_torque.resize(n_threads);
+  thread_pairs.resize(n_threads);
   for (unsigned int t = 1; t < n_threads; ++t)
     workers.emplace_back(&Engine::worker, this, t);
 }
@@ -354,7 +355,8 @@ void Engine::build_lists()
   const Periodicity &P = periodicity;
 
   // 1. Bring every particle back into the domain; remember the image shift applied.
-  std::vector<std::uint8_t> shift(n, Periodicity::identity);
+  std::vector<std::uint8_t> &shift = build_shift;
+  shift.assign(n, Periodicity::identity);
   if (P.kind == Periodicity::Kind::wedge)
   {
     for (std::size_t i = 0; i < n; ++i)
@@ -408,22 +410,13 @@ void Engine::build_lists()
     }
     std::sort(old.begin(), old.end());
   }
-  else if (lists_valid)
+  // otherwise the previous lists themselves are the history: a pair keeps its owner (the
+  // particle of smaller id), so step 7 matches the pairs of each owner only
+  const bool carry_lists = lists_valid && old.empty();
+  if (carry_lists)
   {
-    for (std::size_t k = 0; k < pairs.size(); ++k)
-    {
-      const Pair &p = pairs[k];
-      if (!p.state)
-        continue;
-      const std::uint32_t a     = pair_owner[k];
-      const int           image = Periodicity::compose(p.image, shift[a], shift[p.j]);
-      if (image < 0)
-        throw ComputationError("a contact spans more than one periodic image; the periodic "
-                               "domain is too small for the particle size");
-      const V3 spring = P.transforms[shift[a]].rotate(p.spring);
-      old.push_back({id[a], id[p.j], image, p.state, spring, p.bridge});
-    }
-    std::sort(old.begin(), old.end());
+    old_first.swap(first);
+    old_pairs.swap(pairs);
   }
 
   const double range = interaction_range();
@@ -532,26 +525,32 @@ void Engine::build_lists()
   const std::size_t n_cells = std::size_t(nc[0]) * nc[1] * nc[2];
 
   // 5. Now and then, sort the particles by cell for locality (ghosts refer to indices: redo).
+  // old_index[new] and new_index[old] map the indices of the previous lists.
+  std::vector<std::uint32_t> &old_index = build_old_index, &new_index = build_new_index;
+  old_index.resize(n);
+  new_index.resize(n);
+  std::iota(old_index.begin(), old_index.end(), 0);
+  std::iota(new_index.begin(), new_index.end(), 0);
   if (sort_interval > 0 && list_builds % sort_interval == 0)
   {
     std::vector<std::uint64_t> key(n);
     int                        cx, cy, cz;
     for (std::size_t i = 0; i < n; ++i)
       key[i] = cell_of(position[i], cx, cy, cz);
-    std::vector<std::uint32_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(),
-                     order.end(),
+    std::stable_sort(old_index.begin(),
+                     old_index.end(),
                      [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-    std::vector<std::uint32_t> new_index(n);
     for (std::size_t k = 0; k < n; ++k)
-      new_index[order[k]] = k;
-    sort_particles(order);
+      new_index[old_index[k]] = k;
+    sort_particles(old_index);
     for (auto &g : ghost_index)
       g = new_index[g];
   }
 
-  std::vector<std::uint32_t> entry_cell(n + n_ghosts);
+  // The entries (particles, then ghosts) in cell order, with what the pair search reads, so
+  // that the candidates of a row of three cells are contiguous in memory.
+  std::vector<std::uint32_t> &entry_cell = build_entry_cell;
+  entry_cell.resize(n + n_ghosts);
   cell_start.assign(n_cells + 1, 0);
   {
     int cx, cy, cz;
@@ -569,70 +568,145 @@ void Engine::build_lists()
     for (std::size_t e = 0; e < n + n_ghosts; ++e)
       cell_entries[fill[entry_cell[e]]++] = e;
   }
-
-  // 6. Pairs (id[i] < id[j], not both walls) within r_i + r_j + range + skin.
-  first.assign(n + 1, 0);
-  pairs.clear();
-  for (std::size_t a = 0; a < n; ++a)
+  const std::size_t n_entries = n + n_ghosts;
+  cell_entry.resize(n_entries);
+  for (std::size_t k = 0; k < n_entries; ++k)
   {
-    const V3     xa      = position[a];
-    const double ra      = radius[a];
-    const bool   a_fixed = flags[a] & particle_flags::fixed;
-    int          cx, cy, cz;
-    cell_of(xa, cx, cy, cz);
-    for (int dz = -1; dz <= 1; ++dz)
+    const std::uint32_t e = cell_entries[k];
+    CellEntry          &c = cell_entry[k];
+    if (e < n)
+      c.x = position[e], c.index = e, c.image = Periodicity::identity;
+    else
+      c.x = ghost_position[e - n], c.index = ghost_index[e - n], c.image = ghost_image[e - n];
+    c.radius = radius[c.index];
+    c.id     = id[c.index];
+    c.fixed  = flags[c.index] & particle_flags::fixed;
+  }
+
+  // 6. Pairs (id[i] < id[j], not both walls) within r_i + r_j + range + skin, each thread
+  // over a range of first particles; concatenated in particle order (independent of threads).
+  const auto search = [&](const unsigned int t)
+  {
+    const std::size_t  begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+    std::vector<Pair> &found = thread_pairs[t];
+    found.clear();
+    for (std::size_t a = begin; a < end; ++a)
     {
-      const int z = cz + dz;
-      if (z < 0 || z >= nc[2])
-        continue;
-      for (int dy = -1; dy <= 1; ++dy)
+      const V3           xa      = position[a];
+      const double       ra      = radius[a];
+      const std::int64_t ida     = id[a];
+      const bool         a_fixed = flags[a] & particle_flags::fixed;
+      int                cx, cy, cz;
+      cell_of(xa, cx, cy, cz);
+      const int x_low = std::max(cx - 1, 0), x_high = std::min(cx + 1, nc[0] - 1);
+      for (int dz = -1; dz <= 1; ++dz)
       {
-        const int y = cy + dy;
-        if (y < 0 || y >= nc[1])
+        const int z = cz + dz;
+        if (z < 0 || z >= nc[2])
           continue;
-        for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
         {
-          const int x = cx + dx;
-          if (x < 0 || x >= nc[0])
+          const int y = cy + dy;
+          if (y < 0 || y >= nc[1])
             continue;
-          const std::size_t c = x + nc[0] * (y + nc[1] * std::size_t(z));
-          for (std::uint32_t k = cell_start[c]; k < cell_start[c + 1]; ++k)
+          const std::size_t   row   = nc[0] * (y + nc[1] * std::size_t(z));
+          const std::uint32_t k_end = cell_start[row + x_high + 1];
+          for (std::uint32_t k = cell_start[row + x_low]; k < k_end; ++k)
           {
-            const std::uint32_t e = cell_entries[k];
-            std::uint32_t       b;
-            int                 image;
-            V3                  xb;
-            if (e < n)
-              b = e, image = Periodicity::identity, xb = position[e];
-            else
-              b = ghost_index[e - n], image = ghost_image[e - n], xb = ghost_position[e - n];
-            if (b == a || id[a] > id[b] || (a_fixed && (flags[b] & particle_flags::fixed)))
-              continue;
-            const V3     d     = xb - xa;
-            const double reach = ra + radius[b] + range + skin;
-            if (dot(d, d) >= reach * reach)
+            const CellEntry &c     = cell_entry[k];
+            const V3         d     = c.x - xa;
+            const double     reach = ra + c.radius + range + skin;
+            if (dot(d, d) >= reach * reach || c.id <= ida || (a_fixed && c.fixed))
               continue;
             Pair p;
-            p.j      = b;
-            p.image  = image;
+            p.j      = c.index;
+            p.image  = c.image;
             p.state  = 0;
             p.spring = {};
             p.bridge = 0;
-            pairs.push_back(p);
+            found.push_back(p);
           }
         }
       }
+      thread_first[a + 1] = found.size();
     }
-    first[a + 1] = pairs.size();
+  };
+  thread_first.resize(n + 1);
+  parallel(search);
+  first.resize(n + 1);
+  first[0]            = 0;
+  std::size_t n_pairs = 0;
+  for (unsigned int t = 0; t < n_threads; ++t)
+  {
+    const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+    for (std::size_t a = begin; a < end; ++a)
+      first[a + 1] = n_pairs + thread_first[a + 1];
+    n_pairs += thread_pairs[t].size();
   }
+  pairs.resize(n_pairs);
+  parallel(
+      [&](const unsigned int t)
+      {
+        const std::size_t begin = n * t / n_threads;
+        std::copy(thread_pairs[t].begin(), thread_pairs[t].end(), pairs.begin() + first[begin]);
+      });
 
   // 7. Restore the history.
   pair_owner.resize(pairs.size());
   for (std::size_t a = 0; a < n; ++a)
     for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)
       pair_owner[k] = a;
-  std::size_t restored = 0;
-  if (!old.empty())
+  std::size_t restored = 0, expected = old.size();
+  if (carry_lists)
+  {
+    // the old pairs of each owner (old indices), matched by second particle and image
+    std::vector<std::size_t> found(n_threads, 0), active(n_threads, 0);
+    std::vector<char>        spans(n_threads, 0);
+    parallel(
+        [&](const unsigned int t)
+        {
+          const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+          for (std::size_t a = begin; a < end; ++a)
+          {
+            const std::uint32_t ao = old_index[a];
+            for (std::uint32_t q = old_first[ao]; q < old_first[ao + 1]; ++q)
+            {
+              const Pair &o = old_pairs[q];
+              if (!o.state)
+                continue;
+              ++active[t];
+              const int image = Periodicity::compose(o.image, shift[ao], shift[o.j]);
+              if (image < 0)
+              {
+                spans[t] = 1;
+                continue;
+              }
+              const std::uint32_t j = new_index[o.j];
+              for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)
+              {
+                Pair &p = pairs[k];
+                if (p.j == j && p.image == image)
+                {
+                  p.state  = o.state;
+                  p.spring = P.transforms[shift[ao]].rotate(o.spring);
+                  p.bridge = o.bridge;
+                  ++found[t];
+                  break;
+                }
+              }
+            }
+          }
+        });
+    for (unsigned int t = 0; t < n_threads; ++t)
+    {
+      if (spans[t])
+        throw ComputationError("a contact spans more than one periodic image; the periodic "
+                               "domain is too small for the particle size");
+      restored += found[t];
+      expected += active[t];
+    }
+  }
+  else if (!old.empty())
     for (std::size_t k = 0; k < pairs.size(); ++k)
     {
       Pair         &p = pairs[k];
@@ -646,8 +720,8 @@ void Engine::build_lists()
         ++restored;
       }
     }
-  if (restored != old.size())
-    throw ComputationError("neighbour list lost " + std::to_string(old.size() - restored) +
+  if (restored != expected)
+    throw ComputationError("neighbour list lost " + std::to_string(expected - restored) +
                            " active contacts (a particle moved more than the skin in one step)");
 
   // 8. Reverse index (pairs in which a particle is j), for liquid redistribution.

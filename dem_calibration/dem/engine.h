@@ -357,9 +357,24 @@ private:
   LiquidEventCounts          events;
 
   // scratch for list builds (kept to avoid reallocation)
-  std::vector<std::uint32_t> cell_start, cell_entries;
-  std::vector<V3>            ghost_position;
-  std::vector<std::uint32_t> ghost_index;
-  std::vector<std::uint8_t>  ghost_image;
+  /** @brief A particle or ghost in cell order, with what the pair search reads. */
+  struct CellEntry
+  {
+    V3            x;
+    double        radius;
+    std::int64_t  id;
+    std::uint32_t index; ///< the particle (of a ghost: its original)
+    std::uint8_t  image, fixed;
+  };
+  std::vector<CellEntry>         cell_entry;
+  std::vector<std::uint32_t>     cell_start, cell_entries, build_entry_cell;
+  std::vector<std::uint8_t>      build_shift;
+  std::vector<std::uint32_t>     build_old_index, build_new_index;
+  std::vector<std::uint32_t>     old_first, thread_first;
+  std::vector<Pair>              old_pairs;
+  std::vector<std::vector<Pair>> thread_pairs;
+  std::vector<V3>                ghost_position;
+  std::vector<std::uint32_t>     ghost_index;
+  std::vector<std::uint8_t>      ghost_image;
 };
 } // namespace granflow::dem

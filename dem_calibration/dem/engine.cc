@@ -6,6 +6,7 @@
 #include "dem_calibration/dem/force_loop.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 #include <istream>
 #include <limits>
@@ -105,8 +106,8 @@ Engine::Engine(const unsigned int n_threads_)
 {
   periodicity.setup();
   sums.resize(n_threads);
-  thread_force.resize(n_threads);
-  thread_torque.resize(n_threads);
+  thread_load.resize(n_threads);
+  touched.assign(n_threads, {0, 0});
   thread_pairs.resize(n_threads);
   for (unsigned int t = 1; t < n_threads; ++t)
     workers.emplace_back(&Engine::worker, this, t);
@@ -116,9 +117,10 @@ Engine::Engine(const unsigned int n_threads_)
 
 Engine::~Engine()
 {
+  stopping.store(true, std::memory_order_release);
   {
     std::lock_guard<std::mutex> lock(mutex);
-    stopping = true;
+    job_generation.fetch_add(1, std::memory_order_release);
   }
   wake.notify_all();
   for (auto &w : workers)
@@ -127,48 +129,77 @@ Engine::~Engine()
 
 
 
+namespace
+{
+/** @brief One spin of a wait loop: tells the core that this is a spin (frees the pipeline for
+ * the other hardware thread, saves power). */
+inline void spin_pause()
+{
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+/** @brief How long a thread spins for the next job or for the others to finish before it
+ * sleeps: a time step of a small system is shorter than waking a sleeping thread. */
+constexpr auto spin_time = std::chrono::microseconds(200);
+} // namespace
+
+
+
 void Engine::worker(const unsigned int thread)
 {
   std::uint64_t seen = 0;
   for (;;)
   {
-    std::function<void(unsigned int)> *work = nullptr;
+    // Spin for the next job, then sleep until it comes.
+    const auto start = std::chrono::steady_clock::now();
+    for (unsigned int k = 1; job_generation.load(std::memory_order_acquire) == seen; ++k)
     {
-      std::unique_lock<std::mutex> lock(mutex);
-      wake.wait(lock, [&] { return stopping || generation != seen; });
-      if (stopping)
-        return;
-      seen = generation;
-      work = &job;
+      spin_pause();
+      if (k % 256 == 0 && std::chrono::steady_clock::now() - start > spin_time)
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        wake.wait(lock, [&] { return job_generation.load(std::memory_order_acquire) != seen; });
+        break;
+      }
     }
-    (*work)(thread);
+    seen = job_generation.load(std::memory_order_acquire);
+    if (stopping.load(std::memory_order_acquire))
+      return;
+    job(job_context, thread);
+    if (busy.fetch_sub(1, std::memory_order_acq_rel) == 1)
     {
-      std::lock_guard<std::mutex> lock(mutex);
-      if (--busy == 0)
-        done.notify_one();
+      std::lock_guard<std::mutex> lock(mutex); // the caller may be about to sleep
+      done.notify_one();
     }
   }
 }
 
 
 
-void Engine::parallel(const std::function<void(unsigned int)> &work)
+void Engine::run_parallel(void (*work)(void *, unsigned int), void *context)
 {
-  if (n_threads == 1)
+  job         = work;
+  job_context = context;
+  busy.store(n_threads - 1, std::memory_order_relaxed);
   {
-    work(0);
-    return;
-  }
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    job  = work;
-    busy = n_threads - 1;
-    ++generation;
+    std::lock_guard<std::mutex> lock(mutex); // a worker may be about to sleep
+    job_generation.fetch_add(1, std::memory_order_release);
   }
   wake.notify_all();
-  work(0);
-  std::unique_lock<std::mutex> lock(mutex);
-  done.wait(lock, [&] { return busy == 0; });
+  work(context, 0);
+  const auto start = std::chrono::steady_clock::now();
+  for (unsigned int k = 1; busy.load(std::memory_order_acquire) != 0; ++k)
+  {
+    spin_pause();
+    if (k % 256 == 0 && std::chrono::steady_clock::now() - start > spin_time)
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      done.wait(lock, [&] { return busy.load(std::memory_order_acquire) == 0; });
+      break;
+    }
+  }
 }
 
 
@@ -300,6 +331,17 @@ void Engine::update_partition()
     partition[t] = i;
   }
   partition[n_threads] = n;
+  // the particles each thread's pairs reach
+  for (unsigned int t = 0; t < n_threads; ++t)
+  {
+    std::size_t low = partition[t], high = partition[t + 1];
+    for (std::size_t q = first[partition[t]]; q < first[partition[t + 1]]; ++q)
+    {
+      low  = std::min<std::size_t>(low, pairs[q].j);
+      high = std::max<std::size_t>(high, pairs[q].j + 1);
+    }
+    touched[t] = {low, high};
+  }
 }
 
 
@@ -730,10 +772,7 @@ void Engine::build_lists()
   pair_force.assign(pairs.size(), V3{});
   list_position = position;
   for (unsigned int t = 0; t < n_threads; ++t)
-  {
-    thread_force[t].resize(n);
-    thread_torque[t].resize(n);
-  }
+    thread_load[t].resize(n);
   update_partition();
   lists_valid = true;
   ++list_builds;
@@ -838,107 +877,162 @@ void Engine::run(const std::uint64_t n_run)
     const std::size_t nn = size();
     for (std::size_t i = 0; i < nn; ++i)
     {
-      V3 f, t;
+      V3 f, t; // the threads whose pairs reach i, in thread order
       for (unsigned int th = 0; th < n_threads; ++th)
-        f += thread_force[th][i], t += thread_torque[th][i];
+        if (touched[th].first <= i && i < touched[th].second)
+          f += thread_load[th][i].force, t += thread_load[th][i].torque;
       if (!(flags[i] & particle_flags::fixed))
         f += mass[i] * gravity;
       force[i] = f, torque[i] = t;
     }
   }
-  const std::size_t   n  = size();
-  const double        dt = time_step;
-  std::vector<double> max_move(n_threads);
-  const bool          cylindrical = average_frame == AverageFrame::cylindrical;
+  const std::size_t n           = size();
+  const double      dt          = time_step;
+  const bool        cylindrical = average_frame == AverageFrame::cylindrical;
+  const bool migration = contact.liquid_migration && contact.adhesion == AdhesionModel::willett;
   velocity_sum.resize(n);
-  for (std::uint64_t s = 0; s < n_run; ++s)
+  std::vector<double> &max_move = thread_max_move;
+  max_move.assign(n_threads, 0);
+
+  // Wall kinematics of the step about to be taken (after wall_time advanced).
+  struct WallState
+  {
+    double ca, sa, omega;
+    V3     shift, velocity, counter_shift, counter_velocity;
+  } walls;
+  const auto advance_walls = [&]
   {
     if (walls_moving)
       wall_time += dt;
-    const double angle = wall_motion.angular_velocity * wall_time;
-    const double ca = std::cos(angle), sa = std::sin(angle);
-    const V3     wall_shift    = wall_time * wall_motion.velocity;
-    const double omega         = walls_moving ? wall_motion.angular_velocity : 0.0;
-    const V3     vwall         = walls_moving ? wall_motion.velocity : V3{};
-    const V3     counter_shift = wall_time * wall_motion.counter_velocity;
-    const V3     vcounter      = walls_moving ? wall_motion.counter_velocity : V3{};
-    // First half kick and drift; kinematic walls.
+    const double angle     = wall_motion.angular_velocity * wall_time;
+    walls.ca               = std::cos(angle);
+    walls.sa               = std::sin(angle);
+    walls.shift            = wall_time * wall_motion.velocity;
+    walls.omega            = walls_moving ? wall_motion.angular_velocity : 0.0;
+    walls.velocity         = walls_moving ? wall_motion.velocity : V3{};
+    walls.counter_shift    = wall_time * wall_motion.counter_velocity;
+    walls.counter_velocity = walls_moving ? wall_motion.counter_velocity : V3{};
+  };
+  // First half kick and drift of particle i; kinematic walls. Returns |x - x_list|^2.
+  const auto kick_drift = [&](const std::size_t i)
+  {
+    const std::uint8_t f = flags[i];
+    if (!(f & particle_flags::fixed))
+    {
+      velocity[i] += (0.5 * dt * inverse_mass[i]) * force[i];
+      angular_velocity[i] += (0.5 * dt * inverse_inertia[i]) * torque[i];
+      position[i] += dt * velocity[i];
+    }
+    else if ((f & particle_flags::rotating) && walls_moving)
+    {
+      const V3 &r = reference[i];
+      position[i] =
+          V3{walls.ca * r.x - walls.sa * r.y, walls.sa * r.x + walls.ca * r.y, r.z} + walls.shift;
+      velocity[i] =
+          V3{-walls.omega * position[i].y, walls.omega * position[i].x, 0} + walls.velocity;
+      angular_velocity[i] = V3{0, 0, walls.omega};
+    }
+    else if ((f & particle_flags::counter_moving) && walls_moving)
+    {
+      position[i]         = reference[i] + walls.counter_shift;
+      velocity[i]         = walls.counter_velocity;
+      angular_velocity[i] = {};
+    }
+    else if (f & (particle_flags::rotating | particle_flags::counter_moving))
+    {
+      velocity[i]         = {};
+      angular_velocity[i] = {};
+    }
+    const V3 m = position[i] - list_position[i];
+    return dot(m, m);
+  };
+  // Reduce the thread buffers of particle i in a fixed order; second half kick; velocity sum.
+  const auto reduce_kick = [&](const std::size_t i)
+  {
+    // the threads whose pairs reach i, in thread order
+    V3 f, tq;
+    for (unsigned int th = 0; th < n_threads; ++th)
+      if (touched[th].first <= i && i < touched[th].second)
+        f += thread_load[th][i].force, tq += thread_load[th][i].torque;
+    force[i]  = f;
+    torque[i] = tq;
+    if (!(flags[i] & particle_flags::fixed))
+    {
+      force[i] += mass[i] * gravity;
+      velocity[i] += (0.5 * dt * inverse_mass[i]) * force[i];
+      angular_velocity[i] += (0.5 * dt * inverse_inertia[i]) * torque[i];
+    }
+    const V3 &u = velocity[i];
+    if (cylindrical)
+    {
+      const V3    &x = position[i];
+      const double r = std::sqrt(x.x * x.x + x.y * x.y);
+      const double c = r > 0 ? x.x / r : 1.0, s = r > 0 ? x.y / r : 0.0;
+      velocity_sum[i] += V3{c * u.x + s * u.y, c * u.y - s * u.x, u.z};
+    }
+    else
+      velocity_sum[i] += u;
+  };
+
+  // Per step two passes over the threads: forces, then the second half kick of this step fused
+  // with the first half kick and drift of the next (one synchronisation less per step; liquid
+  // events, handled serially between the two, keep them apart).
+  if (n_run > 0)
+  {
+    advance_walls();
     parallel(
-        [&](unsigned int t)
+        [&](const unsigned int t)
         {
           const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
           double            m2 = 0;
           for (std::size_t i = begin; i < end; ++i)
-          {
-            const std::uint8_t f = flags[i];
-            if (!(f & particle_flags::fixed))
-            {
-              velocity[i] += (0.5 * dt * inverse_mass[i]) * force[i];
-              angular_velocity[i] += (0.5 * dt * inverse_inertia[i]) * torque[i];
-              position[i] += dt * velocity[i];
-            }
-            else if ((f & particle_flags::rotating) && walls_moving)
-            {
-              const V3 &r         = reference[i];
-              position[i]         = V3{ca * r.x - sa * r.y, sa * r.x + ca * r.y, r.z} + wall_shift;
-              velocity[i]         = V3{-omega * position[i].y, omega * position[i].x, 0} + vwall;
-              angular_velocity[i] = V3{0, 0, omega};
-            }
-            else if ((f & particle_flags::counter_moving) && walls_moving)
-            {
-              position[i]         = reference[i] + counter_shift;
-              velocity[i]         = vcounter;
-              angular_velocity[i] = {};
-            }
-            else if (f & (particle_flags::rotating | particle_flags::counter_moving))
-            {
-              velocity[i]         = {};
-              angular_velocity[i] = {};
-            }
-            const V3 m = position[i] - list_position[i];
-            m2         = std::max(m2, dot(m, m));
-          }
+            m2 = std::max(m2, kick_drift(i));
           max_move[t] = m2;
         });
+  }
+  for (std::uint64_t s = 0; s < n_run; ++s)
+  {
     const double moved = *std::max_element(max_move.begin(), max_move.end());
     if (4 * moved > skin * skin)
       build_lists();
     compute_all_forces();
-    // Reduce the thread buffers in a fixed order; second half kick.
+    const bool fuse = !migration && s + 1 < n_run;
+    if (fuse)
+      advance_walls();
     parallel(
-        [&](unsigned int t)
+        [&](const unsigned int t)
         {
           const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
-          for (std::size_t i = begin; i < end; ++i)
-          {
-            V3 f = thread_force[0][i], tq = thread_torque[0][i];
-            for (unsigned int th = 1; th < n_threads; ++th)
-              f += thread_force[th][i], tq += thread_torque[th][i];
-            force[i]  = f;
-            torque[i] = tq;
-            if (!(flags[i] & particle_flags::fixed))
+          double            m2 = 0;
+          if (fuse)
+            for (std::size_t i = begin; i < end; ++i)
             {
-              force[i] += mass[i] * gravity;
-              velocity[i] += (0.5 * dt * inverse_mass[i]) * force[i];
-              angular_velocity[i] += (0.5 * dt * inverse_inertia[i]) * torque[i];
+              reduce_kick(i);
+              m2 = std::max(m2, kick_drift(i));
             }
-            const V3 &u = velocity[i];
-            if (cylindrical)
-            {
-              const V3    &x = position[i];
-              const double r = std::sqrt(x.x * x.x + x.y * x.y);
-              const double c = r > 0 ? x.x / r : 1.0, s = r > 0 ? x.y / r : 0.0;
-              velocity_sum[i] += V3{c * u.x + s * u.y, c * u.y - s * u.x, u.z};
-            }
-            else
-              velocity_sum[i] += u;
-          }
+          else
+            for (std::size_t i = begin; i < end; ++i)
+              reduce_kick(i);
+          max_move[t] = m2;
         });
     ++velocity_samples;
-    if (contact.liquid_migration && contact.adhesion == AdhesionModel::willett)
+    if (migration)
       process_liquid_events();
     ++n_steps;
     current_time = n_steps * dt; // no drift from summing dt
+    if (!fuse && s + 1 < n_run)
+    {
+      advance_walls();
+      parallel(
+          [&](const unsigned int t)
+          {
+            const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+            double            m2 = 0;
+            for (std::size_t i = begin; i < end; ++i)
+              m2 = std::max(m2, kick_drift(i));
+            max_move[t] = m2;
+          });
+    }
   }
 }
 
@@ -1689,10 +1783,7 @@ void Engine::restore_derived_state()
       pair_owner[k] = a;
   build_reverse_index();
   for (unsigned int t = 0; t < n_threads; ++t)
-  {
-    thread_force[t].assign(n, V3{});
-    thread_torque[t].assign(n, V3{});
-  }
+    thread_load[t].assign(n, ForceTorque{});
   update_partition();
 }
 } // namespace granflow::dem

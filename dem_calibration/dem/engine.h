@@ -5,6 +5,7 @@
 #include "dem_calibration/dem/vector3.h"
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <cstdint>
@@ -13,6 +14,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace granflow::dem
@@ -304,9 +306,19 @@ private:
   std::vector<History> pending_history;
 
   friend struct ForceLoop;
-  void   compute_all_forces();
-  void   process_liquid_events();
-  void   parallel(const std::function<void(unsigned int)> &work);
+  void compute_all_forces();
+  void process_liquid_events();
+  /** @brief Run @p work(thread) on every thread (this one is thread 0) and wait for all. */
+  template <class Work>
+  void parallel(Work &&work)
+  {
+    if (n_threads == 1)
+      work(0u);
+    else
+      run_parallel([](void *w, unsigned int t) { (*static_cast<std::decay_t<Work> *>(w))(t); },
+                   const_cast<void *>(static_cast<const void *>(&work)));
+  }
+  void   run_parallel(void (*work)(void *, unsigned int), void *context);
   void   worker(unsigned int thread);
   void   sort_particles(const std::vector<std::uint32_t> &order);
   void   update_partition();
@@ -323,14 +335,16 @@ private:
   /** @brief A force pass that replaces the table's (use_contact_laws), or empty. */
   std::function<void(unsigned int)> custom_force_pass;
 
-  unsigned int                      n_threads;
-  std::vector<std::thread>          workers;
-  std::mutex                        mutex;
-  std::condition_variable           wake, done;
-  std::uint64_t                     generation = 0;
-  unsigned int                      busy       = 0;
-  bool                              stopping   = false;
-  std::function<void(unsigned int)> job;
+  unsigned int             n_threads;
+  std::vector<std::thread> workers;
+  // the team: workers spin, then sleep, until job_generation changes
+  std::mutex                 mutex;
+  std::condition_variable    wake, done;
+  std::atomic<std::uint64_t> job_generation{0};
+  std::atomic<unsigned int>  busy{0};
+  std::atomic<bool>          stopping{false};
+  void (*job)(void *, unsigned int) = nullptr;
+  void *job_context                 = nullptr;
 
   double          time_step    = 1e-6;
   double          current_time = 0;
@@ -339,8 +353,14 @@ private:
   bool            lists_valid  = false;
   std::vector<V3> list_position; ///< positions at the last list build
 
-  // per-thread force and torque buffers and partial sums
-  std::vector<std::vector<V3>> thread_force, thread_torque;
+  // per-thread force and torque buffers, the index range [first, second) each thread's pairs
+  // reach (only that range is cleared and reduced), partial sums
+  struct ForceTorque
+  {
+    V3 force, torque;
+  };
+  std::vector<std::vector<ForceTorque>>            thread_load;
+  std::vector<std::pair<std::size_t, std::size_t>> touched;
   struct ThreadSums
   {
     double        elastic  = 0;
@@ -351,6 +371,7 @@ private:
     char          pad[64];
   };
   std::vector<ThreadSums>    sums;
+  std::vector<double>        thread_max_move;
   std::vector<std::size_t>   partition;
   std::vector<std::uint32_t> pair_owner;                   ///< first particle of each pair
   std::vector<std::uint32_t> reverse_first, reverse_pairs; ///< pairs where a particle is j

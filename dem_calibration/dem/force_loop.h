@@ -104,14 +104,12 @@ void ForceLoop::compute_forces_with(Engine            &e,
                                     const std::size_t  begin,
                                     const std::size_t  end)
 {
-  using Pair                   = Engine::Pair;
-  constexpr auto      touching = PairContact::touching;
-  constexpr auto      wet      = PairContact::wet;
-  std::vector<V3>    &F        = e.thread_force[thread];
-  std::vector<V3>    &T        = e.thread_torque[thread];
-  Engine::ThreadSums &sum      = e.sums[thread];
-  std::fill(F.begin(), F.end(), V3{});
-  std::fill(T.begin(), T.end(), V3{});
+  using Pair                    = Engine::Pair;
+  constexpr auto       touching = PairContact::touching;
+  constexpr auto       wet      = PairContact::wet;
+  Engine::ForceTorque *L        = e.thread_load[thread].data();
+  Engine::ThreadSums  &sum      = e.sums[thread];
+  std::fill(L + e.touched[thread].first, L + e.touched[thread].second, Engine::ForceTorque{});
   sum.elastic       = 0;
   sum.contacts      = 0;
   sum.bridges       = 0;
@@ -187,7 +185,7 @@ void ForceLoop::compute_forces_with(Engine            &e,
           const V3 nxf = cross(n, ft);
           ta += ra * nxf;
           const V3 tb = rb * nxf;
-          T[b] += shifted ? transforms[p.image].rotate_back(tb) : tb;
+          L[b].torque += shifted ? transforms[p.image].rotate_back(tb) : tb;
         }
         p.state |= touching;
         sum.elastic += elastic;
@@ -212,10 +210,10 @@ void ForceLoop::compute_forces_with(Engine            &e,
       fab += attraction * n;
       pair_force[q] = fab;
       fa += fab;
-      F[b] -= shifted ? transforms[p.image].rotate_back(fab) : fab;
+      L[b].force -= shifted ? transforms[p.image].rotate_back(fab) : fab;
     }
-    F[a] += fa;
-    T[a] += ta;
+    L[a].force += fa;
+    L[a].torque += ta;
   }
 }
 } // namespace granflow::dem

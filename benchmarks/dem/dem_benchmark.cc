@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <sstream>
@@ -170,6 +171,8 @@ int main(int argc, char **argv)
       Engine e(threads);
       state.seekg(0);
       e.load(state);
+      if (const char *skin = std::getenv("DEM_BENCHMARK_SKIN")) // study of the rebuild policy
+        e.skin = std::atof(skin);
       std::size_t bridges = 0;
       if (wet)
       {

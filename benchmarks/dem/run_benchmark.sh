@@ -9,11 +9,15 @@
 # The machine must be quiet: the script refuses to run when the 1-minute load average exceeds
 # 0.5 per core (FORCE=1 runs anyway and marks the output), and prints uptime before and after.
 #   bash benchmarks/dem/run_benchmark.sh BUILD_DIR [STEPS] [REPEATS]
+# DEM_BENCHMARK_DIR=DIR keeps the settled bed (and LAMMPS' files) in DIR: a second run with the
+# same DIR, e.g. with another build, times the same bed.
 set -eu
 build=$(cd "${1:-build}" && pwd)
 steps=${2:-2000}
 repeats=${3:-3}
-work=$(mktemp -d)
+work=${DEM_BENCHMARK_DIR:-$(mktemp -d)}
+mkdir -p "$work"
+work=$(cd "$work" && pwd)
 if ! command -v lmp > /dev/null; then
   echo "run_benchmark: LAMMPS (lmp) not found; install it with" >&2
   echo "  scripts/install_dependencies.sh   (Debian package lammps)" >&2

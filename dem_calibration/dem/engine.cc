@@ -387,6 +387,7 @@ void Engine::build_reverse_index()
     for (std::size_t k = 0; k < pairs.size(); ++k)
       reverse_pairs[fill[pairs[k].j]++] = k;
   }
+  reverse_valid = true;
 }
 
 
@@ -695,9 +696,14 @@ void Engine::build_lists()
 
   // 7. Restore the history.
   pair_owner.resize(pairs.size());
-  for (std::size_t a = 0; a < n; ++a)
-    for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)
-      pair_owner[k] = a;
+  parallel(
+      [&](const unsigned int t)
+      {
+        const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+        for (std::size_t a = begin; a < end; ++a)
+          for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)
+            pair_owner[k] = a;
+      });
   std::size_t restored = 0, expected = old.size();
   if (carry_lists)
   {
@@ -766,8 +772,8 @@ void Engine::build_lists()
     throw ComputationError("neighbour list lost " + std::to_string(expected - restored) +
                            " active contacts (a particle moved more than the skin in one step)");
 
-  // 8. Reverse index (pairs in which a particle is j), for liquid redistribution.
-  build_reverse_index();
+  // 8. The reverse index (pairs in which a particle is j) is made when liquid moves.
+  reverse_valid = false;
 
   pair_force.assign(pairs.size(), V3{});
   list_position = position;
@@ -796,6 +802,8 @@ void Engine::compute_all_forces()
 
 void Engine::process_liquid_events()
 {
+  if (!reverse_valid)
+    build_reverse_index();
   const double vmax = contact.max_bridge_volume;
   // Wet bridges of particle m other than pair `skip`: its own pairs and those where it is j.
   auto for_wet_pairs = [&](std::uint32_t m, auto &&f)
@@ -1781,7 +1789,7 @@ void Engine::restore_derived_state()
   for (std::size_t a = 0; a < n; ++a)
     for (std::uint32_t k = first[a]; k < first[a + 1]; ++k)
       pair_owner[k] = a;
-  build_reverse_index();
+  reverse_valid = false;
   for (unsigned int t = 0; t < n_threads; ++t)
     thread_load[t].assign(n, ForceTorque{});
   update_partition();

@@ -375,6 +375,7 @@ private:
   std::vector<std::size_t>   partition;
   std::vector<std::uint32_t> pair_owner;                   ///< first particle of each pair
   std::vector<std::uint32_t> reverse_first, reverse_pairs; ///< pairs where a particle is j
+  bool                       reverse_valid = false;        ///< reverse_* match the lists
   LiquidEventCounts          events;
 
   // scratch for list builds (kept to avoid reallocation)

@@ -28,6 +28,7 @@ public:
   WillettBridge(const ContactParameters &c, double /*time_step*/)
       : force_per_radius(2 * M_PI * c.surface_tension * std::cos(c.contact_angle))
       , rupture_factor(1 + c.contact_angle / 2)
+      , rupture_factor_cubed(rupture_factor * rupture_factor * rupture_factor)
       , bridge_volume(c.bridge_volume)
   {
   }
@@ -61,7 +62,7 @@ public:
                    BridgeEvents       &events) const
   {
     const double volume = p.bridge;
-    if (S >= rupture_factor * std::cbrt(volume)) // Eq. 5.3
+    if (ruptures(S, volume)) // Eq. 5.3
     {
       p.state &= ~PairContact::wet;
       p.bridge = 0;
@@ -78,8 +79,20 @@ public:
   }
 
 private:
+  /** @brief S >= S_c = (1 + theta/2) V^(1/3) (Eq. 5.3), decided on S^3 against
+   * (1 + theta/2)^3 V (no cube root per bridge and step); near the rupture distance, where the
+   * two forms could round differently, by the cube root itself. */
+  bool ruptures(const double S, const double volume) const
+  {
+    const double lhs = S * S * S, rhs = rupture_factor_cubed * volume;
+    if (std::abs(lhs - rhs) > 1e-9 * rhs)
+      return lhs > rhs;
+    return S >= rupture_factor * std::cbrt(volume);
+  }
+
   double force_per_radius; ///< 2 pi sigma cos(theta) (N/m)
   double rupture_factor;   ///< 1 + theta / 2
-  double bridge_volume;    ///< V_b without migration (m^3)
+  double rupture_factor_cubed;
+  double bridge_volume; ///< V_b without migration (m^3)
 };
 } // namespace granflow::dem

@@ -52,6 +52,20 @@ public:
       prm.declare_entry(name, number_string(value), pattern, doc);
   }
 
+  /**
+   * @brief An entry read by @p read (unit conversions, derived members): declared with the
+   * text @p default_text.
+   */
+  template <typename Read>
+  void operator()(const std::string                   &name,
+                  const std::string                   &default_text,
+                  const dealii::Patterns::PatternBase &pattern,
+                  const std::string                   &doc,
+                  Read &&)
+  {
+    prm.declare_entry(name, default_text, pattern, doc);
+  }
+
   /** @brief A list of numbers, default "x0, x1, ...". */
   void operator()(const std::string                   &name,
                   const std::vector<double>           &values,
@@ -82,7 +96,11 @@ private:
 
 
 
-/** @brief The reading half of DeclareEntries: fills each member from the handler. */
+/**
+ * @brief The reading half of DeclareEntries: fills each member from the handler. It reads by
+ * subsection path relative to the handler's current subsection and leaves the handler as it
+ * is, so it also reads a const handler.
+ */
 class ParseEntries
 {
 public:
@@ -90,24 +108,15 @@ public:
    * @param[in] prefix the subsection path the handler is in when the list starts ("" at the
    * top level), for the entry names of enum errors.
    */
-  explicit ParseEntries(dealii::ParameterHandler &prm, const std::string &prefix = "")
+  explicit ParseEntries(const dealii::ParameterHandler &prm, const std::string &prefix = "")
       : prm(prm)
+      , prefix(prefix.empty() ? "" : prefix + "/")
   {
-    if (!prefix.empty())
-      path.push_back(prefix);
   }
 
-  void enter(const std::string &section)
-  {
-    prm.enter_subsection(section);
-    path.push_back(section);
-  }
+  void enter(const std::string &section) { path.push_back(section); }
 
-  void leave()
-  {
-    prm.leave_subsection();
-    path.pop_back();
-  }
+  void leave() { path.pop_back(); }
 
   template <typename T>
   void operator()(const std::string &name,
@@ -116,13 +125,23 @@ public:
                   const std::string &)
   {
     if constexpr (std::is_same_v<T, std::string>)
-      value = prm.get(name);
+      value = prm.get(path, name);
     else if constexpr (std::is_same_v<T, bool>)
-      value = prm.get_bool(name);
+      value = prm.get_bool(path, name);
     else if constexpr (std::is_floating_point_v<T>)
-      value = prm.get_double(name);
+      value = prm.get_double(path, name);
     else
-      value = static_cast<T>(prm.get_integer(name));
+      value = static_cast<T>(prm.get_integer(path, name));
+  }
+
+  template <typename Read>
+  void operator()(const std::string &name,
+                  const std::string &,
+                  const dealii::Patterns::PatternBase &,
+                  const std::string &,
+                  Read &&read)
+  {
+    read(prm.get(path, name));
   }
 
   void operator()(const std::string   &name,
@@ -131,7 +150,7 @@ public:
                   const std::string &)
   {
     values.clear();
-    for (const auto &x : dealii::Utilities::split_string_list(prm.get(name)))
+    for (const auto &x : dealii::Utilities::split_string_list(prm.get(path, name)))
       values.push_back(dealii::Utilities::string_to_double(x));
   }
 
@@ -141,20 +160,16 @@ public:
                   const std::vector<std::pair<std::string, Enum>> &names,
                   const std::string &)
   {
-    value = parse_enum(full_name(name), prm.get(name), names);
+    std::string entry = prefix;
+    for (const auto &section : path)
+      entry += section + "/";
+    value = parse_enum(entry + name, prm.get(path, name), names);
   }
 
 private:
-  std::string full_name(const std::string &name) const
-  {
-    std::string s;
-    for (const auto &p : path)
-      s += p + "/";
-    return s + name;
-  }
-
-  dealii::ParameterHandler &prm;
-  std::vector<std::string>  path;
+  const dealii::ParameterHandler &prm;
+  const std::string               prefix;
+  std::vector<std::string>        path;
 };
 
 
@@ -175,7 +190,9 @@ void declare_entries(dealii::ParameterHandler &prm, const int precision = 12)
 
 /** @brief `parse_parameters` of @p block: the same entry list read into it. */
 template <class Block>
-void parse_entries(dealii::ParameterHandler &prm, Block &block, const std::string &prefix = "")
+void parse_entries(const dealii::ParameterHandler &prm,
+                   Block                          &block,
+                   const std::string              &prefix = "")
 {
   ParseEntries e(prm, prefix);
   entries(e, block);

@@ -1,6 +1,7 @@
 #include "rheology/rheology_parameters.h"
 
 #include "core/input_error.h"
+#include "core/parameter_entries.h"
 #include "core/parameter_helpers.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -13,10 +14,6 @@ namespace granflow::rheology
 {
 namespace
 {
-using dealii::Patterns::Bool;
-using dealii::Patterns::Double;
-using dealii::Patterns::Selection;
-
 // Model names: the registered friction laws, then `nonlocal`, which is not a law but selects
 // the nonlocal fluidity solver (its local part is built by create_friction_law() below).
 const std::string nonlocal_model = "nonlocal";
@@ -60,310 +57,233 @@ void require_positive(const double value, const std::string &entry)
 
 
 
+// Every entry once: declare_parameters and parse_parameters both run this list (found by
+// argument-dependent lookup from core/parameter_entries.h).
+template <class Entries>
+static void entries(Entries &e, RheologyParameters &p)
+{
+  using namespace dealii::Patterns;
+  e.enter("Rheology");
+  {
+    e("Model", p.model, Selection(model_selection()), model_documentation());
+
+    e.enter("Nonlocal");
+    {
+      auto &n = p.nonlocal;
+      e("Local law",
+        n.local_law,
+        Selection("mu(I)|generalized"),
+        "Local part of the nonlocal fluidity model: 'mu(I)' (mu_s, mu_2, I_0 "
+        "below, Henann & Kamrin 2013) or 'generalized' (Eq. 2.22 without the "
+        "creep factor f_q, coefficients from 'Friction').");
+      e("mu_s",
+        n.mu_s,
+        Double(0),
+        "Static friction mu_s [-] of the local mu(I) part (glass beads 0.3819).");
+      e("mu_2",
+        n.mu_2,
+        Double(0),
+        "Limiting friction mu_2 [-] of the local mu(I) part (glass beads "
+        "0.6435); must exceed mu_s.");
+      e("I_0",
+        n.I_0,
+        Double(0),
+        "Inertial-number scale I_0 [-]; b = (mu_2 - mu_s)/I_0 (glass beads "
+        "0.278). Must be > 0.");
+      e("A",
+        n.A,
+        Double(0),
+        "Nonlocal amplitude A [-]: cooperativity length xi = A d / sqrt|mu - "
+        "mu_s| (glass beads 0.48). Must be > 0.");
+    }
+    e.leave();
+
+    e.enter("Material");
+    {
+      auto &m = p.material;
+      e("Particle diameter",
+        m.particle_diameter,
+        Double(0),
+        "Mean particle diameter d [m]. Must be > 0.");
+      e("Particle density",
+        m.particle_density,
+        Double(0),
+        "Particle (solid) density rho_p [kg/m^3]. Must be > 0.");
+      e("Contact stiffness",
+        m.contact_stiffness,
+        Double(0),
+        "Normal contact stiffness k of the DEM contact law [N/m]; sets "
+        "p* = p d / k (Eq. 2.11). Must be > 0.");
+      e("Gravity",
+        m.gravity,
+        Double(0),
+        "Gravitational acceleration g [m/s^2]; sets p_g* = p/(rho_p d g) "
+        "(Eq. 2.15) and the lithostatic pressure. Must be > 0.");
+      e("Surface tension",
+        m.surface_tension,
+        Double(0),
+        "Surface tension sigma of the interstitial liquid [N/m]; 0 = dry. "
+        "Sets f_max = pi d sigma cos(theta) (Eq. 4.12) and Bo (Eq. 2.18).");
+      e("Contact angle",
+        "20",
+        Double(0, 90),
+        "Liquid-solid contact angle theta [deg], 0..90.",
+        [&m](const std::string &degrees)
+        { m.contact_angle = dealii::Utilities::string_to_double(degrees) * M_PI / 180.0; });
+    }
+    e.leave();
+
+    e.enter("Friction");
+    {
+      auto &c = p.friction;
+      e("mu_o",
+        c.mu_o,
+        Double(0),
+        "Quasi-static friction coefficient mu_o [-] (Eq. 2.14; 0.16 dry, 0.15 "
+        "with the cohesion factor, Eq. 2.21).");
+      e("mu_inf", c.mu_inf, Double(0), "Dynamic friction limit mu_inf [-] (Eq. 2.14).");
+      e("I_o", c.I_o, Double(0), "Inertial-number scale I_o [-] of mu_I (Eq. 2.14). Must be > 0.");
+      e("I_star",
+        c.I_star,
+        Double(0),
+        "Creep inertial number I* [-] of f_q = 1 - exp(-(I/I*)^alpha1) "
+        "(Eq. 2.17). Must be > 0.");
+      e("alpha1", c.alpha1, Double(0), "Creep exponent alpha1 [-] (Eq. 2.17). Must be > 0.");
+      e("p_o_star",
+        c.p_o_star,
+        Double(0),
+        "Softness limit p_o* [-] of f_p = 1 - (p*/p_o*)^beta (Eq. 2.12); f_p "
+        "<= 0 beyond it. Must be > 0.");
+      e("beta", c.beta, Double(0), "Softness exponent beta [-] (Eq. 2.12). Must be > 0.");
+      e("a_prime",
+        c.a_prime,
+        Double(0, 1),
+        "Relative friction drop a' [-] at the free surface, f_g = 1 - a' "
+        "exp(-p_g*/p_go*) (Eq. 2.16), 0..1.");
+      e("p_go_star",
+        c.p_go_star,
+        Double(0),
+        "Surface pressure scale p_go* [-] (Eq. 2.16). Must be > 0.");
+      e("a", c.a, Double(0), "Bond-number slope a [-] of f_c = 1 + a Bo (Eq. 2.21).");
+      auto &q = p.creep_rate_law;
+      e("Creep rate exponent",
+        q.exponent,
+        Double(-10, 10),
+        "Exponent n [-] of the creep rate law I*_eff = I_star (Omega / "
+        "Omega_ref)^n (Sec. 2.4 after Eq. 2.17: I* scales with the external "
+        "shear rate), Omega = 2 pi f the imposed rotation rate of the ring "
+        "[rad/s]; -10..10. 0 (default): constant I* = I_star. With n != 0 the "
+        "run must give Omega (granflow solve: the ring's Operating "
+        "conditions/Rotation frequency; granflow rheology: "
+        "--rotation-frequency), and I_star is the value at Omega_ref.");
+      e("Creep reference rate",
+        q.reference_rate,
+        Double(0),
+        "Reference rotation rate Omega_ref [rad/s] of the creep rate law (at "
+        "which I*_eff = I_star); default 2 pi x 0.01 rev/s. Must be > 0.");
+
+      auto &s = p.switches;
+      e("Inertial correction",
+        s.inertial,
+        Bool(),
+        "Use mu_I(I) (Eq. 2.14); false: mu_I = mu_o. 'generalized' model only.");
+      e("Creep correction",
+        s.creep,
+        Bool(),
+        "Use the creep factor f_q(I) (Eq. 2.17). 'generalized' model only.");
+      e("Softness correction",
+        s.softness,
+        Bool(),
+        "Use the softness factor f_p(p*) (Eq. 2.12). 'generalized' model only.");
+      e("Surface correction",
+        s.surface,
+        Bool(),
+        "Use the free-surface factor f_g(p_g*) (Eq. 2.16). 'generalized' model "
+        "only.");
+      e("Cohesion correction",
+        s.cohesion,
+        Bool(),
+        "Use the cohesion factor f_c(Bo) (Eq. 2.21). 'generalized' model only; "
+        "has no effect when Surface tension = 0 (Bo = 0).");
+    }
+    e.leave();
+
+    e.enter("Volume fraction");
+    {
+      auto &v = p.volume_fraction_coefficients;
+      e("Model",
+        p.volume_fraction_model,
+        volume_fraction_models,
+        "Volume fraction phi in the lithostatic pressure: 'constant' (the value "
+        "below) or 'closure' (phi(I, p*, Bo) of Eq. 3.4).");
+      e("Constant volume fraction",
+        p.constant_volume_fraction,
+        Double(0, 1),
+        "phi [-] for Model = constant, 0..1 (0.6 in the thesis' "
+        "analytic estimate, Sec. 2.7.1).");
+      e("phi_o",
+        v.phi_o,
+        Double(0, 1),
+        "Critical volume fraction phi_o [-] (Eq. 3.4, Table 3.2), 0..1.");
+      e("I_c", v.I_c, Double(0), "Dilation inertial number I_c [-], f_I = 1 - I/I_c. Must be > 0.");
+      e("p_c_star",
+        v.p_c_star,
+        Double(0),
+        "Compaction pressure p_c* [-], f_p = 1 + (1+Bo)p*/p_c* (Eq. 3.2). Must "
+        "be > 0.");
+      e("Bo_c",
+        v.Bo_c,
+        Double(0),
+        "Limiting Bond number Bo_c [-] of f_c = 1 - (Bo/Bo_c)^alpha_phi "
+        "(Eq. 3.3). Must be > 0.");
+      e("alpha_phi", v.alpha_phi, Double(0), "Bond exponent alpha_phi [-] (Eq. 3.3). Must be > 0.");
+    }
+    e.leave();
+
+    e.enter("Regularization");
+    {
+      auto &r = p.regularization;
+      e("Strain rate floor",
+        r.strain_rate_floor,
+        Double(0),
+        "gdot_0 [1/s] in gdot_reg = sqrt(gdot^2 + gdot_0^2): bounds eta_s where "
+        "the material is static. Must be > 0.");
+      e("Pressure floor",
+        r.pressure_floor,
+        Double(0),
+        "p_min [Pa]: the rheology uses max(p, p_min), so I and Bo stay finite at "
+        "the free surface. Must be > 0.");
+      e("Minimum viscosity",
+        r.viscosity_min,
+        Double(0),
+        "Lower bound eta_min of eta_s [Pa s]. Must be > 0.");
+      e("Maximum viscosity",
+        r.viscosity_max,
+        Double(0),
+        "Upper bound eta_max of eta_s [Pa s]. Must exceed the minimum.");
+    }
+    e.leave();
+  }
+  e.leave();
+}
+
+
+
 void RheologyParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
-  const RheologyParameters defaults;
-  prm.enter_subsection("Rheology");
-  {
-    prm.declare_entry("Model", defaults.model, Selection(model_selection()), model_documentation());
-
-    prm.enter_subsection("Nonlocal");
-    {
-      const auto &n = defaults.nonlocal;
-      prm.declare_entry("Local law",
-                        n.local_law,
-                        Selection("mu(I)|generalized"),
-                        "Local part of the nonlocal fluidity model: 'mu(I)' (mu_s, mu_2, I_0 "
-                        "below, Henann & Kamrin 2013) or 'generalized' (Eq. 2.22 without the "
-                        "creep factor f_q, coefficients from 'Friction').");
-      prm.declare_entry("mu_s",
-                        number_string(n.mu_s),
-                        Double(0),
-                        "Static friction mu_s [-] of the local mu(I) part (glass beads 0.3819).");
-      prm.declare_entry("mu_2",
-                        number_string(n.mu_2),
-                        Double(0),
-                        "Limiting friction mu_2 [-] of the local mu(I) part (glass beads "
-                        "0.6435); must exceed mu_s.");
-      prm.declare_entry("I_0",
-                        number_string(n.I_0),
-                        Double(0),
-                        "Inertial-number scale I_0 [-]; b = (mu_2 - mu_s)/I_0 (glass beads "
-                        "0.278). Must be > 0.");
-      prm.declare_entry("A",
-                        number_string(n.A),
-                        Double(0),
-                        "Nonlocal amplitude A [-]: cooperativity length xi = A d / sqrt|mu - "
-                        "mu_s| (glass beads 0.48). Must be > 0.");
-    }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Material");
-    {
-      const Material &m = defaults.material;
-      prm.declare_entry("Particle diameter",
-                        number_string(m.particle_diameter),
-                        Double(0),
-                        "Mean particle diameter d [m]. Must be > 0.");
-      prm.declare_entry("Particle density",
-                        number_string(m.particle_density),
-                        Double(0),
-                        "Particle (solid) density rho_p [kg/m^3]. Must be > 0.");
-      prm.declare_entry("Contact stiffness",
-                        number_string(m.contact_stiffness),
-                        Double(0),
-                        "Normal contact stiffness k of the DEM contact law [N/m]; sets "
-                        "p* = p d / k (Eq. 2.11). Must be > 0.");
-      prm.declare_entry("Gravity",
-                        number_string(m.gravity),
-                        Double(0),
-                        "Gravitational acceleration g [m/s^2]; sets p_g* = p/(rho_p d g) "
-                        "(Eq. 2.15) and the lithostatic pressure. Must be > 0.");
-      prm.declare_entry("Surface tension",
-                        number_string(m.surface_tension),
-                        Double(0),
-                        "Surface tension sigma of the interstitial liquid [N/m]; 0 = dry. "
-                        "Sets f_max = pi d sigma cos(theta) (Eq. 4.12) and Bo (Eq. 2.18).");
-      prm.declare_entry(
-          "Contact angle", "20", Double(0, 90), "Liquid-solid contact angle theta [deg], 0..90.");
-    }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Friction");
-    {
-      const FrictionCoefficients &c = defaults.friction;
-      prm.declare_entry("mu_o",
-                        number_string(c.mu_o),
-                        Double(0),
-                        "Quasi-static friction coefficient mu_o [-] (Eq. 2.14; 0.16 dry, 0.15 "
-                        "with the cohesion factor, Eq. 2.21).");
-      prm.declare_entry("mu_inf",
-                        number_string(c.mu_inf),
-                        Double(0),
-                        "Dynamic friction limit mu_inf [-] (Eq. 2.14).");
-      prm.declare_entry("I_o",
-                        number_string(c.I_o),
-                        Double(0),
-                        "Inertial-number scale I_o [-] of mu_I (Eq. 2.14). Must be > 0.");
-      prm.declare_entry("I_star",
-                        number_string(c.I_star),
-                        Double(0),
-                        "Creep inertial number I* [-] of f_q = 1 - exp(-(I/I*)^alpha1) "
-                        "(Eq. 2.17). Must be > 0.");
-      prm.declare_entry("alpha1",
-                        number_string(c.alpha1),
-                        Double(0),
-                        "Creep exponent alpha1 [-] (Eq. 2.17). Must be > 0.");
-      prm.declare_entry("p_o_star",
-                        number_string(c.p_o_star),
-                        Double(0),
-                        "Softness limit p_o* [-] of f_p = 1 - (p*/p_o*)^beta (Eq. 2.12); f_p "
-                        "<= 0 beyond it. Must be > 0.");
-      prm.declare_entry("beta",
-                        number_string(c.beta),
-                        Double(0),
-                        "Softness exponent beta [-] (Eq. 2.12). Must be > 0.");
-      prm.declare_entry("a_prime",
-                        number_string(c.a_prime),
-                        Double(0, 1),
-                        "Relative friction drop a' [-] at the free surface, f_g = 1 - a' "
-                        "exp(-p_g*/p_go*) (Eq. 2.16), 0..1.");
-      prm.declare_entry("p_go_star",
-                        number_string(c.p_go_star),
-                        Double(0),
-                        "Surface pressure scale p_go* [-] (Eq. 2.16). Must be > 0.");
-      prm.declare_entry("a",
-                        number_string(c.a),
-                        Double(0),
-                        "Bond-number slope a [-] of f_c = 1 + a Bo (Eq. 2.21).");
-      const CreepRateLaw &q = defaults.creep_rate_law;
-      prm.declare_entry("Creep rate exponent",
-                        number_string(q.exponent),
-                        Double(-10, 10),
-                        "Exponent n [-] of the creep rate law I*_eff = I_star (Omega / "
-                        "Omega_ref)^n (Sec. 2.4 after Eq. 2.17: I* scales with the external "
-                        "shear rate), Omega = 2 pi f the imposed rotation rate of the ring "
-                        "[rad/s]; -10..10. 0 (default): constant I* = I_star. With n != 0 the "
-                        "run must give Omega (granflow solve: the ring's Operating "
-                        "conditions/Rotation frequency; granflow rheology: "
-                        "--rotation-frequency), and I_star is the value at Omega_ref.");
-      prm.declare_entry("Creep reference rate",
-                        number_string(q.reference_rate),
-                        Double(0),
-                        "Reference rotation rate Omega_ref [rad/s] of the creep rate law (at "
-                        "which I*_eff = I_star); default 2 pi x 0.01 rev/s. Must be > 0.");
-
-      const FactorSwitches &s = defaults.switches;
-      auto                  b = [](bool x) { return std::string(x ? "true" : "false"); };
-      prm.declare_entry("Inertial correction",
-                        b(s.inertial),
-                        Bool(),
-                        "Use mu_I(I) (Eq. 2.14); false: mu_I = mu_o. 'generalized' model only.");
-      prm.declare_entry("Creep correction",
-                        b(s.creep),
-                        Bool(),
-                        "Use the creep factor f_q(I) (Eq. 2.17). 'generalized' model only.");
-      prm.declare_entry("Softness correction",
-                        b(s.softness),
-                        Bool(),
-                        "Use the softness factor f_p(p*) (Eq. 2.12). 'generalized' model only.");
-      prm.declare_entry("Surface correction",
-                        b(s.surface),
-                        Bool(),
-                        "Use the free-surface factor f_g(p_g*) (Eq. 2.16). 'generalized' model "
-                        "only.");
-      prm.declare_entry("Cohesion correction",
-                        b(s.cohesion),
-                        Bool(),
-                        "Use the cohesion factor f_c(Bo) (Eq. 2.21). 'generalized' model only; "
-                        "has no effect when Surface tension = 0 (Bo = 0).");
-    }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Volume fraction");
-    {
-      const VolumeFractionCoefficients &v = defaults.volume_fraction_coefficients;
-      prm.declare_entry("Model",
-                        enum_name(defaults.volume_fraction_model, volume_fraction_models),
-                        Selection(selection_of(volume_fraction_models)),
-                        "Volume fraction phi in the lithostatic pressure: 'constant' (the value "
-                        "below) or 'closure' (phi(I, p*, Bo) of Eq. 3.4).");
-      prm.declare_entry("Constant volume fraction",
-                        number_string(defaults.constant_volume_fraction),
-                        Double(0, 1),
-                        "phi [-] for Model = constant, 0..1 (0.6 in the thesis' "
-                        "analytic estimate, Sec. 2.7.1).");
-      prm.declare_entry("phi_o",
-                        number_string(v.phi_o),
-                        Double(0, 1),
-                        "Critical volume fraction phi_o [-] (Eq. 3.4, Table 3.2), 0..1.");
-      prm.declare_entry("I_c",
-                        number_string(v.I_c),
-                        Double(0),
-                        "Dilation inertial number I_c [-], f_I = 1 - I/I_c. Must be > 0.");
-      prm.declare_entry("p_c_star",
-                        number_string(v.p_c_star),
-                        Double(0),
-                        "Compaction pressure p_c* [-], f_p = 1 + (1+Bo)p*/p_c* (Eq. 3.2). Must "
-                        "be > 0.");
-      prm.declare_entry("Bo_c",
-                        number_string(v.Bo_c),
-                        Double(0),
-                        "Limiting Bond number Bo_c [-] of f_c = 1 - (Bo/Bo_c)^alpha_phi "
-                        "(Eq. 3.3). Must be > 0.");
-      prm.declare_entry("alpha_phi",
-                        number_string(v.alpha_phi),
-                        Double(0),
-                        "Bond exponent alpha_phi [-] (Eq. 3.3). Must be > 0.");
-    }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Regularization");
-    {
-      const Regularization &r = defaults.regularization;
-      prm.declare_entry("Strain rate floor",
-                        number_string(r.strain_rate_floor),
-                        Double(0),
-                        "gdot_0 [1/s] in gdot_reg = sqrt(gdot^2 + gdot_0^2): bounds eta_s where "
-                        "the material is static. Must be > 0.");
-      prm.declare_entry("Pressure floor",
-                        number_string(r.pressure_floor),
-                        Double(0),
-                        "p_min [Pa]: the rheology uses max(p, p_min), so I and Bo stay finite at "
-                        "the free surface. Must be > 0.");
-      prm.declare_entry("Minimum viscosity",
-                        number_string(r.viscosity_min),
-                        Double(0),
-                        "Lower bound eta_min of eta_s [Pa s]. Must be > 0.");
-      prm.declare_entry("Maximum viscosity",
-                        number_string(r.viscosity_max),
-                        Double(0),
-                        "Upper bound eta_max of eta_s [Pa s]. Must exceed the minimum.");
-    }
-    prm.leave_subsection();
-  }
-  prm.leave_subsection();
+  declare_entries<RheologyParameters>(prm);
 }
 
 
 
 void RheologyParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
-  prm.enter_subsection("Rheology");
-  {
-    model = prm.get("Model");
-    // The Selection already limits Model to these names; the check keeps a law removed from
-    // the registry after the entry was declared from becoming a silent fallback later.
-    if (model != nonlocal_model && !is_registered_friction_law(model))
-      throw InputError("Parameter 'Rheology/Model' = '" + model +
-                       "' is not one of the allowed values: " + model_selection() + ".");
-
-    prm.enter_subsection("Nonlocal");
-    {
-      nonlocal.local_law = prm.get("Local law");
-      nonlocal.mu_s      = prm.get_double("mu_s");
-      nonlocal.mu_2      = prm.get_double("mu_2");
-      nonlocal.I_0       = prm.get_double("I_0");
-      nonlocal.A         = prm.get_double("A");
-    }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Material");
-    {
-      material.particle_diameter = prm.get_double("Particle diameter");
-      material.particle_density  = prm.get_double("Particle density");
-      material.contact_stiffness = prm.get_double("Contact stiffness");
-      material.gravity           = prm.get_double("Gravity");
-      material.surface_tension   = prm.get_double("Surface tension");
-      material.contact_angle     = prm.get_double("Contact angle") * M_PI / 180.0;
-    }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Friction");
-    {
-      friction.mu_o                 = prm.get_double("mu_o");
-      friction.mu_inf               = prm.get_double("mu_inf");
-      friction.I_o                  = prm.get_double("I_o");
-      friction.I_star               = prm.get_double("I_star");
-      friction.alpha1               = prm.get_double("alpha1");
-      friction.p_o_star             = prm.get_double("p_o_star");
-      friction.beta                 = prm.get_double("beta");
-      friction.a_prime              = prm.get_double("a_prime");
-      friction.p_go_star            = prm.get_double("p_go_star");
-      friction.a                    = prm.get_double("a");
-      creep_rate_law.exponent       = prm.get_double("Creep rate exponent");
-      creep_rate_law.reference_rate = prm.get_double("Creep reference rate");
-      switches.inertial             = prm.get_bool("Inertial correction");
-      switches.creep                = prm.get_bool("Creep correction");
-      switches.softness             = prm.get_bool("Softness correction");
-      switches.surface              = prm.get_bool("Surface correction");
-      switches.cohesion             = prm.get_bool("Cohesion correction");
-    }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Volume fraction");
-    {
-      volume_fraction_model =
-          parse_enum("Rheology/Volume fraction/Model", prm.get("Model"), volume_fraction_models);
-      constant_volume_fraction               = prm.get_double("Constant volume fraction");
-      volume_fraction_coefficients.phi_o     = prm.get_double("phi_o");
-      volume_fraction_coefficients.I_c       = prm.get_double("I_c");
-      volume_fraction_coefficients.p_c_star  = prm.get_double("p_c_star");
-      volume_fraction_coefficients.Bo_c      = prm.get_double("Bo_c");
-      volume_fraction_coefficients.alpha_phi = prm.get_double("alpha_phi");
-    }
-    prm.leave_subsection();
-
-    prm.enter_subsection("Regularization");
-    {
-      regularization.strain_rate_floor = prm.get_double("Strain rate floor");
-      regularization.pressure_floor    = prm.get_double("Pressure floor");
-      regularization.viscosity_min     = prm.get_double("Minimum viscosity");
-      regularization.viscosity_max     = prm.get_double("Maximum viscosity");
-    }
-    prm.leave_subsection();
-  }
-  prm.leave_subsection();
+  parse_entries(prm, *this);
+  // The Selection already limits Model to these names; the check keeps a law removed from
+  // the registry after the entry was declared from becoming a silent fallback later.
+  if (model != nonlocal_model && !is_registered_friction_law(model))
+    throw InputError("Parameter 'Rheology/Model' = '" + model +
+                     "' is not one of the allowed values: " + model_selection() + ".");
 
   // Cross-parameter checks: strict positivity the Double patterns cannot express.
   require_positive(material.particle_diameter, "Material/Particle diameter");

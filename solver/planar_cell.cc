@@ -1,6 +1,7 @@
 #include "solver/planar_cell.h"
 
 #include "core/input_error.h"
+#include "core/parameter_entries.h"
 #include "core/parameter_helpers.h"
 #include "solver/planar_mesh.h"
 #include "solver/split_bottom_mesh.h"
@@ -20,43 +21,47 @@ namespace granflow::solver
 
 
 
+// Every entry once: declare_parameters and parse_parameters both run this list (found by
+// argument-dependent lookup from core/parameter_entries.h).
+template <class Entries>
+static void entries(Entries &e, PlanarCellGeometry &p)
+{
+  using namespace dealii::Patterns;
+  e.enter("Planar cell");
+  {
+    e("Width",
+      p.width,
+      Double(),
+      "Cell = planar: width L_x of the linear split-bottom cell across the split "
+      "[m]; the material fills -L_x/2 < x < L_x/2 (Table 6.1: 30 d). Must be > 0.");
+    e("Height",
+      p.height,
+      Double(),
+      "Cell = planar: filling height H [m]; flat free surface at z = H (Table 6.1: "
+      "8 d). Must be > 0.");
+    e("Wall velocity",
+      p.wall_velocity,
+      Double(),
+      "Cell = planar: relative velocity v of the two 'L' shapes [m/s]; the bottom "
+      "x < 0 and the wall x = -L_x/2 move with v_y = -v/2, the bottom x > 0 and "
+      "the wall x = +L_x/2 with +v/2 (Fig. 6.1; Table 6.1: 0.036 sqrt(d g)). "
+      "Must be > 0.");
+  }
+  e.leave();
+}
+
+
+
 void PlanarCellGeometry::declare_parameters(dealii::ParameterHandler &prm)
 {
-  const PlanarCellGeometry d;
-  prm.enter_subsection("Planar cell");
-  {
-    prm.declare_entry("Width",
-                      number_string(d.width),
-                      dealii::Patterns::Double(),
-                      "Cell = planar: width L_x of the linear split-bottom cell across the split "
-                      "[m]; the material fills -L_x/2 < x < L_x/2 (Table 6.1: 30 d). Must be > 0.");
-    prm.declare_entry("Height",
-                      number_string(d.height),
-                      dealii::Patterns::Double(),
-                      "Cell = planar: filling height H [m]; flat free surface at z = H (Table 6.1: "
-                      "8 d). Must be > 0.");
-    prm.declare_entry("Wall velocity",
-                      number_string(d.wall_velocity),
-                      dealii::Patterns::Double(),
-                      "Cell = planar: relative velocity v of the two 'L' shapes [m/s]; the bottom "
-                      "x < 0 and the wall x = -L_x/2 move with v_y = -v/2, the bottom x > 0 and "
-                      "the wall x = +L_x/2 with +v/2 (Fig. 6.1; Table 6.1: 0.036 sqrt(d g)). "
-                      "Must be > 0.");
-  }
-  prm.leave_subsection();
+  declare_entries<PlanarCellGeometry>(prm);
 }
 
 
 
 void PlanarCellGeometry::parse_parameters(dealii::ParameterHandler &prm)
 {
-  prm.enter_subsection("Planar cell");
-  {
-    width         = prm.get_double("Width");
-    height        = prm.get_double("Height");
-    wall_velocity = prm.get_double("Wall velocity");
-  }
-  prm.leave_subsection();
+  parse_entries(prm, *this);
   validate();
 }
 

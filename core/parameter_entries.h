@@ -66,6 +66,18 @@ public:
     prm.declare_entry(name, default_text, pattern, doc);
   }
 
+  /** @brief A comma-separated list of names, default "a, b, ...". */
+  void operator()(const std::string                   &name,
+                  const std::vector<std::string>      &values,
+                  const dealii::Patterns::PatternBase &pattern,
+                  const std::string                   &doc)
+  {
+    std::string list;
+    for (const auto &x : values)
+      list += (list.empty() ? "" : ", ") + x;
+    prm.declare_entry(name, list, pattern, doc);
+  }
+
   /** @brief A list of numbers, default "x0, x1, ...". */
   void operator()(const std::string                   &name,
                   const std::vector<double>           &values,
@@ -142,6 +154,15 @@ public:
                   Read &&read)
   {
     read(prm.get(path, name));
+  }
+
+  /** @brief The non-empty items, trimmed (split_list). */
+  void operator()(const std::string        &name,
+                  std::vector<std::string> &values,
+                  const dealii::Patterns::PatternBase &,
+                  const std::string &)
+  {
+    values = split_list(prm.get(path, name));
   }
 
   void operator()(const std::string   &name,

@@ -2,6 +2,7 @@
 
 #include "core/build_info.h"
 #include "core/input_error.h"
+#include "core/parameter_entries.h"
 #include "core/parameter_helpers.h"
 #include "core/run_directory.h"
 
@@ -25,12 +26,6 @@ namespace granflow::calibration
 {
 namespace
 {
-using dealii::Patterns::Anything;
-using dealii::Patterns::Bool;
-using dealii::Patterns::Double;
-using dealii::Patterns::FileName;
-using dealii::Patterns::List;
-
 nlohmann::json finite_or_null(const double x)
 {
   return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr);
@@ -162,181 +157,147 @@ RunData read_run(const std::string &dir)
 
 
 
+// Every entry once: declare_parameters and parse_parameters both run this list (found by
+// argument-dependent lookup from core/parameter_entries.h). Nonlocal fit is its own block.
+template <class Entries>
+static void entries(Entries &e, CalibrationParameters &p)
+{
+  using namespace dealii::Patterns;
+  e.enter("Input");
+  {
+    e("Dry runs",
+      p.dry_runs,
+      List(Anything()),
+      "Output directories of 'granflow cg' for dry runs (each with "
+      "cg_fields.csv and cg_summary.json), comma-separated.");
+    e("Wet runs",
+      p.wet_runs,
+      List(Anything()),
+      "Output directories of 'granflow cg' for wet (cohesive) runs; used for "
+      "f_c (Eq. 2.21) and Mohr-Coulomb (Eq. 4.17).");
+    e("Band run",
+      p.band_run,
+      Anything(),
+      "Run whose bands go to dem_shear_band.csv; empty: the first dry run (else "
+      "the first wet run).");
+  }
+  e.leave();
+
+  e.enter("Selection");
+  {
+    e("r min",
+      p.fits.selection.r_min,
+      Double(0),
+      "Inner wall cut-off r_min [m] "
+      "(Sec. 2.2.4: 0.045).");
+    e("r max", p.fits.selection.r_max, Double(0), "Outer wall cut-off r_max [m] (0.105).");
+    e("z min", p.fits.selection.z_min, Double(), "Bottom cut-off z_min [m] (0.004).");
+    e("z max", p.fits.selection.z_max, Double(), "Free-surface cut-off z_max [m] (0.035).");
+    e("Centre fraction",
+      p.fits.selection.centre_fraction,
+      Double(0, 1),
+      "Band centre: gdot > this times gdot_max(z) (0.8).");
+    e("Tail fraction",
+      p.fits.selection.tail_fraction,
+      Double(0, 1),
+      "Critical state incl. tails: gdot > this times gdot_max(z) (0.1).");
+    e("Minimum volume fraction",
+      p.fits.selection.min_volume_fraction,
+      Double(0, 1),
+      "Nodes with a smaller solid fraction are ignored.");
+  }
+  e.leave();
+
+  e.enter("Fits");
+  {
+    e("Softness minimum pg_star",
+      p.fits.softness_min_pg_star,
+      Double(0),
+      "f_p (Eq. 2.12) is fitted on band-centre data with p_g* above this (4).");
+    e("Fit softness exponent",
+      p.fits.fit_softness_exponent,
+      Bool(),
+      "Also fit beta of f_p; the thesis keeps 0.5 (too small a p* range).");
+    e("mu_I minimum pg_star",
+      p.fits.mu_I_min_pg_star,
+      Double(0),
+      "mu_I (Eq. 2.14) is fitted on band-centre data with p_g* above this.");
+    e("Creep minimum p_star",
+      p.fits.creep_min_p_star,
+      Double(0),
+      "f_q (Eq. 2.17) is fitted on the tails with p* above this (Fig. 2.7: "
+      "0.003).");
+    e("Mohr-Coulomb minimum pg_star",
+      p.fits.mohr_coulomb_min_pg_star,
+      Double(0),
+      "tau = mu p + c (Eq. 4.17) on band-centre data with p_g* above this.");
+    e("Joint refinement",
+      p.fits.joint_refinement,
+      Bool(),
+      "After the sequential fits, refine all determined dry coefficients "
+      "together with the full law (Eq. 2.22) on all critical-state data.");
+    e("Maximum relative error",
+      p.fits.options.max_relative_error,
+      Double(0),
+      "A coefficient with a larger relative standard error counts as not "
+      "determined and keeps its thesis value.");
+  }
+  e.leave();
+
+  e.enter("Shear band");
+  {
+    e("r min",
+      p.band_r_min,
+      Double(0),
+      "Radial range of the erf fits [m]; r max <= r min: "
+      "the whole grid.");
+    e("r max", p.band_r_max, Double(0), "See 'r min' [m].");
+    e("z min",
+      p.band_z_min,
+      Double(),
+      "Height range of the W(z) fit (Eq. 2.34) [m]; "
+      "z max <= z min: (0, H].");
+    e("z max", p.band_z_max, Double(), "See 'z min' [m].");
+  }
+  e.leave();
+
+  e.enter("Output");
+  {
+    e("Directory",
+      p.output_directory,
+      FileName(),
+      "Output directory (relative to the working directory).");
+    e("Plot",
+      p.plot,
+      Bool(),
+      "Plot each fit with its data (PNG, needs Python 3 with matplotlib; "
+      "skipped with a warning otherwise).");
+    e("Python", p.python, FileName(), "Python interpreter for plots.");
+    e("Plot script",
+      p.plot_script,
+      FileName(),
+      "Plot script; empty: plot_calibration.py of granflow's scripts (the "
+      "installed ones, or scripts/ of the source tree; GRANFLOW_SCRIPTS_DIR "
+      "overrides).");
+  }
+  e.leave();
+}
+
+
+
 void CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
-  const SelectionSettings s;
-  const FitSettings       f;
-  prm.enter_subsection("Input");
-  {
-    prm.declare_entry("Dry runs",
-                      "",
-                      List(Anything()),
-                      "Output directories of 'granflow cg' for dry runs (each with "
-                      "cg_fields.csv and cg_summary.json), comma-separated.");
-    prm.declare_entry("Wet runs",
-                      "",
-                      List(Anything()),
-                      "Output directories of 'granflow cg' for wet (cohesive) runs; used for "
-                      "f_c (Eq. 2.21) and Mohr-Coulomb (Eq. 4.17).");
-    prm.declare_entry("Band run",
-                      "",
-                      Anything(),
-                      "Run whose bands go to dem_shear_band.csv; empty: the first dry run (else "
-                      "the first wet run).");
-  }
-  prm.leave_subsection();
-
-  prm.enter_subsection("Selection");
-  {
-    prm.declare_entry("r min",
-                      number_string(s.r_min, 10),
-                      Double(0),
-                      "Inner wall cut-off r_min [m] "
-                      "(Sec. 2.2.4: 0.045).");
-    prm.declare_entry(
-        "r max", number_string(s.r_max, 10), Double(0), "Outer wall cut-off r_max [m] (0.105).");
-    prm.declare_entry(
-        "z min", number_string(s.z_min, 10), Double(), "Bottom cut-off z_min [m] (0.004).");
-    prm.declare_entry(
-        "z max", number_string(s.z_max, 10), Double(), "Free-surface cut-off z_max [m] (0.035).");
-    prm.declare_entry("Centre fraction",
-                      number_string(s.centre_fraction, 10),
-                      Double(0, 1),
-                      "Band centre: gdot > this times gdot_max(z) (0.8).");
-    prm.declare_entry("Tail fraction",
-                      number_string(s.tail_fraction, 10),
-                      Double(0, 1),
-                      "Critical state incl. tails: gdot > this times gdot_max(z) (0.1).");
-    prm.declare_entry("Minimum volume fraction",
-                      number_string(s.min_volume_fraction, 10),
-                      Double(0, 1),
-                      "Nodes with a smaller solid fraction are ignored.");
-  }
-  prm.leave_subsection();
-
-  prm.enter_subsection("Fits");
-  {
-    prm.declare_entry("Softness minimum pg_star",
-                      number_string(f.softness_min_pg_star, 10),
-                      Double(0),
-                      "f_p (Eq. 2.12) is fitted on band-centre data with p_g* above this (4).");
-    prm.declare_entry("Fit softness exponent",
-                      "false",
-                      Bool(),
-                      "Also fit beta of f_p; the thesis keeps 0.5 (too small a p* range).");
-    prm.declare_entry("mu_I minimum pg_star",
-                      number_string(f.mu_I_min_pg_star, 10),
-                      Double(0),
-                      "mu_I (Eq. 2.14) is fitted on band-centre data with p_g* above this.");
-    prm.declare_entry("Creep minimum p_star",
-                      number_string(f.creep_min_p_star, 10),
-                      Double(0),
-                      "f_q (Eq. 2.17) is fitted on the tails with p* above this (Fig. 2.7: "
-                      "0.003).");
-    prm.declare_entry("Mohr-Coulomb minimum pg_star",
-                      number_string(f.mohr_coulomb_min_pg_star, 10),
-                      Double(0),
-                      "tau = mu p + c (Eq. 4.17) on band-centre data with p_g* above this.");
-    prm.declare_entry("Joint refinement",
-                      "true",
-                      Bool(),
-                      "After the sequential fits, refine all determined dry coefficients "
-                      "together with the full law (Eq. 2.22) on all critical-state data.");
-    prm.declare_entry("Maximum relative error",
-                      number_string(f.options.max_relative_error, 10),
-                      Double(0),
-                      "A coefficient with a larger relative standard error counts as not "
-                      "determined and keeps its thesis value.");
-  }
-  prm.leave_subsection();
-
-  prm.enter_subsection("Shear band");
-  {
-    prm.declare_entry("r min",
-                      "0",
-                      Double(0),
-                      "Radial range of the erf fits [m]; r max <= r min: "
-                      "the whole grid.");
-    prm.declare_entry("r max", "0", Double(0), "See 'r min' [m].");
-    prm.declare_entry("z min",
-                      "0",
-                      Double(),
-                      "Height range of the W(z) fit (Eq. 2.34) [m]; "
-                      "z max <= z min: (0, H].");
-    prm.declare_entry("z max", "0", Double(), "See 'z min' [m].");
-  }
-  prm.leave_subsection();
-
+  declare_entries<CalibrationParameters>(prm, 10);
   NonlocalFitParameters::declare_parameters(prm);
-
-  prm.enter_subsection("Output");
-  {
-    prm.declare_entry("Directory",
-                      CalibrationParameters().output_directory,
-                      FileName(),
-                      "Output directory (relative to the working directory).");
-    prm.declare_entry("Plot",
-                      "true",
-                      Bool(),
-                      "Plot each fit with its data (PNG, needs Python 3 with matplotlib; "
-                      "skipped with a warning otherwise).");
-    prm.declare_entry("Python", "/usr/bin/python3", FileName(), "Python interpreter for plots.");
-    prm.declare_entry("Plot script",
-                      "",
-                      FileName(),
-                      "Plot script; empty: plot_calibration.py of granflow's scripts (the "
-                      "installed ones, or scripts/ of the source tree; GRANFLOW_SCRIPTS_DIR "
-                      "overrides).");
-  }
-  prm.leave_subsection();
 }
 
 
 
 void CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
-  prm.enter_subsection("Input");
-  dry_runs = split_list(prm.get("Dry runs"));
-  wet_runs = split_list(prm.get("Wet runs"));
-  band_run = prm.get("Band run");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Selection");
-  SelectionSettings &s  = fits.selection;
-  s.r_min               = prm.get_double("r min");
-  s.r_max               = prm.get_double("r max");
-  s.z_min               = prm.get_double("z min");
-  s.z_max               = prm.get_double("z max");
-  s.centre_fraction     = prm.get_double("Centre fraction");
-  s.tail_fraction       = prm.get_double("Tail fraction");
-  s.min_volume_fraction = prm.get_double("Minimum volume fraction");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Fits");
-  fits.softness_min_pg_star       = prm.get_double("Softness minimum pg_star");
-  fits.fit_softness_exponent      = prm.get_bool("Fit softness exponent");
-  fits.mu_I_min_pg_star           = prm.get_double("mu_I minimum pg_star");
-  fits.creep_min_p_star           = prm.get_double("Creep minimum p_star");
-  fits.mohr_coulomb_min_pg_star   = prm.get_double("Mohr-Coulomb minimum pg_star");
-  fits.joint_refinement           = prm.get_bool("Joint refinement");
-  fits.options.max_relative_error = prm.get_double("Maximum relative error");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Shear band");
-  band_r_min = prm.get_double("r min");
-  band_r_max = prm.get_double("r max");
-  band_z_min = prm.get_double("z min");
-  band_z_max = prm.get_double("z max");
-  prm.leave_subsection();
-
+  parse_entries(prm, *this);
   nonlocal_fit.parse_parameters(prm);
-
-  prm.enter_subsection("Output");
-  output_directory = prm.get("Directory");
-  plot             = prm.get_bool("Plot");
-  python           = prm.get("Python");
-  plot_script      = prm.get("Plot script");
-  prm.leave_subsection();
+  const SelectionSettings &s = fits.selection;
 
   if (dry_runs.empty() && wet_runs.empty())
     throw InputError("Parameters 'Input/Dry runs' and 'Input/Wet runs' are both empty: give at "

@@ -10,18 +10,7 @@
 #   cmake -DGRANFLOW=... -DGENERATOR=... -DSOURCE_DIR=... -DWORK=... -P nonlocal_fit_test.cmake
 cmake_minimum_required(VERSION 3.19) # string(JSON)
 
-function(run_step name)
-  string(TIMESTAMP t0 "%s")
-  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY ${WORK}
-    RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(TIMESTAMP t1 "%s")
-  math(EXPR dt "${t1} - ${t0}")
-  if(NOT code EQUAL 0)
-    message(FATAL_ERROR "${name} failed (exit ${code})\n${out}\n${err}")
-  endif()
-  message(STATUS "${name}: ok in ${dt} s")
-  set(step_output "${out}" PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_step.cmake)
 
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})

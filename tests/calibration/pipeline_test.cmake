@@ -30,17 +30,7 @@ set(W_low 0.0011)     # d / 2
 set(W_high 0.015)     # R_s - R_i
 set(five_halves 0.0308) # R_s (1 - (H/R_s)^(5/2)) = 30.8 mm
 
-function(run_step name)
-  string(TIMESTAMP t0 "%s")
-  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY ${WORK}
-    RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  string(TIMESTAMP t1 "%s")
-  math(EXPR dt "${t1} - ${t0}")
-  if(NOT code EQUAL 0)
-    message(FATAL_ERROR "${name} failed (exit ${code})\n${out}\n${err}")
-  endif()
-  message(STATUS "${name}: ok in ${dt} s")
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/run_step.cmake)
 
 # a finite decimal number (rejects nan, inf, null and empty)
 set(number_re "^[-+]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?$")

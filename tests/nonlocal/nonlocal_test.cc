@@ -219,17 +219,25 @@ int main(int argc, char **argv)
   return RUN_ALL_TESTS();
 }
 
-TEST(NonlocalSplitBottom, JacobianAgainstFiniteDifferences)
+/** @brief parameter_files/split_bottom_nonlocal.prm declared and read into @p prm, parsed. */
+static granflow::solver::SolverParameters read_shipped_nonlocal(dealii::ParameterHandler &prm,
+                                                                ParameterInput           &input)
 {
-  ParameterInput input;
   input.parameter_file =
       std::string(GRANFLOW_SOURCE_DIR) + "/parameter_files/split_bottom_nonlocal.prm";
-  dealii::ParameterHandler prm;
   declare_nonlocal_solve_parameters(prm);
   read_parameters(prm, input);
   granflow::solver::SolverParameters p;
   p.parse_parameters(prm);
-  p.mesh.split_refinements = 0;
+  return p;
+}
+
+TEST(NonlocalSplitBottom, JacobianAgainstFiniteDifferences)
+{
+  ParameterInput                     input;
+  dealii::ParameterHandler           prm;
+  granflow::solver::SolverParameters p = read_shipped_nonlocal(prm, input);
+  p.mesh.split_refinements             = 0;
   NonlocalSolverParameters np;
   np.parse_parameters(prm);
   FluidityFloors floors = fluidity_floors(p.rheology, np);
@@ -263,16 +271,11 @@ TEST(NonlocalSplitBottom, JacobianAgainstFiniteDifferences)
 TEST(NonlocalSplitBottom, BandWidthMeshConvergence)
 {
   // Three uniformly refined meshes: W (surface and mid-height) within 5 % of the finest.
-  ParameterInput input;
-  input.parameter_file =
-      std::string(GRANFLOW_SOURCE_DIR) + "/parameter_files/split_bottom_nonlocal.prm";
-  dealii::ParameterHandler prm;
-  declare_nonlocal_solve_parameters(prm);
-  read_parameters(prm, input);
-  granflow::solver::SolverParameters p;
-  p.parse_parameters(prm);
-  p.output.write_fields = false;
-  p.output.quiet        = true;
+  ParameterInput                     input;
+  dealii::ParameterHandler           prm;
+  granflow::solver::SolverParameters p = read_shipped_nonlocal(prm, input);
+  p.output.write_fields                = false;
+  p.output.quiet                       = true;
   std::vector<double> w_surface, w_mid, rc_surface, torque;
   for (unsigned int level = 0; level < 3; ++level)
   {

@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 #include <string>
@@ -32,6 +33,41 @@ namespace
 {
 const std::string source_dir = GRANFLOW_SOURCE_DIR;
 const std::string output_dir = GRANFLOW_TEST_OUTPUT_DIR;
+
+/** @brief A coarse generated mesh: @p radial x @p vertical cells, @p split refinements at R_s. */
+MeshParameters
+coarse_mesh(const unsigned int radial, const unsigned int vertical, const unsigned int split)
+{
+  MeshParameters m;
+  m.radial_cells      = radial;
+  m.vertical_cells    = vertical;
+  m.split_refinements = split;
+  return m;
+}
+
+/** @brief u_theta of the ring at @p f rev/s: 2 pi f r on the outer wall and bottom r > R_s. */
+std::function<double(const dealii::Point<2> &)> ring_wall_velocity(const CellGeometry &g,
+                                                                   const double        f)
+{
+  const double R_s = g.split_radius;
+  return [=](const dealii::Point<2> &x)
+  {
+    if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
+      return 2.0 * M_PI * f * x[0];
+    return 0.0;
+  };
+}
+
+/** @brief Carreau shear thinning eta = (1 + (gdot/gc)^2)^((n-1)/2) with its gdot derivative. */
+ViscosityFunction carreau(const double gc, const double power)
+{
+  return [=](const double gdot, double, const dealii::Point<2> &, double)
+  {
+    const double s = 1.0 + (gdot / gc) * (gdot / gc);
+    const double e = std::pow(s, 0.5 * (power - 1.0));
+    return ViscosityValue{e, e * (power - 1.0) / s * gdot / (gc * gc)};
+  };
+}
 
 /** The split-bottom parameters of @p file with @p overrides; output in the build tree. */
 struct Case
@@ -242,11 +278,8 @@ TEST(SwirlSolver, ManufacturedVariableViscosityConverges)
 // equals the finite-difference derivative of the residual, and Newton converges quadratically.
 TEST(SwirlSolver, JacobianAndQuadraticConvergence)
 {
-  CellGeometry   g;
-  MeshParameters m;
-  m.radial_cells      = 24;
-  m.vertical_cells    = 8;
-  m.split_refinements = 2;
+  CellGeometry              g;
+  const MeshParameters      m = coarse_mesh(24, 8, 2);
   NonlinearSolverParameters n;
   n.picard_iterations        = 2;
   n.continuation_start_floor = 0.0;
@@ -254,24 +287,9 @@ TEST(SwirlSolver, JacobianAndQuadraticConvergence)
   LinearSolverParameters l;
   l.relative_tolerance = 1e-12;
   SwirlSolver  solver(MPI_COMM_WORLD, g, m, n, l, true);
-  const double f = 0.01, R_s = g.split_radius;
-  solver.set_boundary_velocity(
-      [=](const dealii::Point<2> &x)
-      {
-        if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
-          return 2.0 * M_PI * f * x[0];
-        return 0.0;
-      },
-      {0, 1, 2, 3});
-  const double gc = 0.01, power = 0.3;
-  solver.set_viscosity(
-      [=](const double gdot, double, const dealii::Point<2> &, double)
-      {
-        const double s = 1.0 + (gdot / gc) * (gdot / gc);
-        const double e = std::pow(s, 0.5 * (power - 1.0));
-        return ViscosityValue{e, e * (power - 1.0) / s * gdot / (gc * gc)};
-      },
-      1e-4);
+  const double f = 0.01;
+  solver.set_boundary_velocity(ring_wall_velocity(g, f), {0, 1, 2, 3});
+  solver.set_viscosity(carreau(0.01, 0.3), 1e-4);
   solver.make_mesh();
   const SolveStatistics stats = solver.solve();
 
@@ -305,11 +323,8 @@ TEST(SwirlSolver, JacobianAndQuadraticConvergence)
 // viscosity bounds are part of the law; away from the clipping the derivative is exact).
 TEST(SplitBottom, RheologyJacobianMatchesFiniteDifference)
 {
-  CellGeometry   g;
-  MeshParameters m;
-  m.radial_cells      = 24;
-  m.vertical_cells    = 8;
-  m.split_refinements = 1;
+  CellGeometry                 g;
+  const MeshParameters         m = coarse_mesh(24, 8, 1);
   NonlinearSolverParameters    n;
   LinearSolverParameters       l;
   SwirlSolver                  solver(MPI_COMM_WORLD, g, m, n, l, true);
@@ -317,15 +332,7 @@ TEST(SplitBottom, RheologyJacobianMatchesFiniteDifference)
   rheology::Regularization     reg = rh.regularization;
   reg.strain_rate_floor            = 1e-2;
   const rheology::ShearViscosity visc(rh.material, rh.create_friction_law(), reg);
-  const double                   f = 0.01, R_s = g.split_radius;
-  solver.set_boundary_velocity(
-      [=](const dealii::Point<2> &x)
-      {
-        if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
-          return 2.0 * M_PI * f * x[0];
-        return 0.0;
-      },
-      {0, 1, 2, 3});
+  solver.set_boundary_velocity(ring_wall_velocity(g, 0.01), {0, 1, 2, 3});
   solver.set_viscosity(
       [&](const double gdot, const double p, const dealii::Point<2> &, double)
       {
@@ -352,11 +359,8 @@ TEST(SplitBottom, RheologyJacobianMatchesFiniteDifference)
 // mis-signed term of the linearization gives a relative difference of order 1e-2 or more.
 TEST(FullSolver, JacobianMatchesFiniteDifference)
 {
-  CellGeometry   g;
-  MeshParameters m;
-  m.radial_cells      = 12;
-  m.vertical_cells    = 4;
-  m.split_refinements = 1;
+  CellGeometry              g;
+  const MeshParameters      m = coarse_mesh(12, 4, 1);
   NonlinearSolverParameters n;
   n.picard_iterations        = 2;
   n.continuation_start_floor = 0.0;
@@ -365,25 +369,9 @@ TEST(FullSolver, JacobianMatchesFiniteDifference)
   LinearSolverParameters l;
   l.relative_tolerance = 1e-12;
   FullSolver   solver(MPI_COMM_WORLD, g, m, n, l, true);
-  const double f = 0.5, R_s = g.split_radius;
-  solver.set_boundary_velocity(
-      [=](const dealii::Point<2> &x)
-      {
-        if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
-          return 2.0 * M_PI * f * x[0];
-        return 0.0;
-      },
-      {0, 1, 2, 3},
-      {4});
-  const double gc = 0.01, power = 0.3;
-  solver.set_viscosity(
-      [=](const double gdot, double, const dealii::Point<2> &, double)
-      {
-        const double s = 1.0 + (gdot / gc) * (gdot / gc);
-        const double e = std::pow(s, 0.5 * (power - 1.0));
-        return ViscosityValue{e, e * (power - 1.0) / s * gdot / (gc * gc), 0.0};
-      },
-      1e-4);
+  const double f = 0.5;
+  solver.set_boundary_velocity(ring_wall_velocity(g, f), {0, 1, 2, 3}, {4});
+  solver.set_viscosity(carreau(0.01, 0.3), 1e-4);
   solver.set_pressure([&](const double z) { return 9.81 * 1200 * (0.04 - z); }, false);
   solver.set_density(1200.0);
   solver.make_mesh();

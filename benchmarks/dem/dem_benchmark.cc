@@ -199,32 +199,26 @@ int main(int argc, char **argv)
                    "pairs in list %zu, contacts %llu\n",
                    e.pairs.size(),
                    (unsigned long long)e.energy().contacts);
+      char liquid[160] = "";
       if (wet)
-        std::printf("granflow-wet threads=%u atoms=%zu bridges=%zu formations=%llu ruptures=%llu "
-                    "steps=%ld list_builds=%llu state=%016llx cpu=%.3f s wall=%.3f s "
-                    "particle_steps_per_s=%.4g\n",
-                    threads,
-                    e.size(),
-                    bridges,
-                    (unsigned long long)events.formations,
-                    (unsigned long long)events.ruptures,
-                    steps,
-                    (unsigned long long)(e.n_list_builds() - builds_before),
-                    state_hash(e),
-                    cpu,
-                    wall,
-                    double(e.size()) * steps / wall);
-      else
-        std::printf("granflow threads=%u atoms=%zu steps=%ld list_builds=%llu state=%016llx "
-                    "cpu=%.3f s wall=%.3f s particle_steps_per_s=%.4g\n",
-                    threads,
-                    e.size(),
-                    steps,
-                    (unsigned long long)(e.n_list_builds() - builds_before),
-                    state_hash(e),
-                    cpu,
-                    wall,
-                    double(e.size()) * steps / wall);
+        std::snprintf(liquid,
+                      sizeof liquid,
+                      " bridges=%zu formations=%llu ruptures=%llu",
+                      bridges,
+                      (unsigned long long)events.formations,
+                      (unsigned long long)events.ruptures);
+      std::printf("%s threads=%u atoms=%zu%s steps=%ld list_builds=%llu state=%016llx cpu=%.3f s "
+                  "wall=%.3f s particle_steps_per_s=%.4g\n",
+                  wet ? "granflow-wet" : "granflow",
+                  threads,
+                  e.size(),
+                  liquid,
+                  steps,
+                  (unsigned long long)(e.n_list_builds() - builds_before),
+                  state_hash(e),
+                  cpu,
+                  wall,
+                  double(e.size()) * steps / wall);
       std::fflush(stdout);
     }
   return 0;

@@ -23,18 +23,8 @@ if ! command -v lmp > /dev/null; then
   echo "  scripts/install_dependencies.sh   (Debian package lammps)" >&2
   exit 1
 fi
-cores=$(nproc)
-load=$(cut -d' ' -f1 /proc/loadavg)
-quiet=$(awk -v l="$load" -v c="$cores" 'BEGIN {print (l <= 0.5 * c) ? 1 : 0}')
-echo "uptime before: $(uptime)"
-if [ "$quiet" != 1 ]; then
-  if [ "${FORCE:-0}" != 1 ]; then
-    echo "run_benchmark: load average $load on $cores cores exceeds 0.5 per core: the numbers" >&2
-    echo "would not be those of a quiet machine. Wait, or run with FORCE=1 (marked LOADED)." >&2
-    exit 3
-  fi
-  echo "WARNING: LOADED MACHINE (load average $load on $cores cores): not a quiet measurement"
-fi
+# shellcheck source=../require_quiet.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../require_quiet.sh"
 
 "$build/dem_benchmark" "$work" "$steps" "$repeats" | tee "$work/granflow.txt"
 cd "$work"

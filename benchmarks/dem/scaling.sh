@@ -16,18 +16,8 @@ steps=${2:-500}
 tiles=${DEM_SCALING_TILES:-"1 2 3 5 7 10 14 22 31"}
 threads=${DEM_SCALING_THREADS:-"1 2"}
 out=$(mktemp -d)
-cores=$(nproc)
-load=$(cut -d' ' -f1 /proc/loadavg)
-quiet=$(awk -v l="$load" -v c="$cores" 'BEGIN {print (l <= 0.5 * c) ? 1 : 0}')
-echo "uptime before: $(uptime)"
-if [ "$quiet" != 1 ]; then
-  if [ "${FORCE:-0}" != 1 ]; then
-    echo "scaling.sh: load average $load on $cores cores exceeds 0.5 per core: the numbers" >&2
-    echo "would not be those of a quiet machine. Wait, or run with FORCE=1 (marked LOADED)." >&2
-    exit 3
-  fi
-  echo "WARNING: LOADED MACHINE (load average $load on $cores cores): not a quiet measurement"
-fi
+# shellcheck source=../require_quiet.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../require_quiet.sh"
 for t in $threads; do
   # shellcheck disable=SC2086
   "$build/dem_scaling" "$steps" "$t" $tiles | tee -a "$out/scaling.txt"

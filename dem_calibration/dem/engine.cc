@@ -985,7 +985,7 @@ void Engine::run(const std::uint64_t n_run)
   // Per step two passes over the threads: forces, then the second half kick of this step fused
   // with the first half kick and drift of the next (one synchronisation less per step; liquid
   // events, handled serially between the two, keep them apart).
-  if (n_run > 0)
+  const auto kick_drift_pass = [&]
   {
     advance_walls();
     parallel(
@@ -997,7 +997,9 @@ void Engine::run(const std::uint64_t n_run)
             m2 = std::max(m2, kick_drift(i));
           max_move[t] = m2;
         });
-  }
+  };
+  if (n_run > 0)
+    kick_drift_pass();
   for (std::uint64_t s = 0; s < n_run; ++s)
   {
     const double moved = *std::max_element(max_move.begin(), max_move.end());
@@ -1029,18 +1031,7 @@ void Engine::run(const std::uint64_t n_run)
     ++n_steps;
     current_time = n_steps * dt; // no drift from summing dt
     if (!fuse && s + 1 < n_run)
-    {
-      advance_walls();
-      parallel(
-          [&](const unsigned int t)
-          {
-            const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
-            double            m2 = 0;
-            for (std::size_t i = begin; i < end; ++i)
-              m2 = std::max(m2, kick_drift(i));
-            max_move[t] = m2;
-          });
-    }
+      kick_drift_pass();
   }
 }
 

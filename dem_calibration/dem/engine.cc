@@ -714,6 +714,9 @@ void Engine::build_lists()
         [&](const unsigned int t)
         {
           const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+          // counted locally: the threads' entries of found/active share a cache line
+          std::size_t found_here = 0, active_here = 0;
+          bool        spans_here = false;
           for (std::size_t a = begin; a < end; ++a)
           {
             const std::uint32_t ao = old_index[a];
@@ -722,11 +725,11 @@ void Engine::build_lists()
               const Pair &o = old_pairs[q];
               if (!o.state)
                 continue;
-              ++active[t];
+              ++active_here;
               const int image = Periodicity::compose(o.image, shift[ao], shift[o.j]);
               if (image < 0)
               {
-                spans[t] = 1;
+                spans_here = true;
                 continue;
               }
               const std::uint32_t j = new_index[o.j];
@@ -738,12 +741,15 @@ void Engine::build_lists()
                   p.state  = o.state;
                   p.spring = P.transforms[shift[ao]].rotate(o.spring);
                   p.bridge = o.bridge;
-                  ++found[t];
+                  ++found_here;
                   break;
                 }
               }
             }
           }
+          found[t]  = found_here;
+          active[t] = active_here;
+          spans[t]  = spans_here;
         });
     for (unsigned int t = 0; t < n_threads; ++t)
     {

@@ -405,6 +405,92 @@ TEST(FullSolver, JacobianMatchesFiniteDifference)
 
 
 
+// The generalized law (thesis coefficients, all five factors on, creep included) in full mode, on
+// a 12 x 4 mesh of the calibration cell at 1 rev/s after 4 Newton steps, with the lithostatic and
+// with the mechanical pressure (the latter exercises d eta_s / d p). The finite-difference
+// derivative has a truncation error of order (h d(gdot) / gdot_0)^2: the law varies on the scale
+// of the strain-rate floor gdot_0 = 1e-3 1/s, and a step of 1e-6 of the velocity changes gdot by
+// ~1e-4 1/s on this mesh. So the difference is 8.8e-5 at a step of 1e-6 (the 1.7e-4 once read as
+// an inexact tangent), 8.8e-7 at 1e-7 and 8.8e-9 at 1e-8: it falls as h^2, which it does only if
+// the Newton matrix is the exact derivative. Checked by breaking the tangent: without the
+// d eta_s / d p term (mechanical pressure) the difference stays at 7.7e-7 at 1e-8 (ratio 1.07
+// from 1e-7 to 1e-8; at a step of 1e-6 it is 3.5e-5, below that of the exact tangent), with
+// d eta_s / d gdot 0.1 % too large at 4.2e-4, without it at 0.26.
+TEST(FullSolver, GeneralizedLawJacobianIsExact)
+{
+  CellGeometry g;
+  g.inner_radius   = 0.030;
+  g.split_radius   = 0.085;
+  g.outer_radius   = 0.110;
+  g.filling_height = 0.030;
+  MeshParameters m;
+  m.radial_cells      = 12;
+  m.vertical_cells    = 4;
+  m.split_refinements = 1;
+  NonlinearSolverParameters n;
+  n.picard_iterations        = 2;
+  n.continuation_start_floor = 0.0;
+  n.tolerance                = 1e-10;
+  n.max_iterations           = 4;
+  LinearSolverParameters l;
+  l.relative_tolerance               = 1e-12;
+  const double                 floor = 1e-3;
+  rheology::RheologyParameters rh; // thesis coefficients, all factors on
+  ASSERT_TRUE(rh.switches.creep && rh.switches.inertial && rh.switches.softness &&
+              rh.switches.surface && rh.switches.cohesion);
+  rh.regularization.strain_rate_floor = floor;
+  const rheology::ShearViscosity visc(rh.material, rh.create_friction_law(), rh.regularization);
+  const double                   rho = rh.material.particle_density * rh.constant_volume_fraction;
+  const double                   f = 1.0, R_s = g.split_radius, H = g.filling_height;
+  for (const bool mechanical : {false, true})
+  {
+    FullSolver solver(MPI_COMM_WORLD, g, m, n, l, true);
+    solver.set_boundary_velocity(
+        [=](const dealii::Point<2> &x)
+        {
+          if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
+            return 2.0 * M_PI * f * x[0];
+          return 0.0;
+        },
+        {0, 1, 2, 3},
+        {4});
+    solver.set_viscosity(
+        [&](const double gdot, const double p, const dealii::Point<2> &, double)
+        {
+          const auto v = visc.evaluate(gdot, p);
+          return ViscosityValue{v.eta, v.deta_dgdot, v.deta_dp};
+        },
+        floor);
+    solver.set_pressure([=](const double z) { return rh.material.gravity * rho * (H - z); },
+                        mechanical);
+    solver.set_density(rho);
+    solver.make_mesh();
+    try
+    {
+      solver.solve();
+    }
+    catch (const ComputationError &)
+    {
+      std::cout << "(not converged in 4 Newton steps, as allowed here)\n";
+    }
+    const double fd6 = solver.jacobian_check(floor, 1e-6);
+    const double fd7 = solver.jacobian_check(floor, 1e-7);
+    const double fd8 = solver.jacobian_check(floor, 1e-8);
+    std::cout << (mechanical ? "mechanical" : "lithostatic")
+              << " pressure: full-mode generalized-law Jacobian vs finite difference at steps "
+                 "1e-6, 1e-7, 1e-8: "
+              << fd6 << ", " << fd7 << ", " << fd8 << std::endl;
+    // Measured 8.8e-9 (lithostatic) and 1.7e-8 (mechanical) at 1e-8, and a ratio of 100 per
+    // decade of step (the h^2 truncation error; 50-200 allowed): an inexact tangent leaves a
+    // step-independent difference and a ratio near 1.
+    EXPECT_LT(fd8, 1e-7);
+    EXPECT_GT(fd6 / fd7, 50.0);
+    EXPECT_LT(fd6 / fd7, 200.0);
+    EXPECT_GT(fd7 / fd8, 50.0);
+  }
+}
+
+
 namespace
 {
 struct ReferenceBand

@@ -559,12 +559,21 @@ unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
   x                                                      = 0.0;
   // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence; never
   // below what the Newton criterion can see (on fine meshes the relative tolerance of the last
-  // step asks for a residual below round-off and FGMRES stagnates).
-  const double tolerance =
-      std::max({std::max(linear.relative_tolerance, std::min(1e-3, forcing)) * b.l2_norm(),
-                absolute_tolerance,
-                1e-300});
-  SolverControl control(linear.max_iterations, tolerance);
+  // step asks for a residual below round-off and FGMRES stagnates). The factor applies to each
+  // block: the continuity rows [m^3/s] are ~1e-5 of the momentum rows [N] in the l2 norm, and a
+  // tolerance relative to the whole right-hand side left the divergence of the Newton update
+  // almost unsolved (reduced by ~10 instead of 1e3): the Newton direction was then no descent
+  // direction once the strain-rate floor is low (docs/validation.md, "Calibrated prediction").
+  const double whole  = b.l2_norm();
+  const double factor = std::max({linear.relative_tolerance,
+                                  std::min(1e-3, forcing),
+                                  whole > 0.0 ? absolute_tolerance / whole : 0.0});
+  // A block whose residual is already at round-off (the continuity rows after a converged
+  // stage, 1e-19) would ask for the impossible: no block below 1e-7 of the whole.
+  double smallest = whole;
+  for (unsigned int block = 0; block < b.n_blocks(); ++block)
+    smallest = std::min(smallest, std::max(b.block(block).l2_norm(), 1e-7 * whole));
+  SolverControl control(linear.max_iterations, std::max(factor * smallest, 1e-300));
 
   LA::MPI::PreconditionAMG                 amg;
   LA::MPI::PreconditionAMG::AdditionalData data;

@@ -8,6 +8,7 @@
 #include "solver/solver_parameters.h"
 #include "solver/split_bottom_mesh.h"
 #include "solver/split_bottom_run.h"
+#include "solver/staged_viscosity.h"
 #include "solver/swirl_solver.h"
 
 #include <deal.II/base/function.h>
@@ -397,7 +398,8 @@ TEST(FullSolver, JacobianMatchesFiniteDifference)
   }
   const double fd = solver.jacobian_check(1e-4, 1e-6);
   std::cout << "full-mode Jacobian vs finite difference: relative difference " << fd << std::endl;
-  // Measured 7.9e-7 with the step relative to u (1.1e-4 when it was scaled by the whole
+  // Measured 7.9e-7 with the step relative to u (3.6e-6 since the linear tolerance applies to
+  // each block: another state after 4 steps; 1.1e-4 when it was scaled by the whole
   // solution, p_dyn included). 1e-5: a missing or mis-signed convective, hoop or
   // viscosity-derivative term is expected at 1e-2 or more of the matrix.
   EXPECT_LT(fd, 1e-5);
@@ -410,12 +412,14 @@ TEST(FullSolver, JacobianMatchesFiniteDifference)
 // with the mechanical pressure (the latter exercises d eta_s / d p). The finite-difference
 // derivative has a truncation error of order (h d(gdot) / gdot_0)^2: the law varies on the scale
 // of the strain-rate floor gdot_0 = 1e-3 1/s, and a step of 1e-6 of the velocity changes gdot by
-// ~1e-4 1/s on this mesh. So the difference is 8.8e-5 at a step of 1e-6 (the 1.7e-4 once read as
-// an inexact tangent), 8.8e-7 at 1e-7 and 8.8e-9 at 1e-8: it falls as h^2, which it does only if
-// the Newton matrix is the exact derivative. Checked by breaking the tangent: without the
-// d eta_s / d p term (mechanical pressure) the difference stays at 7.7e-7 at 1e-8 (ratio 1.07
-// from 1e-7 to 1e-8; at a step of 1e-6 it is 3.5e-5, below that of the exact tangent), with
-// d eta_s / d gdot 0.1 % too large at 4.2e-4, without it at 0.26.
+// ~1e-4 1/s on this mesh. So the difference is 5.8e-4 at a step of 1e-6 (of the kind once read
+// as an inexact tangent), 5.9e-6 at 1e-7 and 5.9e-8 at 1e-8 (lithostatic; mechanical the same
+// to two digits): it falls as h^2, which it does only if the Newton matrix is the exact
+// derivative. Checked by breaking the tangent (at the state of an earlier linear tolerance,
+// exact tangent 5.2e-8 / 6.8e-9 at 1e-8): without the d eta_s / d p term (mechanical pressure) the
+// difference stays at 4.3e-7 at 1e-8 (ratio 2.3 from 1e-7 to 1e-8; at a step of 1e-6 it is
+// 8.8e-5, below that of the exact tangent in the lithostatic case), with d eta_s / d gdot 0.1 %
+// too large at 3.3e-4 and 4.1e-4, without it at 0.074 and 0.27.
 TEST(FullSolver, GeneralizedLawJacobianIsExact)
 {
   CellGeometry g;
@@ -480,7 +484,7 @@ TEST(FullSolver, GeneralizedLawJacobianIsExact)
               << " pressure: full-mode generalized-law Jacobian vs finite difference at steps "
                  "1e-6, 1e-7, 1e-8: "
               << fd6 << ", " << fd7 << ", " << fd8 << std::endl;
-    // Measured 8.8e-9 (lithostatic) and 1.7e-8 (mechanical) at 1e-8, and a ratio of 100 per
+    // Measured 5.9e-8 (lithostatic and mechanical) at 1e-8, and a ratio of 100 per
     // decade of step (the h^2 truncation error; 50-200 allowed): an inexact tangent leaves a
     // step-independent difference and a ratio near 1.
     EXPECT_LT(fd8, 1e-7);
@@ -488,6 +492,74 @@ TEST(FullSolver, GeneralizedLawJacobianIsExact)
     EXPECT_LT(fd6 / fd7, 200.0);
     EXPECT_GT(fd7 / fd8, 50.0);
   }
+}
+
+
+
+// Full mode with the generalized law and inertia (calibration cell, 24 x 8 mesh, 0.7 rev/s,
+// rho = 1200 kg/m^3, floors 0.1 -> 1e-4 1/s) converges. The continuity rows of the residual are
+// ~1e-5 of the momentum rows in the l2 norm; with the linear tolerance relative to the whole
+// right-hand side the divergence of the Newton update was left almost unsolved and the last
+// stage stalled (60 steps, residual ratio 6.9e-6, exit as not converged). With the forcing
+// applied to each block: 22 Newton steps in all, 5 in the last stage, residual ratio 6.6e-12.
+TEST(FullSolver, GeneralizedLawWithInertiaConverges)
+{
+  CellGeometry g;
+  g.inner_radius   = 0.030;
+  g.split_radius   = 0.085;
+  g.outer_radius   = 0.110;
+  g.filling_height = 0.030;
+  MeshParameters m;
+  m.radial_cells      = 24;
+  m.vertical_cells    = 8;
+  m.split_refinements = 1;
+  NonlinearSolverParameters n;
+  n.picard_iterations        = 2;
+  n.continuation_start_floor = 0.1;
+  n.tolerance                = 1e-10;
+  n.max_iterations           = 60;
+  LinearSolverParameters l;
+  l.relative_tolerance = 1e-12;
+
+  const double                 floor = 1e-4;
+  rheology::RheologyParameters rh; // thesis coefficients, all factors on
+  rh.regularization.strain_rate_floor = floor;
+  StagedViscosity staged(rh); // one law per continuation stage, as the solve command does
+  const double    rho = rh.material.particle_density * rh.constant_volume_fraction;
+  const double    f = 0.7, R_s = g.split_radius, H = g.filling_height;
+  FullSolver      solver(MPI_COMM_WORLD, g, m, n, l, true);
+  solver.set_boundary_velocity(
+      [=](const dealii::Point<2> &x)
+      {
+        if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
+          return 2.0 * M_PI * f * x[0];
+        return 0.0;
+      },
+      {0, 1, 2, 3},
+      {4});
+  solver.set_viscosity(
+      [&](const double gdot, const double p, const dealii::Point<2> &, const double stage_floor)
+      {
+        const auto v = staged.at(stage_floor).evaluate(gdot, p);
+        return ViscosityValue{v.eta, v.deta_dgdot, v.deta_dp};
+      },
+      floor);
+  solver.set_pressure([=](const double z) { return rh.material.gravity * rho * (H - z); }, false);
+  solver.set_density(rho);
+  solver.make_mesh();
+  SolveStatistics stats;
+  ASSERT_NO_THROW(stats = solver.solve());
+  unsigned int last_stage_steps = 0;
+  for (const auto &rec : stats.history)
+    if (rec.stage + 1 == stats.stages && rec.kind == "newton")
+      ++last_stage_steps;
+  std::cout << "full mode, generalized law with inertia: " << stats.newton_iterations
+            << " Newton steps, " << last_stage_steps << " in the last stage, residual ratio "
+            << stats.final_residual << std::endl;
+  EXPECT_TRUE(stats.converged);
+  EXPECT_LT(stats.final_residual, 1e-10);
+  EXPECT_LE(stats.newton_iterations, 30u); // measured 22
+  EXPECT_LE(last_stage_steps, 8u);         // measured 5 (60, not converged, before)
 }
 
 

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -408,7 +409,22 @@ TEST(FullSolver, JacobianMatchesFiniteDifference)
 // difference stays at 4.3e-7 at 1e-8 (ratio 2.3 from 1e-7 to 1e-8; at a step of 1e-6 it is
 // 8.8e-5, below that of the exact tangent in the lithostatic case), with d eta_s / d gdot 0.1 %
 // too large at 3.3e-4 and 4.1e-4, without it at 0.074 and 0.27.
-TEST(FullSolver, GeneralizedLawJacobianIsExact)
+namespace
+{
+/** @brief The calibration cell (R_i 30, R_s 85, R_o 110, H 30 mm) in full mode on a
+ * @p radial x @p vertical mesh, the outer wall and the bottom outside R_s turning at @p f rev/s,
+ * with the viscosity @p viscosity (stage floor as last argument) and the lithostatic (or, with
+ * @p mechanical, the mechanical) pressure of a bed of density @p rho under @p gravity. */
+template <class Viscosity>
+std::unique_ptr<FullSolver> calibration_cell_full(const unsigned int               radial,
+                                                  const unsigned int               vertical,
+                                                  const NonlinearSolverParameters &n,
+                                                  const double                     f,
+                                                  const double                     rho,
+                                                  const double                     gravity,
+                                                  const bool                       mechanical,
+                                                  const double                     floor,
+                                                  const Viscosity                 &viscosity)
 {
   CellGeometry g;
   g.inner_radius   = 0.030;
@@ -416,58 +432,76 @@ TEST(FullSolver, GeneralizedLawJacobianIsExact)
   g.outer_radius   = 0.110;
   g.filling_height = 0.030;
   MeshParameters m;
-  m.radial_cells      = 12;
-  m.vertical_cells    = 4;
+  m.radial_cells      = radial;
+  m.vertical_cells    = vertical;
   m.split_refinements = 1;
-  NonlinearSolverParameters n;
-  n.picard_iterations        = 2;
-  n.continuation_start_floor = 0.0;
-  n.tolerance                = 1e-10;
-  n.max_iterations           = 4;
   LinearSolverParameters l;
-  l.relative_tolerance               = 1e-12;
+  l.relative_tolerance = 1e-12;
+  auto         solver  = std::make_unique<FullSolver>(MPI_COMM_WORLD, g, m, n, l, true);
+  const double R_s = g.split_radius, H = g.filling_height, R_o = g.outer_radius;
+  solver->set_boundary_velocity(
+      [=](const dealii::Point<2> &x)
+      {
+        if (std::abs(x[0] - R_o) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
+          return 2.0 * M_PI * f * x[0];
+        return 0.0;
+      },
+      {0, 1, 2, 3},
+      {4});
+  solver->set_viscosity(
+      [viscosity](const double gdot, const double p, const dealii::Point<2> &, double stage)
+      {
+        const auto v = viscosity(gdot, p, stage);
+        return ViscosityValue{v.eta, v.deta_dgdot, v.deta_dp};
+      },
+      floor);
+  solver->set_pressure([=](const double z) { return gravity * rho * (H - z); }, mechanical);
+  solver->set_density(rho);
+  solver->make_mesh();
+  return solver;
+}
+} // namespace
+
+
+
+TEST(FullSolver, GeneralizedLawJacobianIsExact)
+{
+  NonlinearSolverParameters n;
+  n.picard_iterations                = 2;
+  n.continuation_start_floor         = 0.0;
+  n.tolerance                        = 1e-10;
+  n.max_iterations                   = 4;
   const double                 floor = 1e-3;
   rheology::RheologyParameters rh; // thesis coefficients, all factors on
   ASSERT_TRUE(rh.switches.creep && rh.switches.inertial && rh.switches.softness &&
               rh.switches.surface && rh.switches.cohesion);
   rh.regularization.strain_rate_floor = floor;
-  const rheology::ShearViscosity visc(rh.material, rh.create_friction_law(), rh.regularization);
-  const double                   rho = rh.material.particle_density * rh.constant_volume_fraction;
-  const double                   f = 1.0, R_s = g.split_radius, H = g.filling_height;
+  const auto visc                     = std::make_shared<rheology::ShearViscosity>(
+      rh.material, rh.create_friction_law(), rh.regularization);
+  const double rho = rh.material.particle_density * rh.constant_volume_fraction;
   for (const bool mechanical : {false, true})
   {
-    FullSolver solver(MPI_COMM_WORLD, g, m, n, l, true);
-    solver.set_boundary_velocity(
-        [=](const dealii::Point<2> &x)
-        {
-          if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
-            return 2.0 * M_PI * f * x[0];
-          return 0.0;
-        },
-        {0, 1, 2, 3},
-        {4});
-    solver.set_viscosity(
-        [&](const double gdot, const double p, const dealii::Point<2> &, double)
-        {
-          const auto v = visc.evaluate(gdot, p);
-          return ViscosityValue{v.eta, v.deta_dgdot, v.deta_dp};
-        },
-        floor);
-    solver.set_pressure([=](const double z) { return rh.material.gravity * rho * (H - z); },
-                        mechanical);
-    solver.set_density(rho);
-    solver.make_mesh();
+    auto solver = calibration_cell_full(12,
+                                        4,
+                                        n,
+                                        1.0,
+                                        rho,
+                                        rh.material.gravity,
+                                        mechanical,
+                                        floor,
+                                        [visc](double gdot, double p, double)
+                                        { return visc->evaluate(gdot, p); });
     try
     {
-      solver.solve();
+      solver->solve();
     }
     catch (const ComputationError &)
     {
       std::cout << "(not converged in 4 Newton steps, as allowed here)\n";
     }
-    const double fd6 = solver.jacobian_check(floor, 1e-6);
-    const double fd7 = solver.jacobian_check(floor, 1e-7);
-    const double fd8 = solver.jacobian_check(floor, 1e-8);
+    const double fd6 = solver->jacobian_check(floor, 1e-6);
+    const double fd7 = solver->jacobian_check(floor, 1e-7);
+    const double fd8 = solver->jacobian_check(floor, 1e-8);
     std::cout << (mechanical ? "mechanical" : "lithostatic")
               << " pressure: full-mode generalized-law Jacobian vs finite difference at steps "
                  "1e-6, 1e-7, 1e-8: "
@@ -492,51 +526,29 @@ TEST(FullSolver, GeneralizedLawJacobianIsExact)
 // applied to each block: 22 Newton steps in all, 5 in the last stage, residual ratio 6.6e-12.
 TEST(FullSolver, GeneralizedLawWithInertiaConverges)
 {
-  CellGeometry g;
-  g.inner_radius   = 0.030;
-  g.split_radius   = 0.085;
-  g.outer_radius   = 0.110;
-  g.filling_height = 0.030;
-  MeshParameters m;
-  m.radial_cells      = 24;
-  m.vertical_cells    = 8;
-  m.split_refinements = 1;
   NonlinearSolverParameters n;
-  n.picard_iterations        = 2;
-  n.continuation_start_floor = 0.1;
-  n.tolerance                = 1e-10;
-  n.max_iterations           = 60;
-  LinearSolverParameters l;
-  l.relative_tolerance = 1e-12;
-
+  n.picard_iterations                = 2;
+  n.continuation_start_floor         = 0.1;
+  n.tolerance                        = 1e-10;
+  n.max_iterations                   = 60;
   const double                 floor = 1e-4;
   rheology::RheologyParameters rh; // thesis coefficients, all factors on
   rh.regularization.strain_rate_floor = floor;
-  StagedViscosity staged(rh); // one law per continuation stage, as the solve command does
-  const double    rho = rh.material.particle_density * rh.constant_volume_fraction;
-  const double    f = 0.7, R_s = g.split_radius, H = g.filling_height;
-  FullSolver      solver(MPI_COMM_WORLD, g, m, n, l, true);
-  solver.set_boundary_velocity(
-      [=](const dealii::Point<2> &x)
-      {
-        if (std::abs(x[0] - g.outer_radius) < 1e-12 || (std::abs(x[1]) < 1e-12 && x[0] > R_s))
-          return 2.0 * M_PI * f * x[0];
-        return 0.0;
-      },
-      {0, 1, 2, 3},
-      {4});
-  solver.set_viscosity(
-      [&](const double gdot, const double p, const dealii::Point<2> &, const double stage_floor)
-      {
-        const auto v = staged.at(stage_floor).evaluate(gdot, p);
-        return ViscosityValue{v.eta, v.deta_dgdot, v.deta_dp};
-      },
-      floor);
-  solver.set_pressure([=](const double z) { return rh.material.gravity * rho * (H - z); }, false);
-  solver.set_density(rho);
-  solver.make_mesh();
+  // one law per continuation stage, as the solve command does
+  const auto      staged = std::make_shared<StagedViscosity>(rh);
+  const double    rho    = rh.material.particle_density * rh.constant_volume_fraction;
+  auto            solver = calibration_cell_full(24,
+                                      8,
+                                      n,
+                                      0.7,
+                                      rho,
+                                      rh.material.gravity,
+                                      false,
+                                      floor,
+                                      [staged](double gdot, double p, double stage_floor)
+                                      { return staged->at(stage_floor).evaluate(gdot, p); });
   SolveStatistics stats;
-  ASSERT_NO_THROW(stats = solver.solve());
+  ASSERT_NO_THROW(stats = solver->solve());
   unsigned int last_stage_steps = 0;
   for (const auto &rec : stats.history)
     if (rec.stage + 1 == stats.stages && rec.kind == "newton")

@@ -605,25 +605,21 @@ void Engine::build_lists()
   }
   for (std::size_t c = 0; c < n_cells; ++c)
     cell_start[c + 1] += cell_start[c];
-  cell_entries.resize(n + n_ghosts);
-  {
-    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
-    for (std::size_t e = 0; e < n + n_ghosts; ++e)
-      cell_entries[fill[entry_cell[e]]++] = e;
-  }
   const std::size_t n_entries = n + n_ghosts;
   cell_entry.resize(n_entries);
-  for (std::size_t k = 0; k < n_entries; ++k)
   {
-    const std::uint32_t e = cell_entries[k];
-    CellEntry          &c = cell_entry[k];
-    if (e < n)
-      c.x = position[e], c.index = e, c.image = Periodicity::identity;
-    else
-      c.x = ghost_position[e - n], c.index = ghost_index[e - n], c.image = ghost_image[e - n];
-    c.radius = radius[c.index];
-    c.id     = id[c.index];
-    c.fixed  = flags[c.index] & particle_flags::fixed;
+    std::vector<std::uint32_t> fill(cell_start.begin(), cell_start.end() - 1);
+    for (std::size_t e = 0; e < n_entries; ++e)
+    {
+      CellEntry &c = cell_entry[fill[entry_cell[e]]++];
+      if (e < n)
+        c.x = position[e], c.index = e, c.image = Periodicity::identity;
+      else
+        c.x = ghost_position[e - n], c.index = ghost_index[e - n], c.image = ghost_image[e - n];
+      c.radius = radius[c.index];
+      c.id     = id[c.index];
+      c.fixed  = flags[c.index] & particle_flags::fixed;
+    }
   }
 
   // 6. Pairs (id[i] < id[j], not both walls) within r_i + r_j + range + skin, each thread

@@ -389,7 +389,7 @@ private:
     std::uint8_t  image, fixed;
   };
   std::vector<CellEntry>         cell_entry;
-  std::vector<std::uint32_t>     cell_start, cell_entries, build_entry_cell;
+  std::vector<std::uint32_t>     cell_start, build_entry_cell;
   std::vector<std::uint8_t>      build_shift;
   std::vector<std::uint32_t>     build_old_index, build_new_index;
   std::vector<std::uint32_t>     old_first, thread_first;

@@ -65,22 +65,17 @@ granflow_add_number_test(NAME meshes_disk_converges LABEL meshes
   COMMAND ${G} solve ${P}/split_bottom_disk.prm ${COARSE} --set "Output/Directory=${_disk}")
 
 # Bad mesh files: exit 2, the message names Mesh/File and says what is wrong.
-granflow_add_cli_test(NAME meshes_bad_missing_file EXIT_CODE 2 LABEL meshes
-  MATCH "Mesh/File' = '[^']*no_such.msh': no such file"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm ${COARSE} --set "Mesh/File=${D}/no_such.msh"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME meshes_bad_missing_ids EXIT_CODE 2 LABEL meshes
-  MATCH "boundary ids missing: 3 \\(outer bottom z = 0, r > R_s\\), 4 \\(free surface z = H\\)"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm ${COARSE} --set "Mesh/File=${D}/mesh_missing_ids.msh"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME meshes_bad_3d EXIT_CODE 2 LABEL meshes
-  MATCH "Mesh/File.*a 3-D mesh"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm ${COARSE} --set "Mesh/File=${D}/mesh_3d.msh"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME meshes_bad_inverted EXIT_CODE 2 LABEL meshes
-  MATCH "Mesh/File.*inverted"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm ${COARSE} --set "Mesh/File=${D}/mesh_inverted.msh"
-          --set "Output/Directory=${O}/bad")
+# A mesh file of tests/meshes/data the thesis cell must refuse with exit 2 and MATCH.
+function(meshes_bad_file NAME FILE MATCH)
+  granflow_add_cli_test(NAME ${NAME} EXIT_CODE 2 LABEL meshes MATCH "${MATCH}"
+    COMMAND ${G} solve ${P}/split_bottom_dry.prm ${COARSE} --set "Mesh/File=${D}/${FILE}"
+            --set "Output/Directory=${O}/bad")
+endfunction()
+meshes_bad_file(meshes_bad_missing_file no_such.msh "Mesh/File' = '[^']*no_such.msh': no such file")
+meshes_bad_file(meshes_bad_missing_ids mesh_missing_ids.msh
+  "boundary ids missing: 3 \\(outer bottom z = 0, r > R_s\\), 4 \\(free surface z = H\\)")
+meshes_bad_file(meshes_bad_3d mesh_3d.msh "Mesh/File.*a 3-D mesh")
+meshes_bad_file(meshes_bad_inverted mesh_inverted.msh "Mesh/File.*inverted")
 granflow_add_cli_test(NAME meshes_bad_span EXIT_CODE 2 LABEL meshes
   MATCH "largest r is 0.11 m, but 'Geometry/Outer radius' = 0.12 m"
   COMMAND ${G} solve ${P}/split_bottom_dry.prm ${COARSE} --set "Mesh/File=${M}/thesis_cell_coarse.msh"

@@ -23,6 +23,40 @@ function(granflow_add_cli_test)
   endif()
 endfunction()
 
+# Several tests of one command, one line each:
+# granflow_add_cli_tests(EXIT_CODE n LABEL l COMMAND command... [AFTER args...]
+#                        TESTS name "args" "regex" [name "args" "regex" ...])
+# Test `name` runs `command args AFTER-args` (args split as a shell would: quote an argument
+# with spaces in '...') and expects regex, as granflow_add_cli_test.
+function(granflow_add_cli_tests)
+  cmake_parse_arguments(T "" "EXIT_CODE;LABEL" "COMMAND;AFTER;TESTS" ${ARGN})
+  list(LENGTH T_TESTS _n)
+  math(EXPR _rest "${_n} % 3")
+  if(_n EQUAL 0 OR NOT _rest EQUAL 0)
+    message(FATAL_ERROR "granflow_add_cli_tests: TESTS takes triples name \"args\" \"regex\"")
+  endif()
+  while(T_TESTS)
+    list(POP_FRONT T_TESTS _name _args _match)
+    separate_arguments(_args UNIX_COMMAND "${_args}")
+    granflow_add_cli_test(NAME ${_name} EXIT_CODE ${T_EXIT_CODE} LABEL ${T_LABEL} MATCH "${_match}"
+      COMMAND ${T_COMMAND} ${_args} ${T_AFTER})
+  endwhile()
+endfunction()
+
+# A GoogleTest binary and its tests, listed when ctest runs:
+# granflow_add_gtest(name SOURCES files... LIBRARIES libs... [DEFINITIONS defs...] LABEL l
+#                    [further arguments of gtest_discover_tests])
+function(granflow_add_gtest name)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBRARIES;DEFINITIONS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} ${T_LIBRARIES})
+  if(T_DEFINITIONS)
+    target_compile_definitions(${name} PRIVATE ${T_DEFINITIONS})
+  endif()
+  deal_ii_setup_target(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${T_LABEL} ${T_UNPARSED_ARGUMENTS})
+endfunction()
+
 # Run a command and assert numbers from its output or its files (tests/check_numbers.py):
 # granflow_add_number_test(NAME name [LABEL l] [EXIT_CODE n] CHECKS checks... [COMMAND args...])
 find_program(GRANFLOW_TEST_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

@@ -1,10 +1,7 @@
-add_executable(compare_test compare_test.cc)
-target_link_libraries(compare_test granflow_compare GTest::gtest_main)
-target_compile_definitions(compare_test PRIVATE
-  GRANFLOW_COMPARE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  GRANFLOW_COMPARE_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}")
-deal_ii_setup_target(compare_test)
-gtest_discover_tests(compare_test PROPERTIES LABELS compare)
+granflow_add_gtest(compare_test SOURCES compare_test.cc
+  LIBRARIES granflow_compare GTest::gtest_main LABEL compare
+  DEFINITIONS GRANFLOW_COMPARE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+              GRANFLOW_COMPARE_TEST_WORK="${CMAKE_CURRENT_BINARY_DIR}")
 
 # The command: CSV/JSON written, statistics printed, plot made (matplotlib is a dependency).
 set(D ${CMAKE_CURRENT_SOURCE_DIR}/data)

@@ -1,9 +1,7 @@
-add_executable(dem_test snapshot_test.cc contact_test.cc liquid_test.cc wedge_pressure_test.cc
-  replicate_test.cc contact_law_test.cc checkpoint_test.cc)
-target_link_libraries(dem_test granflow_dem GTest::gtest_main)
-target_compile_definitions(dem_test PRIVATE GRANFLOW_DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-deal_ii_setup_target(dem_test)
-gtest_discover_tests(dem_test PROPERTIES LABELS dem)
+granflow_add_gtest(dem_test SOURCES snapshot_test.cc contact_test.cc liquid_test.cc
+  wedge_pressure_test.cc replicate_test.cc contact_law_test.cc checkpoint_test.cc
+  LIBRARIES granflow_dem GTest::gtest_main LABEL dem
+  DEFINITIONS GRANFLOW_DEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # Restart after SIGKILL reproduces the uninterrupted run bit for bit (tiny cell, ~1 min).
 add_test(NAME dem_restart_bitwise
@@ -14,18 +12,11 @@ set_tests_properties(dem_restart_bitwise PROPERTIES LABELS dem TIMEOUT 600)
 
 # Bad inputs give clear input errors (exit code 2) naming the parameter.
 set(_dem_prm ${CMAKE_SOURCE_DIR}/parameter_files/dem_split_bottom_tiny.prm)
-granflow_add_cli_test(NAME dem_bad_diameters EXIT_CODE 2 LABEL dem
-  MATCH "Minimum diameter.*must not exceed"
-  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Particles/Minimum diameter=0.004")
-granflow_add_cli_test(NAME dem_bad_wedge_large EXIT_CODE 2 LABEL dem
-  MATCH "Wedge angle.*must be in"
-  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Geometry/Wedge angle=400")
-granflow_add_cli_test(NAME dem_bad_wedge_zero EXIT_CODE 2 LABEL dem
-  MATCH "Wedge angle.*must be in"
-  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Geometry/Wedge angle=0")
-granflow_add_cli_test(NAME dem_bad_time_step EXIT_CODE 2 LABEL dem
-  MATCH "Time step.*too large"
-  COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} --set "DEM/Time step=1e-4")
+granflow_add_cli_tests(EXIT_CODE 2 LABEL dem COMMAND ${CMAKE_BINARY_DIR}/granflow dem ${_dem_prm} TESTS
+  dem_bad_diameters "--set 'DEM/Particles/Minimum diameter=0.004'" "Minimum diameter.*must not exceed"
+  dem_bad_wedge_large "--set 'DEM/Geometry/Wedge angle=400'" "Wedge angle.*must be in"
+  dem_bad_wedge_zero "--set 'DEM/Geometry/Wedge angle=0'" "Wedge angle.*must be in"
+  dem_bad_time_step "--set 'DEM/Time step=1e-4'" "Time step.*too large")
 # An absurd particle count is refused before anything is allocated, naming the memory estimate.
 granflow_add_cli_test(NAME dem_refuses_what_does_not_fit_in_memory EXIT_CODE 2 LABEL dem
   MATCH "would need about [0-9.]+ GB for about 4[.][0-9]+e[+]09 particles .*'DEM/Particles/Number of particles' = 2000000000.* GB are available"

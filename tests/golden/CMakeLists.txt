@@ -68,15 +68,11 @@ if(TARGET granflow_nonlocal)
     COMMAND ${_G} solve ${_S}/nonlocal.prm --set "Flow model="
             --set "Output/Directory=${_O}/deprecated_nonlocal")
 endif()
-granflow_add_cli_test(NAME solver_cli_flow_model_unknown EXIT_CODE 2 LABEL solver
-  MATCH "'Flow model' = 'turbulent' is not one of the allowed values: swirl [|] full [|] nonlocal"
-  COMMAND ${_G} solve ${_S}/ring_swirl.prm --set "Flow model=turbulent"
-          --set "Output/Directory=${_O}/bad")
-granflow_add_cli_test(NAME solver_cli_flow_model_contradicts_mode EXIT_CODE 2 LABEL solver
-  MATCH "'Mode' = full contradicts 'Flow model' = swirl"
-  COMMAND ${_G} solve ${_S}/ring_swirl.prm --set "Flow model=swirl" --set "Mode=full"
-          --set "Output/Directory=${_O}/bad")
-granflow_add_cli_test(NAME solver_cli_flow_model_nonlocal_planar EXIT_CODE 2 LABEL solver
-  MATCH "'Flow model' = nonlocal is not available with 'Cell' = planar"
-  COMMAND ${_G} solve ${_S}/planar.prm --set "Flow model=nonlocal"
-          --set "Output/Directory=${_O}/bad")
+granflow_add_cli_tests(EXIT_CODE 2 LABEL solver COMMAND ${_G} solve
+  AFTER --set "Output/Directory=${_O}/bad" TESTS
+  solver_cli_flow_model_unknown "'${_S}/ring_swirl.prm' --set 'Flow model=turbulent'"
+  "'Flow model' = 'turbulent' is not one of the allowed values: swirl [|] full [|] nonlocal"
+  solver_cli_flow_model_contradicts_mode "'${_S}/ring_swirl.prm' --set 'Flow model=swirl' --set Mode=full"
+  "'Mode' = full contradicts 'Flow model' = swirl"
+  solver_cli_flow_model_nonlocal_planar "'${_S}/planar.prm' --set 'Flow model=nonlocal'"
+  "'Flow model' = nonlocal is not available with 'Cell' = planar")

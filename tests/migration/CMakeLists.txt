@@ -1,11 +1,8 @@
 # Liquid migration (Ch. 6): conservation, diffusion against the spreading Gaussian (with order),
 # x_c(t -> 0) (Sec. 6.4), drift only against Eq. 6.13, command line and bad input.
-add_executable(migration_test migration_test.cc)
-target_link_libraries(migration_test granflow_migration GTest::gtest_main)
-target_compile_definitions(migration_test PRIVATE
-  GRANFLOW_MIGRATION_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-deal_ii_setup_target(migration_test)
-gtest_discover_tests(migration_test PROPERTIES LABELS migration DISCOVERY_TIMEOUT 60)
+granflow_add_gtest(migration_test SOURCES migration_test.cc
+  LIBRARIES granflow_migration GTest::gtest_main LABEL migration DISCOVERY_TIMEOUT 60
+  DEFINITIONS GRANFLOW_MIGRATION_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 set(G ${CMAKE_BINARY_DIR}/granflow)
 set(P ${CMAKE_SOURCE_DIR}/parameter_files)
@@ -33,26 +30,13 @@ granflow_add_number_test(NAME migration_cli_ring_band_file LABEL migration
           --set "Shear band/Shear band file=${CMAKE_CURRENT_SOURCE_DIR}/data/ring_dry_shear_band.csv"
           --set "Mesh/Cells across=60" --set "Mesh/Cells vertical=12"
           --set "Output/Directory=${O}/ring_band_file" --set "Output/Quiet=true")
-granflow_add_cli_test(NAME migration_bad_diffusivity EXIT_CODE 2 LABEL migration
-  MATCH "'Migration/Liquid diffusivity' = -1"
-  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Migration/Liquid diffusivity=-1"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME migration_bad_zero_diffusivity EXIT_CODE 2 LABEL migration
-  MATCH "'Migration/Liquid diffusivity' = 0"
-  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Migration/Liquid diffusivity=0"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME migration_bad_time_step EXIT_CODE 2 LABEL migration
-  MATCH "'Time/Time step' = 0"
-  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Time/Time step=0"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME migration_bad_negative_time_step EXIT_CODE 2 LABEL migration
-  MATCH "'Time/Time step' = -0.1"
-  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Time/Time step=-0.1"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME migration_bad_band_source EXIT_CODE 2 LABEL migration
-  MATCH "'Shear band/Source'"
-  COMMAND ${G} migrate ${P}/migrate_planar.prm --set "Shear band/Source=shear band file"
-          --set "Output/Directory=${O}/bad")
+granflow_add_cli_tests(EXIT_CODE 2 LABEL migration COMMAND ${G} migrate ${P}/migrate_planar.prm
+  AFTER --set "Output/Directory=${O}/bad" TESTS
+  migration_bad_diffusivity "--set 'Migration/Liquid diffusivity=-1'" "'Migration/Liquid diffusivity' = -1"
+  migration_bad_zero_diffusivity "--set 'Migration/Liquid diffusivity=0'" "'Migration/Liquid diffusivity' = 0"
+  migration_bad_time_step "--set 'Time/Time step=0'" "'Time/Time step' = 0"
+  migration_bad_negative_time_step "--set 'Time/Time step=-0.1'" "'Time/Time step' = -0.1"
+  migration_bad_band_source "--set 'Shear band/Source=shear band file'" "'Shear band/Source'")
 # The ring cell driven by a continuum solve first (coarse mesh of refinement_study.prm).
 granflow_add_number_test(NAME migration_cli_ring_solve LABEL migration
   CHECKS --match "granflow solve: converged" --max "out:max relative change of the total liquid ([0-9.eE+-]+)" 1e-12

@@ -4,13 +4,10 @@ add_executable(nonlocal_solve nonlocal_solve.cc)
 target_link_libraries(nonlocal_solve granflow_nonlocal)
 deal_ii_setup_target(nonlocal_solve)
 
-add_executable(nonlocal_test nonlocal_test.cc)
-target_link_libraries(nonlocal_test granflow_nonlocal GTest::gtest)
-target_compile_definitions(nonlocal_test PRIVATE
-  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  GRANFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
-deal_ii_setup_target(nonlocal_test)
-gtest_discover_tests(nonlocal_test PROPERTIES LABELS nonlocal)
+granflow_add_gtest(nonlocal_test SOURCES nonlocal_test.cc
+  LIBRARIES granflow_nonlocal GTest::gtest LABEL nonlocal
+  DEFINITIONS GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+              GRANFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 
 # The ready parameter file converges and reports a band (driver of the library function).
 granflow_add_cli_test(NAME nonlocal_prm_solve EXIT_CODE 0 LABEL nonlocal

@@ -17,14 +17,12 @@ set(G ${CMAKE_BINARY_DIR}/granflow)
 set(P ${CMAKE_SOURCE_DIR}/parameter_files)
 set(O ${CMAKE_CURRENT_BINARY_DIR}/output)
 # The ready planar parameter file runs through `granflow solve` (dispatch on Cell = planar).
-granflow_add_cli_test(NAME planar_cli_solve EXIT_CODE 0 LABEL planar
-  MATCH "planar converged in [0-9]+ Newton steps"
-  COMMAND ${G} solve ${P}/split_bottom_planar.prm --set "Mesh/Global refinements=0"
-          --set "Output/Directory=${O}/cli_solve")
-granflow_add_cli_test(NAME planar_cli_bad_velocity EXIT_CODE 2 LABEL planar
-  MATCH "'Planar cell/Wall velocity' = 0"
-  COMMAND ${G} solve ${P}/split_bottom_planar.prm --set "Planar cell/Wall velocity=0"
-          --set "Output/Directory=${O}/bad")
+granflow_add_cli_tests(EXIT_CODE 0 LABEL planar COMMAND ${G} solve ${P}/split_bottom_planar.prm TESTS
+  planar_cli_solve "--set 'Mesh/Global refinements=0' --set 'Output/Directory=${O}/cli_solve'"
+  "planar converged in [0-9]+ Newton steps")
+granflow_add_cli_tests(EXIT_CODE 2 LABEL planar COMMAND ${G} solve ${P}/split_bottom_planar.prm TESTS
+  planar_cli_bad_velocity "--set 'Planar cell/Wall velocity=0' --set 'Output/Directory=${O}/bad'"
+  "'Planar cell/Wall velocity' = 0")
 if(TARGET granflow_migration)
   # `granflow migrate` with Source = solve on the planar cell (flow solved first).
   granflow_add_number_test(NAME planar_cli_migrate_solved LABEL planar

@@ -1,11 +1,7 @@
 # granflow_ptv: unit tests (GoogleTest) and `granflow ptv` command-line tests on the synthetic
 # data set shipped in data/ (regenerated and compared byte for byte, then analysed and checked).
-add_executable(ptv_test ptv_test.cc)
-target_compile_definitions(ptv_test PRIVATE
-  GRANFLOW_PTV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-target_link_libraries(ptv_test granflow_ptv GTest::gtest_main)
-deal_ii_setup_target(ptv_test)
-gtest_discover_tests(ptv_test PROPERTIES LABELS ptv)
+granflow_add_gtest(ptv_test SOURCES ptv_test.cc LIBRARIES granflow_ptv GTest::gtest_main LABEL ptv
+  DEFINITIONS GRANFLOW_PTV_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 add_executable(ptv_check_surface_band check_surface_band.cc)
 

@@ -1,11 +1,5 @@
 # Continuum solver: verification (Couette, manufactured solution, Jacobian), regression against a
 # fine-mesh reference, physics sanity, MPI, bad input.
-add_executable(solver_test solver_test.cc)
-target_link_libraries(solver_test granflow_solver GTest::gtest)
-target_compile_definitions(solver_test PRIVATE
-  GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  GRANFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
-deal_ii_setup_target(solver_test)
 # In a PETSc build (-DGRANFLOW_USE_PETSC=ON) the unit tests carry the label petsc instead: CI
 # runs them there (scripts/run_petsc_tests.sh, `ctest -L petsc`). (One label: the discovered
 # tests' properties do not take a list.)
@@ -13,7 +7,10 @@ set(_label solver)
 if(GRANFLOW_USE_PETSC)
   set(_label petsc)
 endif()
-gtest_discover_tests(solver_test PROPERTIES LABELS ${_label} DISCOVERY_TIMEOUT 60)
+granflow_add_gtest(solver_test SOURCES solver_test.cc
+  LIBRARIES granflow_solver GTest::gtest LABEL ${_label} DISCOVERY_TIMEOUT 60
+  DEFINITIONS GRANFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+              GRANFLOW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
 
 find_program(GRANFLOW_MPIEXEC NAMES mpirun mpiexec)
 if(GRANFLOW_MPIEXEC)
@@ -101,10 +98,9 @@ granflow_add_number_test(NAME solver_cli_creep_rate_law LABEL solver
           --set "Rheology/Friction/Creep reference rate=0.031415926535897934"
           --set "Output/Directory=${O}/cli_creep_law" --set "Output/Write fields=false")
 set_tests_properties(solver_cli_creep_rate_law PROPERTIES FIXTURES_REQUIRED solver_creep_constant)
-granflow_add_cli_test(NAME solver_cli_creep_rate_law_planar EXIT_CODE 2 LABEL solver
-  MATCH "needs the imposed rotation rate"
-  COMMAND ${G} solve ${P}/split_bottom_planar.prm --set "Rheology/Friction/Creep rate exponent=1"
-          --set "Output/Directory=${O}/cli_creep_planar")
+granflow_add_cli_tests(EXIT_CODE 2 LABEL solver COMMAND ${G} solve TESTS
+  solver_cli_creep_rate_law_planar "'${P}/split_bottom_planar.prm' --set 'Rheology/Friction/Creep rate exponent=1' --set 'Output/Directory=${O}/cli_creep_planar'"
+  "needs the imposed rotation rate")
 set(_ref ${O}/cli_refine/refinement.csv)
 granflow_add_number_test(NAME solver_cli_refine LABEL solver
   CHECKS --match "converged"
@@ -115,30 +111,16 @@ granflow_add_number_test(NAME solver_cli_refine LABEL solver
   COMMAND ${G} refine ${P}/refinement_study.prm --levels 2 --set "Output/Directory=${O}/cli_refine"
           --set "Output/Write fields=false")
 set_tests_properties(solver_cli_refine PROPERTIES FIXTURES_SETUP solver_cli_refine)
-granflow_add_cli_test(NAME solver_cli_split_outside EXIT_CODE 2 LABEL solver
-  MATCH "Geometry/Split radius"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm --set "Geometry/Split radius=0.12"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME solver_cli_split_inside EXIT_CODE 2 LABEL solver
-  MATCH "Geometry/Split radius"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm --set "Geometry/Split radius=0.01"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME solver_cli_height_zero EXIT_CODE 2 LABEL solver
-  MATCH "Geometry/Filling height"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm --set "Geometry/Filling height=0"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME solver_cli_negative_stiffness EXIT_CODE 2 LABEL solver
-  MATCH "Contact stiffness"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm --set "Rheology/Material/Contact stiffness=-120"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME solver_cli_zero_regularization EXIT_CODE 2 LABEL solver
-  MATCH "Strain rate floor"
-  COMMAND ${G} solve ${P}/split_bottom_dry.prm --set "Rheology/Regularization/Strain rate floor=0"
-          --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME solver_cli_not_converged EXIT_CODE 3 LABEL solver
-  MATCH "did not converge.*Try"
-  COMMAND ${G} solve ${P}/refinement_study.prm --set "Nonlinear solver/Maximum iterations=1"
-          --set "Output/Directory=${O}/not_converged_cli")
+granflow_add_cli_tests(EXIT_CODE 2 LABEL solver COMMAND ${G} solve ${P}/split_bottom_dry.prm
+  AFTER --set "Output/Directory=${O}/bad" TESTS
+  solver_cli_split_outside "--set 'Geometry/Split radius=0.12'" "Geometry/Split radius"
+  solver_cli_split_inside "--set 'Geometry/Split radius=0.01'" "Geometry/Split radius"
+  solver_cli_height_zero "--set 'Geometry/Filling height=0'" "Geometry/Filling height"
+  solver_cli_negative_stiffness "--set 'Rheology/Material/Contact stiffness=-120'" "Contact stiffness"
+  solver_cli_zero_regularization "--set 'Rheology/Regularization/Strain rate floor=0'" "Strain rate floor")
+granflow_add_cli_tests(EXIT_CODE 3 LABEL solver COMMAND ${G} solve TESTS
+  solver_cli_not_converged "'${P}/refinement_study.prm' --set 'Nonlinear solver/Maximum iterations=1' --set 'Output/Directory=${O}/not_converged_cli'"
+  "did not converge.*Try")
 # Adaptive refinement (Mesh/Adaptive refinement), parameter_files/refinement_adaptive.prm
 # with 2 cycles (246 cells, 1063 DoFs at cycle 0; about 5 s per run). Strategy 'fixed number',
 # Refine fraction 0.3: each cycle refines round(0.3 N) cells, N -> N + 3 round(0.3 N) plus the
@@ -199,16 +181,12 @@ granflow_add_cli_test(NAME solver_cli_adaptive_not_converged EXIT_CODE 3 LABEL s
   COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
           --set "Nonlinear solver/Maximum iterations=5" --set "Output/Write fields=false"
           --set "Output/Directory=${O}/adaptive_not_converged")
-granflow_add_cli_test(NAME solver_cli_adaptive_full_model EXIT_CODE 2 LABEL solver
-  MATCH "Mesh/Adaptive refinement/Cycles' = 2 is not available with 'Flow model' = full"
-  COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
-          --set "Flow model=full" --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME solver_cli_adaptive_metis EXIT_CODE 2 LABEL solver
-  MATCH "Cycles' = 2 needs 'Mesh/Partitioner' = p4est"
-  COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Cycles=2"
-          --set "Mesh/Partitioner=metis" --set "Output/Directory=${O}/bad")
-granflow_add_cli_test(NAME solver_cli_adaptive_fractions EXIT_CODE 2 LABEL solver
-  MATCH "Mesh/Adaptive refinement/Coarsen fraction.*1 - 'Refine fraction'"
-  COMMAND ${G} solve ${P}/refinement_adaptive.prm --set "Mesh/Adaptive refinement/Coarsen fraction=0.8"
-          --set "Output/Directory=${O}/bad")
+granflow_add_cli_tests(EXIT_CODE 2 LABEL solver COMMAND ${G} solve ${P}/refinement_adaptive.prm
+  AFTER --set "Output/Directory=${O}/bad" TESTS
+  solver_cli_adaptive_full_model "--set 'Mesh/Adaptive refinement/Cycles=2' --set 'Flow model=full'"
+  "Mesh/Adaptive refinement/Cycles' = 2 is not available with 'Flow model' = full"
+  solver_cli_adaptive_metis "--set 'Mesh/Adaptive refinement/Cycles=2' --set Mesh/Partitioner=metis"
+  "Cycles' = 2 needs 'Mesh/Partitioner' = p4est"
+  solver_cli_adaptive_fractions "--set 'Mesh/Adaptive refinement/Coarsen fraction=0.8'"
+  "Mesh/Adaptive refinement/Coarsen fraction.*1 - 'Refine fraction'")
 granflow_tests_without_plots()

@@ -11,48 +11,28 @@ namespace granflow::app
 {
 void add_calibration_commands(CLI::App &app)
 {
-  auto *cg = app.add_subcommand(
+  add_parameter_command<calibration::CGRunParameters>(
+      app,
       "cg",
       "Coarse-grain DEM snapshots (granflow HDF5, LAMMPS/LIGGGHTS dumps or MercuryDPM output) "
-      "onto an r-z grid, time-averaged; writes cg_fields.csv, cg_fields.vti, cg_summary.json.");
-  auto cg_options = add_parameter_options(*cg, /*file_required=*/true);
-  cg->callback(
-      [cg_options]()
-      {
-        dealii::ParameterHandler prm;
-        if (!prepare_parameters(*cg_options,
-                                prm,
-                                calibration::CGRunParameters::declare_parameters,
-                                {{"Input/Snapshot files", PathKind::input},
-                                 {"Input/Particle file", PathKind::input},
-                                 {"Input/Contact file", PathKind::input}}))
-          return;
-        calibration::CGRunParameters parameters;
-        parameters.parse_parameters(prm);
-        calibration::run_coarse_graining(parameters, cg_options->input, prm);
-      });
+      "onto an r-z grid, time-averaged; writes cg_fields.csv, cg_fields.vti, cg_summary.json.",
+      {{"Input/Snapshot files", PathKind::input},
+       {"Input/Particle file", PathKind::input},
+       {"Input/Contact file", PathKind::input}},
+      [](const auto &parameters, const ParameterOptions &options, dealii::ParameterHandler &prm)
+      { calibration::run_coarse_graining(parameters, options.input, prm); });
 
-  auto *calibrate = app.add_subcommand(
+  add_parameter_command<calibration::CalibrationParameters>(
+      app,
       "calibrate",
       "Fit the generalized rheology (Eq. 2.22) and Mohr-Coulomb (Eq. 4.17) to coarse-grained "
       "DEM fields and extract the DEM shear bands; writes calibration.json, "
-      "calibrated_rheology.prm, dem_shear_band.csv, calibration_data.csv (and PNG plots).");
-  auto calibrate_options = add_parameter_options(*calibrate, /*file_required=*/true);
-  calibrate->callback(
-      [calibrate_options]()
-      {
-        dealii::ParameterHandler prm;
-        if (!prepare_parameters(*calibrate_options,
-                                prm,
-                                calibration::CalibrationParameters::declare_parameters,
-                                {{"Input/Dry runs", PathKind::input_list},
-                                 {"Input/Wet runs", PathKind::input_list},
-                                 {"Input/Band run", PathKind::input},
-                                 {"Nonlocal fit/Continuum parameter file", PathKind::input}}))
-          return;
-        calibration::CalibrationParameters parameters;
-        parameters.parse_parameters(prm);
-        calibration::run_calibration(parameters, calibrate_options->input, prm);
-      });
+      "calibrated_rheology.prm, dem_shear_band.csv, calibration_data.csv (and PNG plots).",
+      {{"Input/Dry runs", PathKind::input_list},
+       {"Input/Wet runs", PathKind::input_list},
+       {"Input/Band run", PathKind::input},
+       {"Nonlocal fit/Continuum parameter file", PathKind::input}},
+      [](const auto &parameters, const ParameterOptions &options, dealii::ParameterHandler &prm)
+      { calibration::run_calibration(parameters, options.input, prm); });
 }
 } // namespace granflow::app

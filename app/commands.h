@@ -3,16 +3,15 @@
 #include "core/input_paths.h"
 #include "core/parameter_input.h"
 
+#include <deal.II/base/parameter_handler.h>
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
-
-namespace dealii
-{
-class ParameterHandler;
-}
+#include <vector>
 
 namespace granflow::app
 {
@@ -48,6 +47,73 @@ bool prepare_parameters(const ParameterOptions                                &o
                         dealii::ParameterHandler                              &prm,
                         const std::function<void(dealii::ParameterHandler &)> &declare,
                         const std::vector<PathEntry>                          &input_paths = {});
+
+
+
+/** @brief A subcommand with its parameter options (add_parameter_options). */
+struct ParameterCommand
+{
+  CLI::App                         *command;
+  std::shared_ptr<ParameterOptions> options;
+};
+
+/**
+ * @brief Add the subcommand @p name with @p description and its parameter options (FILE.prm,
+ * --set, --print-parameters); the caller adds the command's own options and its callback.
+ */
+ParameterCommand add_parameter_command(CLI::App          &app,
+                                       const std::string &name,
+                                       const std::string &description,
+                                       bool               file_required = true);
+
+
+
+/**
+ * @brief prepare_parameters, then Parameters::parse_parameters: the parsed parameters, or
+ * nothing when --print-parameters printed them. @p declare defaults to
+ * Parameters::declare_parameters.
+ */
+template <class Parameters>
+std::optional<Parameters> read_command_parameters(
+    const ParameterOptions                                &options,
+    dealii::ParameterHandler                              &prm,
+    const std::vector<PathEntry>                          &input_paths = {},
+    const std::function<void(dealii::ParameterHandler &)> &declare = Parameters::declare_parameters)
+{
+  if (!prepare_parameters(options, prm, declare, input_paths))
+    return std::nullopt;
+  std::optional<Parameters> parameters(std::in_place);
+  parameters->parse_parameters(prm);
+  return parameters;
+}
+
+
+
+/**
+ * @brief A subcommand that reads its Parameters from the parameter file and then calls
+ * @p run(parameters, options, prm); --print-parameters prints them instead. The relative input
+ * paths of @p input_paths are resolved as prepare_parameters says. Returns the subcommand for
+ * further options.
+ */
+template <class Parameters>
+CLI::App *add_parameter_command(
+    CLI::App                     &app,
+    const std::string            &name,
+    const std::string            &description,
+    const std::vector<PathEntry> &input_paths,
+    std::function<void(const Parameters &, const ParameterOptions &, dealii::ParameterHandler &)>
+        run)
+{
+  const auto sub = add_parameter_command(app, name, description);
+  sub.command->callback(
+      [options = sub.options, input_paths, run]()
+      {
+        dealii::ParameterHandler prm;
+        if (const auto parameters = read_command_parameters<Parameters>(*options, prm, input_paths))
+          run(*parameters, *options, prm);
+      });
+  return sub.command;
+}
 
 
 

@@ -22,6 +22,20 @@ namespace
 constexpr int exit_input_error       = 2; // bad parameter file, value or option
 constexpr int exit_computation_error = 3; // e.g. nonlinear solver did not converge
 constexpr int exit_internal_error    = 1;
+
+// The message and exit code of an error that ended @p command: its kind decides both.
+int report_error(const std::string &command, const std::exception &e)
+{
+  const bool  input       = dynamic_cast<const granflow::InputError *>(&e) != nullptr;
+  const bool  computation = !input && dynamic_cast<const granflow::ComputationError *>(&e);
+  const bool  internal    = dynamic_cast<const dealii::ExceptionBase *>(&e) != nullptr;
+  const char *kind        = input         ? ": input error: "
+                            : computation ? ": failed: "
+                            : internal    ? ": internal error:\n"
+                                          : ": error: ";
+  std::cerr << "granflow " << command << kind << e.what() << "\n";
+  return input ? exit_input_error : computation ? exit_computation_error : exit_internal_error;
+}
 } // namespace
 
 
@@ -75,15 +89,7 @@ int main(int argc, char **argv)
   {
     app.parse(argc, argv);
   }
-  catch (const CLI::CallForHelp &e)
-  {
-    return app.exit(e);
-  }
-  catch (const CLI::CallForAllHelp &e)
-  {
-    return app.exit(e);
-  }
-  catch (const CLI::CallForVersion &e)
+  catch (const CLI::Success &e) // --help, --help-all, --version
   {
     return app.exit(e);
   }
@@ -93,25 +99,9 @@ int main(int argc, char **argv)
               << "Run 'granflow --help' for usage.\n";
     return exit_input_error;
   }
-  catch (const granflow::InputError &e)
-  {
-    std::cerr << "granflow " << command_name << ": input error: " << e.what() << "\n";
-    return exit_input_error;
-  }
-  catch (const granflow::ComputationError &e)
-  {
-    std::cerr << "granflow " << command_name << ": failed: " << e.what() << "\n";
-    return exit_computation_error;
-  }
-  catch (const dealii::ExceptionBase &e)
-  {
-    std::cerr << "granflow " << command_name << ": internal error:\n" << e.what() << "\n";
-    return exit_internal_error;
-  }
   catch (const std::exception &e)
   {
-    std::cerr << "granflow " << command_name << ": error: " << e.what() << "\n";
-    return exit_internal_error;
+    return report_error(command_name, e);
   }
   return 0;
 }

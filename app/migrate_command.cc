@@ -32,26 +32,18 @@ void plot_front(const std::string &directory)
 
 void add_migrate_command(CLI::App &app)
 {
-  auto *sub = app.add_subcommand(
+  add_parameter_command<migration::MigrationParameters>(
+      app,
       "migrate",
       "Continuum liquid migration (thesis Ch. 6): dQ/dt = D_liq lap(gdot Q) (Eq. 6.1) in the "
       "planar or ring split-bottom cell, or its 1D (Eq. 6.3), drift-only (Eq. 6.8) and "
       "diffusion-only (Eq. 6.14) forms. Writes liquid_front.csv (Eq. 6.2), conservation.csv, "
-      "fields.pvd, summary.json and liquid_front.png.");
-  auto options = add_parameter_options(*sub, true);
-  sub->callback(
-      [options]()
+      "fields.pvd, summary.json and liquid_front.png.",
+      {{"Shear band/Shear band file", PathKind::input},
+       {"Shear band/Flow parameter file", PathKind::input}},
+      [](const auto &parameters, const ParameterOptions &options, dealii::ParameterHandler &prm)
       {
-        dealii::ParameterHandler prm;
-        if (!prepare_parameters(*options,
-                                prm,
-                                migration::MigrationParameters::declare_parameters,
-                                {{"Shear band/Shear band file", PathKind::input},
-                                 {"Shear band/Flow parameter file", PathKind::input}}))
-          return;
-        migration::MigrationParameters parameters;
-        parameters.parse_parameters(prm);
-        const auto report = migration::run_migration(parameters, prm, options->input);
+        const auto report = migration::run_migration(parameters, prm, options.input);
         std::cout << "granflow migrate: " << report.n_steps << " steps, " << report.n_dofs
                   << " unknowns, max relative change of the total liquid "
                   << report.max_conservation_error << ", " << report.wall_time << " s; results in "

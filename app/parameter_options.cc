@@ -33,6 +33,17 @@ std::shared_ptr<ParameterOptions> add_parameter_options(CLI::App &command, const
 
 
 
+ParameterCommand add_parameter_command(CLI::App          &app,
+                                       const std::string &name,
+                                       const std::string &description,
+                                       const bool         file_required)
+{
+  auto *command = app.add_subcommand(name, description);
+  return {command, add_parameter_options(*command, file_required)};
+}
+
+
+
 bool prepare_parameters(const ParameterOptions                                &options,
                         dealii::ParameterHandler                              &prm,
                         const std::function<void(dealii::ParameterHandler &)> &declare,

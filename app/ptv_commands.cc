@@ -54,13 +54,11 @@ void generate_synthetic(const ptv::PtvParameters &parameters, const std::string 
 void run_ptv(const ParameterOptions &options, const std::string &synthetic_output)
 {
   dealii::ParameterHandler prm;
-  if (!prepare_parameters(options,
-                          prm,
-                          ptv::PtvParameters::declare_parameters,
-                          {{"Input/Detections file", PathKind::input}}))
+  const auto               read = read_command_parameters<ptv::PtvParameters>(
+      options, prm, {{"Input/Detections file", PathKind::input}});
+  if (!read)
     return;
-  ptv::PtvParameters parameters;
-  parameters.parse_parameters(prm);
+  const ptv::PtvParameters &parameters = *read;
 
   if (!synthetic_output.empty())
   {
@@ -95,18 +93,18 @@ void run_ptv(const ParameterOptions &options, const std::string &synthetic_outpu
 
 void add_ptv_commands(CLI::App &app)
 {
-  auto *command = app.add_subcommand(
+  const auto ptv = add_parameter_command(
+      app,
       "ptv",
       "Particle-tracking velocimetry of the free surface: link tracer detections (CSV frame,x,y "
       "in pixels) into tracks, fit the centre of rotation (Eq. 7.2), coarse-grain the "
       "velocities, and fit the surface shear band omega(r) (Eq. 7.3 / 7.6). Writes "
       "surface_band.csv, omega_profile.csv, surface_velocity.csv, summary.json.");
-  auto options   = add_parameter_options(*command, /*file_required=*/true);
   auto synthetic = std::make_shared<std::string>();
-  command->add_option("--generate-synthetic",
-                      *synthetic,
-                      "Instead of analysing, write synthetic detections (subsection "
-                      "'Synthetic' of the parameters) to this CSV file");
-  command->callback([options, synthetic]() { run_ptv(*options, *synthetic); });
+  ptv.command->add_option("--generate-synthetic",
+                          *synthetic,
+                          "Instead of analysing, write synthetic detections (subsection "
+                          "'Synthetic' of the parameters) to this CSV file");
+  ptv.command->callback([options = ptv.options, synthetic]() { run_ptv(*options, *synthetic); });
 }
 } // namespace granflow::app

@@ -124,12 +124,13 @@ void run_rheology(const ParameterOptions &options, const RheologyInputs &in)
 
 void add_rheology_command(CLI::App &app)
 {
-  auto *command = app.add_subcommand(
+  const auto [command, options] = add_parameter_command(
+      app,
       "rheology",
       "Evaluate the friction law mu(I, p*, p_g*, Bo), its factors, the volume fraction phi and "
-      "(for a dimensional state) eta_s. Prints one 'name = value' per line.");
-  auto options = add_parameter_options(*command, /*file_required=*/false);
-  auto inputs  = std::make_shared<RheologyInputs>();
+      "(for a dimensional state) eta_s. Prints one 'name = value' per line.",
+      /*file_required=*/false);
+  auto inputs = std::make_shared<RheologyInputs>();
   command->add_option("--I", inputs->I, "Inertial number I [-]");
   command->add_option("--p-star", inputs->p_star, "Softness p* = p d / k [-]");
   command->add_option("--pg-star", inputs->pg_star, "Gravity-scaled pressure p_g* [-]");
@@ -140,6 +141,6 @@ void add_rheology_command(CLI::App &app)
                       inputs->rotation_frequency,
                       "Rotation frequency f [rev/s] of the run: Omega = 2 pi f for the creep "
                       "rate law (Rheology/Friction/Creep rate exponent != 0 needs it)");
-  command->callback([options, inputs]() { run_rheology(*options, *inputs); });
+  command->callback([options = options, inputs]() { run_rheology(*options, *inputs); });
 }
 } // namespace granflow::app

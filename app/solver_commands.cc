@@ -42,6 +42,7 @@ void plot_band(const std::string              &who,
   arguments.push_back(run);
   run_plot_script(who, "plot_band.py", arguments, "band.png", "the result files are complete.");
 }
+
 } // namespace
 
 
@@ -66,23 +67,35 @@ void declare_solve_parameters(dealii::ParameterHandler &prm)
 
 
 
+namespace
+{
+std::optional<solver::SolverParameters> read_solve_parameters(const ParameterOptions   &options,
+                                                              dealii::ParameterHandler &prm)
+{
+  return read_command_parameters<solver::SolverParameters>(
+      options, prm, solve_input_paths(), declare_solve_parameters);
+}
+} // namespace
+
+
+
 void add_solver_commands(CLI::App &app)
 {
   {
-    CLI::App *sub = app.add_subcommand(
+    const auto sub = add_parameter_command(
+        app,
         "solve",
         "Continuum flow in the split-bottom cell (steady; axisymmetric ring or, with Cell = "
         "planar, the linear cell of Ch. 6; generalized rheology); writes summary.json, "
         "shear_band.csv, convergence.csv, fields.");
-    auto options = add_parameter_options(*sub, true);
-    sub->callback(
-        [options]()
+    sub.command->callback(
+        [options = sub.options]()
         {
           dealii::ParameterHandler prm;
-          if (!prepare_parameters(*options, prm, declare_solve_parameters, solve_input_paths()))
+          const auto               read = read_solve_parameters(*options, prm);
+          if (!read)
             return;
-          solver::SolverParameters parameters;
-          parameters.parse_parameters(prm);
+          const auto &parameters = *read;
           // Cell = planar: the linear split-bottom cell of Ch. 6 (solver/planar_run.h).
           const std::string &directory = parameters.output.directory;
           if (parameters.cell == solver::SolverParameters::Cell::planar)
@@ -99,22 +112,22 @@ void add_solver_commands(CLI::App &app)
         });
   }
   {
-    CLI::App *sub = app.add_subcommand(
+    const auto sub = add_parameter_command(
+        app,
         "refine",
         "Refinement study: one solve per level (level_K/) and refinement.csv with "
         "observed convergence orders.");
-    auto options = add_parameter_options(*sub, true);
-    auto levels  = std::make_shared<unsigned int>(3);
-    sub->add_option("--levels", *levels, "Number of refinement levels (default 3)")
+    auto levels = std::make_shared<unsigned int>(3);
+    sub.command->add_option("--levels", *levels, "Number of refinement levels (default 3)")
         ->check(CLI::Range(1u, 8u));
-    sub->callback(
-        [options, levels]()
+    sub.command->callback(
+        [options = sub.options, levels]()
         {
           dealii::ParameterHandler prm;
-          if (!prepare_parameters(*options, prm, declare_solve_parameters, solve_input_paths()))
+          const auto               read = read_solve_parameters(*options, prm);
+          if (!read)
             return;
-          solver::SolverParameters parameters;
-          parameters.parse_parameters(prm);
+          const auto                      &parameters = *read;
           std::vector<solver::SolveReport> reports;
 #ifdef GRANFLOW_WITH_NONLOCAL
           if (parameters.flow_model == solver::SolverParameters::FlowModel::nonlocal)

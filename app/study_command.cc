@@ -1265,21 +1265,10 @@ void Study::run()
 
 
 
-void run_study(const ParameterOptions &options)
+void run_study(const StudyParameters    &parameters,
+               const ParameterOptions   &options,
+               dealii::ParameterHandler &prm)
 {
-  dealii::ParameterHandler prm;
-  if (!prepare_parameters(options,
-                          prm,
-                          StudyParameters::declare_parameters,
-                          {{"Study/Runs table", PathKind::input},
-                           {"Base files/DEM", PathKind::input},
-                           {"Base files/Coarse graining", PathKind::input},
-                           {"Base files/Calibration", PathKind::input},
-                           {"Base files/Local solve", PathKind::input},
-                           {"Base files/Nonlocal solve", PathKind::input}}))
-    return;
-  StudyParameters parameters;
-  parameters.parse_parameters(prm);
   auto rows = read_runs_table(parameters.runs_table);
   for (const auto &name : parameters.excluded_runs)
   {
@@ -1321,14 +1310,20 @@ void run_study(const ParameterOptions &options)
 
 void add_study_command(CLI::App &app)
 {
-  auto *command = app.add_subcommand(
+  add_parameter_command<StudyParameters>(
+      app,
       "study",
       "Calibrate and predict: granflow dem for every run of a runs table (finished runs are "
       "kept), cg, calibrate on the fit runs, then for each held-out run its DEM band, granflow "
       "solve in its cell with the calibrated rheology (local and/or nonlocal) and granflow "
       "compare; writes study.json and study.png. A failed step is recorded, the independent "
-      "ones go on, and the study exits 3.");
-  auto options = add_parameter_options(*command, /*file_required=*/true);
-  command->callback([options]() { run_study(*options); });
+      "ones go on, and the study exits 3.",
+      {{"Study/Runs table", PathKind::input},
+       {"Base files/DEM", PathKind::input},
+       {"Base files/Coarse graining", PathKind::input},
+       {"Base files/Calibration", PathKind::input},
+       {"Base files/Local solve", PathKind::input},
+       {"Base files/Nonlocal solve", PathKind::input}},
+      run_study);
 }
 } // namespace granflow::app

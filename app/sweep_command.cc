@@ -196,13 +196,13 @@ void run_sweep(const ParameterOptions &options, const SweepOptions &sweep)
 
 void add_sweep_command(CLI::App &app)
 {
-  auto *command = app.add_subcommand(
+  const auto [command, options] = add_parameter_command(
+      app,
       "sweep",
       "One granflow solve per value of one parameter (each in its own folder); "
       "writes sweep.csv with surface and mid-height band, torque, iterations, time. "
       "A failed point is recorded and the sweep goes on.");
-  auto options = add_parameter_options(*command, /*file_required=*/true);
-  auto sweep   = std::make_shared<SweepOptions>();
+  auto sweep = std::make_shared<SweepOptions>();
   command
       ->add_option("--param",
                    sweep->parameter,
@@ -212,6 +212,6 @@ void add_sweep_command(CLI::App &app)
       ->delimiter(',')
       ->required();
   command->add_option("--out", sweep->output_dir, "Output directory (default output/sweep)");
-  command->callback([options, sweep]() { run_sweep(*options, *sweep); });
+  command->callback([options = options, sweep]() { run_sweep(*options, *sweep); });
 }
 } // namespace granflow::app

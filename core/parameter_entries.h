@@ -66,6 +66,20 @@ public:
     prm.declare_entry(name, default_text, pattern, doc);
   }
 
+  /**
+   * @brief An entry of a member whose default is written as the text @p default_text (as in
+   * the thesis tables, "0.5e-3"), not from the member.
+   */
+  template <typename T>
+  void operator()(const std::string &name,
+                  const T &,
+                  const std::string                   &default_text,
+                  const dealii::Patterns::PatternBase &pattern,
+                  const std::string                   &doc)
+  {
+    prm.declare_entry(name, default_text, pattern, doc);
+  }
+
   /** @brief A comma-separated list of names, default "a, b, ...". */
   void operator()(const std::string                   &name,
                   const std::vector<std::string>      &values,
@@ -154,6 +168,17 @@ public:
                   Read &&read)
   {
     read(prm.get(path, name));
+  }
+
+  /** @brief The member of an entry with a text default: read as any other. */
+  template <typename T>
+  void operator()(const std::string &name,
+                  T                 &value,
+                  const std::string &,
+                  const dealii::Patterns::PatternBase &pattern,
+                  const std::string                   &doc)
+  {
+    (*this)(name, value, pattern, doc);
   }
 
   /** @brief The non-empty items, trimmed (split_list). */

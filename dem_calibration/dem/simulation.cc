@@ -5,6 +5,7 @@
 #include "core/atomic_file.h"
 #include "core/build_info.h"
 #include "core/input_error.h"
+#include "core/parameter_entries.h"
 #include "core/parameter_helpers.h"
 #include "dem_calibration/dem/checkpoint_fields.h"
 #include "dem_calibration/dem/contact_laws/law_table.h"
@@ -34,6 +35,14 @@ using dealii::Patterns::Selection;
 
 constexpr double degree = M_PI / 180.0;
 
+// Reads an entry into @p member as the number times @p factor (read when the entry is read, so
+// an earlier entry of the list may be the factor).
+auto times(double &member, const double &factor)
+{
+  return [&member, &factor](const std::string &text)
+  { member = dealii::Utilities::string_to_double(text) * factor; };
+}
+
 // 'Wall lattice': the nearest-neighbour ring (false) or the dense one (true), in Selection order.
 const std::vector<std::pair<std::string, bool>> wall_lattice_names{{"nearest", false},
                                                                    {"dense", true}};
@@ -47,280 +56,279 @@ double mean_cube(const double a, const double b)
 
 
 
+template <class Entries>
+void entries(Entries &e, DemParameters &b);
+
+
+
 void DemParameters::declare_parameters(dealii::ParameterHandler &prm)
 {
-  prm.enter_subsection("DEM");
-  prm.declare_entry("Output directory",
-                    "output/dem",
-                    dealii::Patterns::Anything(),
-                    "Directory for summary.json, energy.csv, torque.csv, snapshots/, checkpoint/.");
-  prm.declare_entry("End time",
-                    "1.0",
-                    Double(0),
-                    "Duration of shearing after the preparation (s). Snapshot and CSV times "
-                    "'shear_time' count from the start of shear.");
-  prm.declare_entry("Threads",
-                    "2",
-                    Integer(1, 64),
-                    "Threads for the force computation. Results are bitwise reproducible for a "
-                    "given seed and thread count.");
-  prm.declare_entry("Seed", "1", Integer(0), "Seed of the random particle sizes and positions.");
-  prm.declare_entry("Time step",
-                    "0",
-                    Double(0),
-                    "Time step (s); 0 means 'Collision time fraction' times the smallest-pair "
-                    "collision time t_c. Values above 0.1 t_c are rejected (unstable).");
-  prm.declare_entry("Collision time fraction",
-                    "0.02",
-                    Double(1e-6, 0.1),
-                    "dt / t_c when 'Time step' is 0 (t_c of the lightest pair, linear "
-                    "spring-dashpot).");
-  prm.declare_entry("Skin",
-                    "2.2e-4",
-                    Double(0),
-                    "Verlet list skin (m): lists are rebuilt when a particle moved skin/2.");
-  prm.enter_subsection("Output");
-  prm.declare_entry("Energy interval",
-                    "0.01",
-                    Double(0),
-                    "Simulated time between rows of energy.csv and torque.csv (s).");
-  prm.declare_entry("Snapshot interval",
-                    "0.1",
-                    Double(0),
-                    "Simulated shear time between HDF5 snapshots (s); 0: none.");
-  prm.declare_entry("Checkpoint interval",
-                    "0.5",
-                    Double(0),
-                    "Simulated time between checkpoints (s); 0: only at the end.");
-  prm.declare_entry("Text dump",
-                    "false",
-                    dealii::Patterns::Bool(),
-                    "Also write each snapshot's particles as a LAMMPS-style text dump "
-                    "(snapshots/snapshot_NNNNNN.dump: id type x y z vx vy vz radius omegax "
-                    "omegay omegaz and the time-averaged velocity vxm vym vzm; type 1 free, 2 "
-                    "static wall, 3 moving, 4 counter-moving), which OVITO and LAMMPS tools read.");
-  prm.declare_entry(
-      "Progress interval", "2", Double(0), "Wall-clock time between progress lines (s).");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Particles");
-  prm.declare_entry("Minimum diameter",
-                    std::to_string(2.2e-3 / 1.5),
-                    Double(0),
-                    "d_min (m) of the uniform diameter distribution. Default: d_min/d_max = 1/2 "
-                    "with number-mean diameter (d_min + d_max)/2 = 2.2 mm (Table 2.1).");
-  prm.declare_entry("Maximum diameter",
-                    std::to_string(2 * 2.2e-3 / 1.5),
-                    Double(0),
-                    "d_max (m) of the uniform diameter distribution.");
-  prm.declare_entry("Density", "2000", Double(0), "Particle density rho_p (kg/m^3).");
-  prm.declare_entry("Number of particles",
-                    "0",
-                    Integer(0),
-                    "Free particles; 0: enough to fill the cell to the fill height at the "
-                    "solid fraction below.");
-  prm.declare_entry("Solid fraction",
-                    "0.6",
-                    Double(0.05, 0.74),
-                    "Solid fraction used only to compute the number of particles from the fill "
-                    "height.");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Contact");
-  prm.declare_entry("Normal stiffness", "120", Double(0), "k (N/m), Table 2.1.");
-  prm.declare_entry("Normal damping", "0.5e-3", Double(0), "gamma_o (kg/s), Table 2.1.");
-  prm.declare_entry("Tangential stiffness ratio",
-                    std::to_string(2.0 / 7.0),
-                    Double(0),
-                    "k_t / k of the tangential history spring.");
-  prm.declare_entry("Tangential damping ratio", "0", Double(0), "gamma_t / gamma_o.");
-  prm.declare_entry("Sliding friction",
-                    "0.01",
-                    Double(0),
-                    "mu_p: |f_t| <= mu_p times the repulsive normal force (Table 2.1).");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Adhesion");
-  prm.declare_entry("Model",
-                    "none",
-                    Selection(selection_of(adhesion_model_names())),
-                    "Adhesion during shear: none (dry), willett (liquid bridges, Eqs. 5.1-5.3) or "
-                    "linear (irreversible linear adhesion, Eqs. 4.15-4.16).");
-  prm.declare_entry("Surface tension", "0.02", Double(0), "sigma (N/m), willett.");
-  prm.declare_entry("Contact angle", "20", Double(0, 90), "theta (degrees), willett.");
-  prm.declare_entry("Bridge volume",
-                    "75e-12",
-                    Double(0),
-                    "V_b (m^3) of every bridge without liquid migration, willett (75 nl = "
-                    "Table 2.1).");
-  prm.declare_entry("Linear maximum force",
-                    "0",
-                    Double(0),
-                    "(f_a^max)_lin (N), linear; 0: pi d_p sigma cos(theta) (Eq. 4.12).");
-  prm.declare_entry("Linear adhesive stiffness",
-                    "1",
-                    Double(0),
-                    "k_c (N/m), linear; rupture at S_c = f_a^max / k_c (Eq. 4.16).");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Liquid migration");
-  prm.declare_entry("Enabled",
-                    "false",
-                    Bool(),
-                    "Bridge volumes from particle films (Eqs. 5.4-5.6); needs Adhesion/Model = "
-                    "willett.");
-  prm.declare_entry(
-      "Initial film volume", "50e-12", Double(0), "V_f0 (m^3) per free particle (Sec. 5.2.4).");
-  prm.declare_entry("Bridge limit factor",
-                    "0.03",
-                    Double(0),
-                    "beta: V_max = beta r_p^3 with r_p the mean radius (Eq. 5.4).");
-  prm.declare_entry("Initial condition",
-                    "A",
-                    Selection("A|B"),
-                    "A: all liquid in films; B: all liquid in bridges of all pairs within "
-                    "rupture distance (Sec. 5.2.4).");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Geometry");
-  prm.declare_entry("Type",
-                    "split bottom",
-                    Selection("split bottom|planar split bottom|periodic box"),
-                    "split bottom: ring cell wedge (Sec. 2.2.1); planar split bottom: the "
-                    "linear cell of Fig. 6.1 / Table 6.1, -L_x/2 < x < L_x/2 between rough "
-                    "side walls, periodic in y (length L_y), bottom split at x = 0, the halves "
-                    "x > 0 and x < 0 (bottom and side wall) moving at +v_y/2 and -v_y/2 in y; "
-                    "periodic box: box periodic in x and y, bottom half y >= L_y/2 moving in x.");
-  prm.declare_entry("Inner radius", "0.0147", Double(0), "R_i (m).");
-  prm.declare_entry("Split radius", "0.085", Double(0), "R_s (m).");
-  prm.declare_entry("Outer radius", "0.110", Double(0), "R_o (m).");
-  prm.declare_entry("Fill height", "0.040", Double(0), "H (m).");
-  prm.declare_entry("Wedge angle", "30", Double(), "phi_w (degrees) in (0, 360]; 360: full cell.");
-  prm.declare_entry("Wall lattice",
-                    "nearest",
-                    dealii::Patterns::Selection(selection_of(wall_lattice_names)),
-                    "Split bottom: how many wall particles a ring of radius r (bottom rows, "
-                    "cylinder layers) gets in the wedge phi_w: 'nearest' = round(phi_w r / s), "
-                    "so the mean spacing is s = 1.4 d_min in every wedge and in the full ring "
-                    "(the wedge is a faithful sector of the ring); 'dense' = ceil(phi_w r / s), "
-                    "the rule before: spacing <= s, so narrow wedges got denser, smoother walls "
-                    "near the axis (docs/dem.md, Validation in shear).");
-  prm.declare_entry("Rotation frequency",
-                    "0.01",
-                    Double(0),
-                    "f (rev/s) of the outer wall and the outer bottom r > R_s.");
-  prm.declare_entry("Gravity", "9.81", Double(0), "g (m/s^2), along -z.");
-  prm.declare_entry("Box length x",
-                    "0.02",
-                    Double(0),
-                    "L_x (m), periodic box; planar split bottom: the width between the side "
-                    "walls (Table 6.1: 30 d).");
-  prm.declare_entry("Box length y",
-                    "0.02",
-                    Double(0),
-                    "L_y (m), periodic length; planar split bottom: Table 6.1: 8 d.");
-  prm.declare_entry("Split velocity",
-                    "0.005339663",
-                    Double(0),
-                    "v_y (m/s), planar split bottom: relative speed of the two halves, which "
-                    "move at +-v_y/2 (Table 6.1: 0.036 sqrt(d g)).");
-  prm.declare_entry("Box wall velocity",
-                    "0.01",
-                    Double(),
-                    "Velocity (m/s) in x of the moving bottom half, periodic box.");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Preparation");
-  prm.declare_entry("Relaxation energy ratio",
-                    "1e-3",
-                    Double(0),
-                    "Shearing starts when (kinetic + rotational) / gravitational energy is "
-                    "below this (Sec. 5.2.4).");
-  prm.declare_entry("Minimum time", "0.1", Double(0), "Shortest preparation (pouring) time (s).");
-  prm.declare_entry("Maximum time",
-                    "5",
-                    Double(0),
-                    "Longest preparation time (s); the run fails if not relaxed by then.");
-  prm.leave_subsection();
-  prm.leave_subsection();
+  declare_entries<DemParameters>(prm);
 }
 
 
 
 void DemParameters::parse_parameters(dealii::ParameterHandler &prm)
 {
-  prm.enter_subsection("DEM");
-  output_directory        = prm.get("Output directory");
-  end_time                = prm.get_double("End time");
-  threads                 = prm.get_integer("Threads");
-  seed                    = prm.get_integer("Seed");
-  time_step               = prm.get_double("Time step");
-  collision_time_fraction = prm.get_double("Collision time fraction");
-  skin                    = prm.get_double("Skin");
-  prm.enter_subsection("Output");
-  energy_interval     = prm.get_double("Energy interval");
-  snapshot_interval   = prm.get_double("Snapshot interval");
-  checkpoint_interval = prm.get_double("Checkpoint interval");
-  text_dump           = prm.get_bool("Text dump");
-  progress_interval   = prm.get_double("Progress interval");
-  prm.leave_subsection();
-  prm.enter_subsection("Particles");
-  min_diameter   = prm.get_double("Minimum diameter");
-  max_diameter   = prm.get_double("Maximum diameter");
-  density        = prm.get_double("Density");
-  n_particles    = prm.get_integer("Number of particles");
-  solid_fraction = prm.get_double("Solid fraction");
-  prm.leave_subsection();
-  prm.enter_subsection("Contact");
-  contact.normal_stiffness = prm.get_double("Normal stiffness");
-  contact.normal_damping   = prm.get_double("Normal damping");
-  contact.tangential_stiffness =
-      prm.get_double("Tangential stiffness ratio") * contact.normal_stiffness;
-  contact.tangential_damping = prm.get_double("Tangential damping ratio") * contact.normal_damping;
-  contact.sliding_friction   = prm.get_double("Sliding friction");
-  prm.leave_subsection();
-  prm.enter_subsection("Adhesion");
-  contact.adhesion = parse_enum("DEM/Adhesion/Model", prm.get("Model"), adhesion_model_names());
-  contact.surface_tension           = prm.get_double("Surface tension");
-  contact.contact_angle             = prm.get_double("Contact angle") * degree;
-  contact.bridge_volume             = prm.get_double("Bridge volume");
-  contact.linear_max_force          = prm.get_double("Linear maximum force");
-  contact.linear_adhesive_stiffness = prm.get_double("Linear adhesive stiffness");
+  parse_entries(prm, *this);
   if (contact.linear_max_force == 0)
     contact.linear_max_force =
         M_PI * mean_diameter() * contact.surface_tension * std::cos(contact.contact_angle);
-  prm.leave_subsection();
-  prm.enter_subsection("Liquid migration");
-  contact.liquid_migration = prm.get_bool("Enabled");
-  initial_film_volume      = prm.get_double("Initial film volume");
-  bridge_limit_factor      = prm.get_double("Bridge limit factor");
-  initial_condition        = prm.get("Initial condition");
-  prm.leave_subsection();
-  prm.enter_subsection("Geometry");
-  geometry     = prm.get("Type");
-  inner_radius = prm.get_double("Inner radius");
-  split_radius = prm.get_double("Split radius");
-  outer_radius = prm.get_double("Outer radius");
-  fill_height  = prm.get_double("Fill height");
-  wedge_angle  = prm.get_double("Wedge angle");
-  dense_wall_lattice =
-      parse_enum("DEM/Geometry/Wall lattice", prm.get("Wall lattice"), wall_lattice_names);
-  rotation_frequency = prm.get_double("Rotation frequency");
-  gravity            = prm.get_double("Gravity");
-  box_x              = prm.get_double("Box length x");
-  box_y              = prm.get_double("Box length y");
-  box_wall_velocity  = prm.get_double("Box wall velocity");
-  split_velocity     = prm.get_double("Split velocity");
-  prm.leave_subsection();
-  prm.enter_subsection("Preparation");
-  relaxation_ratio     = prm.get_double("Relaxation energy ratio");
-  min_preparation_time = prm.get_double("Minimum time");
-  max_preparation_time = prm.get_double("Maximum time");
-  prm.leave_subsection();
-  prm.leave_subsection();
   // V_max = beta r_p^3 (Eq. 5.4) with the mean radius
   contact.max_bridge_volume = bridge_limit_factor * std::pow(0.5 * mean_diameter(), 3);
   check();
+}
+
+
+
+/**
+ * The entries of `subsection DEM`, for declare_parameters and parse_parameters (core/
+ * parameter_entries.h). The defaults are the texts of the thesis tables (Table 2.1), so
+ * --print-parameters shows them as written there.
+ */
+template <class Entries>
+void entries(Entries &e, DemParameters &b)
+{
+  e.enter("DEM");
+  e("Output directory",
+    b.output_directory,
+    "output/dem",
+    dealii::Patterns::Anything(),
+    "Directory for summary.json, energy.csv, torque.csv, snapshots/, checkpoint/.");
+  e("End time",
+    b.end_time,
+    "1.0",
+    Double(0),
+    "Duration of shearing after the preparation (s). Snapshot and CSV times "
+    "'shear_time' count from the start of shear.");
+  e("Threads",
+    b.threads,
+    "2",
+    Integer(1, 64),
+    "Threads for the force computation. Results are bitwise reproducible for a "
+    "given seed and thread count.");
+  e("Seed", b.seed, "1", Integer(0), "Seed of the random particle sizes and positions.");
+  e("Time step",
+    b.time_step,
+    "0",
+    Double(0),
+    "Time step (s); 0 means 'Collision time fraction' times the smallest-pair "
+    "collision time t_c. Values above 0.1 t_c are rejected (unstable).");
+  e("Collision time fraction",
+    b.collision_time_fraction,
+    "0.02",
+    Double(1e-6, 0.1),
+    "dt / t_c when 'Time step' is 0 (t_c of the lightest pair, linear "
+    "spring-dashpot).");
+  e("Skin",
+    b.skin,
+    "2.2e-4",
+    Double(0),
+    "Verlet list skin (m): lists are rebuilt when a particle moved skin/2.");
+  e.enter("Output");
+  e("Energy interval",
+    b.energy_interval,
+    "0.01",
+    Double(0),
+    "Simulated time between rows of energy.csv and torque.csv (s).");
+  e("Snapshot interval",
+    b.snapshot_interval,
+    "0.1",
+    Double(0),
+    "Simulated shear time between HDF5 snapshots (s); 0: none.");
+  e("Checkpoint interval",
+    b.checkpoint_interval,
+    "0.5",
+    Double(0),
+    "Simulated time between checkpoints (s); 0: only at the end.");
+  e("Text dump",
+    b.text_dump,
+    "false",
+    dealii::Patterns::Bool(),
+    "Also write each snapshot's particles as a LAMMPS-style text dump "
+    "(snapshots/snapshot_NNNNNN.dump: id type x y z vx vy vz radius omegax "
+    "omegay omegaz and the time-averaged velocity vxm vym vzm; type 1 free, 2 "
+    "static wall, 3 moving, 4 counter-moving), which OVITO and LAMMPS tools read.");
+  e("Progress interval",
+    b.progress_interval,
+    "2",
+    Double(0),
+    "Wall-clock time between progress lines (s).");
+  e.leave();
+  e.enter("Particles");
+  e("Minimum diameter",
+    b.min_diameter,
+    std::to_string(2.2e-3 / 1.5),
+    Double(0),
+    "d_min (m) of the uniform diameter distribution. Default: d_min/d_max = 1/2 "
+    "with number-mean diameter (d_min + d_max)/2 = 2.2 mm (Table 2.1).");
+  e("Maximum diameter",
+    b.max_diameter,
+    std::to_string(2 * 2.2e-3 / 1.5),
+    Double(0),
+    "d_max (m) of the uniform diameter distribution.");
+  e("Density", b.density, "2000", Double(0), "Particle density rho_p (kg/m^3).");
+  e("Number of particles",
+    b.n_particles,
+    "0",
+    Integer(0),
+    "Free particles; 0: enough to fill the cell to the fill height at the "
+    "solid fraction below.");
+  e("Solid fraction",
+    b.solid_fraction,
+    "0.6",
+    Double(0.05, 0.74),
+    "Solid fraction used only to compute the number of particles from the fill "
+    "height.");
+  e.leave();
+  e.enter("Contact");
+  e("Normal stiffness", b.contact.normal_stiffness, "120", Double(0), "k (N/m), Table 2.1.");
+  e("Normal damping", b.contact.normal_damping, "0.5e-3", Double(0), "gamma_o (kg/s), Table 2.1.");
+  e("Tangential stiffness ratio",
+    std::to_string(2.0 / 7.0),
+    Double(0),
+    "k_t / k of the tangential history spring.",
+    times(b.contact.tangential_stiffness, b.contact.normal_stiffness));
+  e("Tangential damping ratio",
+    "0",
+    Double(0),
+    "gamma_t / gamma_o.",
+    times(b.contact.tangential_damping, b.contact.normal_damping));
+  e("Sliding friction",
+    b.contact.sliding_friction,
+    "0.01",
+    Double(0),
+    "mu_p: |f_t| <= mu_p times the repulsive normal force (Table 2.1).");
+  e.leave();
+  e.enter("Adhesion");
+  e("Model",
+    "none",
+    Selection(selection_of(adhesion_model_names())),
+    "Adhesion during shear: none (dry), willett (liquid bridges, Eqs. 5.1-5.3) or "
+    "linear (irreversible linear adhesion, Eqs. 4.15-4.16).",
+    [&b](const std::string &v)
+    { b.contact.adhesion = parse_enum("DEM/Adhesion/Model", v, adhesion_model_names()); });
+  e("Surface tension", b.contact.surface_tension, "0.02", Double(0), "sigma (N/m), willett.");
+  e("Contact angle",
+    "20",
+    Double(0, 90),
+    "theta (degrees), willett.",
+    times(b.contact.contact_angle, degree));
+  e("Bridge volume",
+    b.contact.bridge_volume,
+    "75e-12",
+    Double(0),
+    "V_b (m^3) of every bridge without liquid migration, willett (75 nl = "
+    "Table 2.1).");
+  e("Linear maximum force",
+    b.contact.linear_max_force,
+    "0",
+    Double(0),
+    "(f_a^max)_lin (N), linear; 0: pi d_p sigma cos(theta) (Eq. 4.12).");
+  e("Linear adhesive stiffness",
+    b.contact.linear_adhesive_stiffness,
+    "1",
+    Double(0),
+    "k_c (N/m), linear; rupture at S_c = f_a^max / k_c (Eq. 4.16).");
+  e.leave();
+  e.enter("Liquid migration");
+  e("Enabled",
+    b.contact.liquid_migration,
+    "false",
+    Bool(),
+    "Bridge volumes from particle films (Eqs. 5.4-5.6); needs Adhesion/Model = "
+    "willett.");
+  e("Initial film volume",
+    b.initial_film_volume,
+    "50e-12",
+    Double(0),
+    "V_f0 (m^3) per free particle (Sec. 5.2.4).");
+  e("Bridge limit factor",
+    b.bridge_limit_factor,
+    "0.03",
+    Double(0),
+    "beta: V_max = beta r_p^3 with r_p the mean radius (Eq. 5.4).");
+  e("Initial condition",
+    b.initial_condition,
+    "A",
+    Selection("A|B"),
+    "A: all liquid in films; B: all liquid in bridges of all pairs within "
+    "rupture distance (Sec. 5.2.4).");
+  e.leave();
+  e.enter("Geometry");
+  e("Type",
+    b.geometry,
+    "split bottom",
+    Selection("split bottom|planar split bottom|periodic box"),
+    "split bottom: ring cell wedge (Sec. 2.2.1); planar split bottom: the "
+    "linear cell of Fig. 6.1 / Table 6.1, -L_x/2 < x < L_x/2 between rough "
+    "side walls, periodic in y (length L_y), bottom split at x = 0, the halves "
+    "x > 0 and x < 0 (bottom and side wall) moving at +v_y/2 and -v_y/2 in y; "
+    "periodic box: box periodic in x and y, bottom half y >= L_y/2 moving in x.");
+  e("Inner radius", b.inner_radius, "0.0147", Double(0), "R_i (m).");
+  e("Split radius", b.split_radius, "0.085", Double(0), "R_s (m).");
+  e("Outer radius", b.outer_radius, "0.110", Double(0), "R_o (m).");
+  e("Fill height", b.fill_height, "0.040", Double(0), "H (m).");
+  e("Wedge angle", b.wedge_angle, "30", Double(), "phi_w (degrees) in (0, 360]; 360: full cell.");
+  e("Wall lattice",
+    "nearest",
+    dealii::Patterns::Selection(selection_of(wall_lattice_names)),
+    "Split bottom: how many wall particles a ring of radius r (bottom rows, "
+    "cylinder layers) gets in the wedge phi_w: 'nearest' = round(phi_w r / s), "
+    "so the mean spacing is s = 1.4 d_min in every wedge and in the full ring "
+    "(the wedge is a faithful sector of the ring); 'dense' = ceil(phi_w r / s), "
+    "the rule before: spacing <= s, so narrow wedges got denser, smoother walls "
+    "near the axis (docs/dem.md, Validation in shear).",
+    [&b](const std::string &v)
+    { b.dense_wall_lattice = parse_enum("DEM/Geometry/Wall lattice", v, wall_lattice_names); });
+  e("Rotation frequency",
+    b.rotation_frequency,
+    "0.01",
+    Double(0),
+    "f (rev/s) of the outer wall and the outer bottom r > R_s.");
+  e("Gravity", b.gravity, "9.81", Double(0), "g (m/s^2), along -z.");
+  e("Box length x",
+    b.box_x,
+    "0.02",
+    Double(0),
+    "L_x (m), periodic box; planar split bottom: the width between the side "
+    "walls (Table 6.1: 30 d).");
+  e("Box length y",
+    b.box_y,
+    "0.02",
+    Double(0),
+    "L_y (m), periodic length; planar split bottom: Table 6.1: 8 d.");
+  e("Split velocity",
+    b.split_velocity,
+    "0.005339663",
+    Double(0),
+    "v_y (m/s), planar split bottom: relative speed of the two halves, which "
+    "move at +-v_y/2 (Table 6.1: 0.036 sqrt(d g)).");
+  e("Box wall velocity",
+    b.box_wall_velocity,
+    "0.01",
+    Double(),
+    "Velocity (m/s) in x of the moving bottom half, periodic box.");
+  e.leave();
+  e.enter("Preparation");
+  e("Relaxation energy ratio",
+    b.relaxation_ratio,
+    "1e-3",
+    Double(0),
+    "Shearing starts when (kinetic + rotational) / gravitational energy is "
+    "below this (Sec. 5.2.4).");
+  e("Minimum time",
+    b.min_preparation_time,
+    "0.1",
+    Double(0),
+    "Shortest preparation (pouring) time (s).");
+  e("Maximum time",
+    b.max_preparation_time,
+    "5",
+    Double(0),
+    "Longest preparation time (s); the run fails if not relaxed by then.");
+  e.leave();
+  e.leave();
 }
 
 
@@ -408,22 +416,25 @@ void DemParameters::check() const
 CellGeometry DemParameters::cell_geometry() const
 {
   CellGeometry g;
-  g.type               = geometry;
-  g.inner_radius       = inner_radius;
-  g.split_radius       = split_radius;
-  g.outer_radius       = outer_radius;
-  g.fill_height        = fill_height;
-  g.wedge_angle        = geometry == "split bottom" ? wedge_angle : 0;
-  g.rotation_frequency = rotation_frequency;
-  g.gravity            = gravity;
-  g.particle_density   = density;
-  g.mean_diameter      = mean_diameter();
-  if (geometry != "split bottom")
+  g.type             = geometry;
+  g.fill_height      = fill_height;
+  g.gravity          = gravity;
+  g.particle_density = density;
+  g.mean_diameter    = mean_diameter();
+  if (geometry == "split bottom")
+  {
+    g.inner_radius       = inner_radius;
+    g.split_radius       = split_radius;
+    g.outer_radius       = outer_radius;
+    g.wedge_angle        = wedge_angle;
+    g.rotation_frequency = rotation_frequency;
+  }
+  else
   {
     g.inner_radius = g.split_radius = g.outer_radius = 0;
-    g.rotation_frequency                             = 0;
-    g.box_x                                          = box_x;
-    g.box_y                                          = box_y;
+    g.wedge_angle = g.rotation_frequency = 0;
+    g.box_x                              = box_x;
+    g.box_y                              = box_y;
     if (geometry == "planar split bottom")
       g.split_velocity = split_velocity;
   }

@@ -115,13 +115,8 @@ FitReport least_squares(const std::string         &name,
     Problem prob{&parameters, &free_index, &y, &model, std::vector<double>(values)};
     for (std::size_t i = 0; i < parameters.size(); ++i)
       prob.full[i] = parameters[i].value;
-    gsl_multifit_nlinear_fdf fdf;
-    fdf.f                                  = residual;
-    fdf.df                                 = nullptr;
-    fdf.fvv                                = nullptr;
-    fdf.n                                  = n;
-    fdf.p                                  = p;
-    fdf.params                             = &prob;
+    // f, df (none: finite differences), fvv, n, p, params, evaluation counters
+    gsl_multifit_nlinear_fdf        fdf{residual, nullptr, nullptr, n, p, &prob, 0, 0, 0};
     gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
     gsl_multifit_nlinear_workspace *w =
         gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p);

@@ -325,15 +325,10 @@ fit_surface_band(const OmegaProfile &profile, const bool fit_slip, const int max
   for (std::size_t i = 0; i < n; ++i)
     gsl_vector_set(weights, i, 1.0 / (profile.error[i] * profile.error[i]));
 
-  FitData                         data{&profile, fit_slip};
-  gsl_multifit_nlinear_fdf        fdf;
+  FitData data{&profile, fit_slip};
+  // f, df, fvv, n, p, params, evaluation counters
+  gsl_multifit_nlinear_fdf        fdf{band_residual, band_jacobian, nullptr, n, p, &data, 0, 0, 0};
   gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
-  fdf.f                                  = band_residual;
-  fdf.df                                 = band_jacobian;
-  fdf.fvv                                = nullptr;
-  fdf.n                                  = n;
-  fdf.p                                  = p;
-  fdf.params                             = &data;
 
   gsl_error_handler_t            *old_handler = gsl_set_error_handler_off();
   gsl_multifit_nlinear_workspace *w =

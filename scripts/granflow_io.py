@@ -16,6 +16,7 @@ granflow use this module; docs/outputs.md lists every file and column.
 A plotting script calls require_matplotlib() first: without matplotlib it exits with code 75,
 which granflow reports as a notice (the plot is skipped, the run is not failed).
 """
+import argparse
 import json
 import os
 import re
@@ -184,6 +185,19 @@ def require_matplotlib():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     return plt
+
+
+def plot_command(doc, directory, directory_help, png, add_arguments=None):
+    """The command line of a plot script over one output directory: the directory (argument
+    `directory`), --out PNG (default DIRECTORY/png) and what add_arguments(parser) adds.
+    Returns the parsed arguments and pyplot (require_matplotlib)."""
+    parser = argparse.ArgumentParser(description=doc,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument(directory, help=directory_help)
+    parser.add_argument("--out", help="PNG to write (default %s/%s)" % (directory.upper(), png))
+    if add_arguments:
+        add_arguments(parser)
+    return parser.parse_args(), require_matplotlib()
 
 
 def save_figure(fig, path, **kwargs):

@@ -8,7 +8,6 @@ Reads RUN_DIR/shear_band.csv, summary.json and, when present, omega_field.csv (z
 regular grid; the planar cell has none, its plot has the two band panels only). Heights
 without a band (the `reason` column of shear_band.csv) are gaps in the curves. Called by
 `granflow solve` and `granflow refine`; the PNG is written atomically."""
-import argparse
 import os
 import sys
 
@@ -17,14 +16,11 @@ import granflow_io as gio  # noqa: E402
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("run", help="output directory of granflow solve")
-    parser.add_argument("--out", help="PNG to write (default RUN/band.png)")
-    parser.add_argument("--compare", action="append", default=[], metavar="DIR",
-                        help="overlay R_c(z), W(z) of another run (e.g. coarser levels)")
-    args = parser.parse_args()
-    plt = gio.require_matplotlib()
+    args, plt = gio.plot_command(
+        __doc__, "run", "output directory of granflow solve", "band.png",
+        lambda parser: parser.add_argument(
+            "--compare", action="append", default=[], metavar="DIR",
+            help="overlay R_c(z), W(z) of another run (e.g. coarser levels)"))
     import numpy as np
 
     band = gio.read_csv(os.path.join(args.run, "shear_band.csv"))

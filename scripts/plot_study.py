@@ -9,7 +9,6 @@ calibrate reports an ensemble, the per-replica values.
 
 Reads STUDY_DIR/study.json and STUDY_DIR/compare/<run>/<model>/comparison.csv (columns by name).
 Called by `granflow study`; written atomically."""
-import argparse
 import json
 import math
 import os
@@ -54,12 +53,8 @@ def coefficient_panel(ax, calibration):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("study", help="output directory of granflow study")
-    parser.add_argument("--out", help="PNG to write (default STUDY/study.png)")
-    args = parser.parse_args()
-    plt = gio.require_matplotlib()
+    args, plt = gio.plot_command(__doc__, "study", "output directory of granflow study",
+                                 "study.png")
 
     with open(os.path.join(args.study, "study.json")) as f:
         study = json.load(f)

@@ -5,7 +5,6 @@ against the swept value; points that failed (converged = 0) are marked on the ax
     python3 scripts/plot_sweep.py SWEEP_DIR [--out SWEEP_DIR/sweep.png]
 
 Reads SWEEP_DIR/sweep.csv (columns by name). Called by `granflow sweep`; written atomically."""
-import argparse
 import os
 import re
 import sys
@@ -15,12 +14,8 @@ import granflow_io as gio  # noqa: E402
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("sweep", help="output directory of granflow sweep")
-    parser.add_argument("--out", help="PNG to write (default SWEEP/sweep.png)")
-    args = parser.parse_args()
-    plt = gio.require_matplotlib()
+    args, plt = gio.plot_command(__doc__, "sweep", "output directory of granflow sweep",
+                                 "sweep.png")
     import numpy as np
 
     table = gio.read_csv(os.path.join(args.sweep, "sweep.csv"))

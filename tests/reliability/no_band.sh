@@ -4,11 +4,7 @@
 # or written for them), with a reason per height and a count in summary.json.
 # usage: no_band.sh GRANFLOW PRM WORK_DIR [--set ENTRY=VALUE ...]
 set -u
-bin=$1
-prm=$2
-work=$3
-shift 3
-rm -rf "$work" && mkdir -p "$work" || exit 1
+. "$(dirname "$0")/script_arguments.sh"
 fail() { echo "no-band test: $*"; cat "$work/solve.log"; exit 1; }
 "$bin" solve "$prm" "$@" --set "Geometry/Filling height=5" --set "Output/Directory=$work/run" \
   > "$work/solve.log" 2>&1 || fail "the solve failed"

@@ -3,11 +3,7 @@
 # summary.json claiming convergence, also in a directory that held a complete earlier run.
 # usage: not_converged.sh GRANFLOW PRM WORK_DIR [--set ENTRY=VALUE ...]
 set -u
-bin=$1
-prm=$2
-work=$3
-shift 3
-rm -rf "$work" && mkdir -p "$work" || exit 1
+. "$(dirname "$0")/script_arguments.sh"
 out=$work/run
 "$bin" solve "$prm" "$@" --set "Output/Directory=$out" > "$work/good.log" 2>&1 \
   || { echo "the converging solve failed"; cat "$work/good.log"; exit 1; }

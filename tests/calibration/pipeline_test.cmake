@@ -31,6 +31,7 @@ set(W_high 0.015)     # R_s - R_i
 set(five_halves 0.0308) # R_s (1 - (H/R_s)^(5/2)) = 30.8 mm
 
 include(${CMAKE_CURRENT_LIST_DIR}/run_step.cmake)
+include(${CMAKE_CURRENT_LIST_DIR}/../csv_rows.cmake)
 
 # a finite decimal number (rejects nan, inf, null and empty)
 set(number_re "^[-+]?([0-9]+\\.?[0-9]*|\\.[0-9]+)([eE][-+]?[0-9]+)?$")
@@ -120,12 +121,8 @@ file(STRINGS ${CAL}/dem_shear_band.csv units REGEX "^# units: ")
 if(NOT units)
   message(FATAL_ERROR "dem_shear_band.csv has no '# units:' line")
 endif()
-file(STRINGS ${CAL}/dem_shear_band.csv rows REGEX "^[^#]")
-list(GET rows 0 header)
-if(NOT header STREQUAL "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error,reason")
-  message(FATAL_ERROR "dem_shear_band.csv header '${header}'")
-endif()
-list(REMOVE_AT rows 0)
+granflow_csv_rows(${CAL}/dem_shear_band.csv
+  "z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,R_c_error,W_error,reason" rows)
 # heights with a band have an empty reason (the last field)
 list(FILTER rows INCLUDE REGEX ",$")
 list(LENGTH rows n_rows)

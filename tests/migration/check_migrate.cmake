@@ -12,15 +12,13 @@ foreach(f liquid_front.csv conservation.csv summary.json fields.pvd parameters.p
     message(FATAL_ERROR "missing ${OUT}/${f}")
   endif()
 endforeach()
-file(STRINGS ${OUT}/liquid_front.csv lines REGEX "^[^#]")
-list(GET lines 0 header)
-if(NOT header STREQUAL "t,z,band_centre,W,x_c_left,x_c_right,x_peak_left,x_peak_right,Q_max,Q_min")
-  message(FATAL_ERROR "unexpected header '${header}'")
-endif()
+include(${CMAKE_CURRENT_LIST_DIR}/../csv_rows.cmake)
+granflow_csv_rows(${OUT}/liquid_front.csv
+  "t,z,band_centre,W,x_c_left,x_c_right,x_peak_left,x_peak_right,Q_max,Q_min" lines)
 list(LENGTH lines n)
-# 11 output times (t = 0, 1, ..., 10 s) at 2 heights, plus the header.
-if(NOT n EQUAL 23)
-  message(FATAL_ERROR "liquid_front.csv has ${n} lines, expected 23")
+# 11 output times (t = 0, 1, ..., 10 s) at 2 heights.
+if(NOT n EQUAL 22)
+  message(FATAL_ERROR "liquid_front.csv has ${n} rows, expected 22")
 endif()
 # Last row (t = 10 s, z = 12 mm): the front has moved out from the band edge, beyond
 # sqrt(1.5) W(12 mm) = 10.1 mm, but not near the wall at 33 mm; Q_max > Q_0 = 0.01.

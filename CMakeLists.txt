@@ -94,6 +94,20 @@ granflow_component_option(GRANFLOW_WITH_PTV dem_calibration/ptv
   "Build the particle-tracking (PTV) surface-band tool")
 option(GRANFLOW_BUILD_TESTS "Build the test suite" ON)
 
+# A component's static library and what the granflow executable takes from it (app/):
+# granflow_add_component(NAME COMPONENT LIBRARY target SOURCES files... LINK libraries...
+#                        COMMAND_SOURCES files...) sets GRANFLOW_<COMPONENT>_COMMAND_SOURCES and
+# GRANFLOW_<COMPONENT>_LIBRARIES in the scope above the component's folder (a macro for that).
+macro(granflow_add_component)
+  cmake_parse_arguments(_component "" "NAME;LIBRARY" "SOURCES;LINK;COMMAND_SOURCES" ${ARGN})
+  add_library(${_component_LIBRARY} STATIC ${_component_SOURCES})
+  target_include_directories(${_component_LIBRARY} PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${_component_LIBRARY} ${_component_LINK})
+  deal_ii_setup_target(${_component_LIBRARY})
+  set(GRANFLOW_${_component_NAME}_COMMAND_SOURCES ${_component_COMMAND_SOURCES} PARENT_SCOPE)
+  set(GRANFLOW_${_component_NAME}_LIBRARIES ${_component_LIBRARY} PARENT_SCOPE)
+endmacro()
+
 add_subdirectory(core)
 add_subdirectory(rheology)
 add_subdirectory(dem_calibration/compare)

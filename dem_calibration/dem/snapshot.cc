@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <unistd.h>
+#include <utility>
 
 namespace granflow::dem
 {
@@ -49,6 +50,22 @@ namespace
 {
 constexpr const char *format_name    = "granflow-dem-snapshot";
 constexpr int         format_version = 1;
+
+// The CellGeometry numbers every snapshot has, as root attributes in this order (the type is a
+// string attribute, split_velocity is optional).
+const std::vector<std::pair<const char *, double CellGeometry::*>> geometry_attributes{
+    {"R_i", &CellGeometry::inner_radius},
+    {"R_s", &CellGeometry::split_radius},
+    {"R_o", &CellGeometry::outer_radius},
+    {"H", &CellGeometry::fill_height},
+    {"wedge_angle", &CellGeometry::wedge_angle},
+    {"rotation_frequency", &CellGeometry::rotation_frequency},
+    {"gravity", &CellGeometry::gravity},
+    {"particle_density", &CellGeometry::particle_density},
+    {"mean_diameter", &CellGeometry::mean_diameter},
+    {"box_x", &CellGeometry::box_x},
+    {"box_y", &CellGeometry::box_y},
+    {"box_z", &CellGeometry::box_z}};
 
 /** Closes an HDF5 handle on scope exit. */
 class Handle
@@ -232,18 +249,8 @@ void write_snapshot_hdf5(const std::string &path, const Snapshot &s)
     write_attribute(file, "step", H5T_NATIVE_UINT64, &s.step);
     const CellGeometry &g = s.geometry;
     write_string_attribute(file, "geometry_type", g.type);
-    write_attribute(file, "R_i", H5T_NATIVE_DOUBLE, &g.inner_radius);
-    write_attribute(file, "R_s", H5T_NATIVE_DOUBLE, &g.split_radius);
-    write_attribute(file, "R_o", H5T_NATIVE_DOUBLE, &g.outer_radius);
-    write_attribute(file, "H", H5T_NATIVE_DOUBLE, &g.fill_height);
-    write_attribute(file, "wedge_angle", H5T_NATIVE_DOUBLE, &g.wedge_angle);
-    write_attribute(file, "rotation_frequency", H5T_NATIVE_DOUBLE, &g.rotation_frequency);
-    write_attribute(file, "gravity", H5T_NATIVE_DOUBLE, &g.gravity);
-    write_attribute(file, "particle_density", H5T_NATIVE_DOUBLE, &g.particle_density);
-    write_attribute(file, "mean_diameter", H5T_NATIVE_DOUBLE, &g.mean_diameter);
-    write_attribute(file, "box_x", H5T_NATIVE_DOUBLE, &g.box_x);
-    write_attribute(file, "box_y", H5T_NATIVE_DOUBLE, &g.box_y);
-    write_attribute(file, "box_z", H5T_NATIVE_DOUBLE, &g.box_z);
+    for (const auto &[name, member] : geometry_attributes)
+      write_attribute(file, name, H5T_NATIVE_DOUBLE, &(g.*member));
     write_attribute(file, "split_velocity", H5T_NATIVE_DOUBLE, &g.split_velocity);
 
     {
@@ -437,20 +444,10 @@ Snapshot read_snapshot_hdf5(const std::string &path)
       throw InputError("DEM snapshot '" + path + "' lacks attribute 'step'");
     check(H5Aread(attribute, H5T_NATIVE_UINT64, &s.step), "reading step");
   }
-  CellGeometry &g      = s.geometry;
-  g.type               = read_string_attribute(file, "geometry_type", path);
-  g.inner_radius       = read_double_attribute(file, "R_i", path);
-  g.split_radius       = read_double_attribute(file, "R_s", path);
-  g.outer_radius       = read_double_attribute(file, "R_o", path);
-  g.fill_height        = read_double_attribute(file, "H", path);
-  g.wedge_angle        = read_double_attribute(file, "wedge_angle", path);
-  g.rotation_frequency = read_double_attribute(file, "rotation_frequency", path);
-  g.gravity            = read_double_attribute(file, "gravity", path);
-  g.particle_density   = read_double_attribute(file, "particle_density", path);
-  g.mean_diameter      = read_double_attribute(file, "mean_diameter", path);
-  g.box_x              = read_double_attribute(file, "box_x", path);
-  g.box_y              = read_double_attribute(file, "box_y", path);
-  g.box_z              = read_double_attribute(file, "box_z", path);
+  CellGeometry &g = s.geometry;
+  g.type          = read_string_attribute(file, "geometry_type", path);
+  for (const auto &[name, member] : geometry_attributes)
+    g.*member = read_double_attribute(file, name, path);
   // absent in snapshots written before the planar split-bottom cell existed
   g.split_velocity = H5Aexists(file, "split_velocity") > 0
                          ? read_double_attribute(file, "split_velocity", path)

@@ -46,6 +46,11 @@ def read_csv(path):
     return out
 
 
+def experiment_surface_bands():
+    """The measured surface bands of Tables 7.1 and 7.2 (tests/ptv/data)."""
+    return read_csv(os.path.join(ROOT, "tests", "ptv", "data", "experiment_surface_bands.csv"))
+
+
 class Report:
     def __init__(self, args):
         self.args = args
@@ -199,15 +204,20 @@ class Report:
             a.set_xlabel("h_min [mm]")
         self.figure(fig, "refinement.png", cmd)
 
+    def sweep(self, name, parameter, values):
+        """granflow sweep of parameter_files/sweep_NAME.prm over values (comma separated) into
+        WORK/sweep_NAME: the command and the rows of its sweep.csv."""
+        d = os.path.join(self.work, "sweep_" + name)
+        cmd = self.run(["sweep", f"parameter_files/sweep_{name}.prm", "--param", parameter,
+                        "--values", values, "--out", d], os.path.join(d, "sweep.csv"))
+        return cmd, read_csv(os.path.join(ROOT, d, "sweep.csv"))
+
     def filling_height(self):
-        d = os.path.join(self.work, "sweep_filling_height")
-        values = "0.013,0.018,0.023,0.028,0.032,0.038,0.044,0.050"
-        cmd = self.run(["sweep", "parameter_files/sweep_filling_height.prm", "--param",
-                        "Geometry/Filling height", "--values", values, "--out", d],
-                       os.path.join(d, "sweep.csv"))
-        rows = [r for r in read_csv(os.path.join(ROOT, d, "sweep.csv")) if r["converged"] == 1.0]
-        exp = read_csv(os.path.join(ROOT, "tests", "ptv", "data", "experiment_surface_bands.csv"))
-        exp = [r for r in exp if str(r["series"]).startswith("filling_height")]
+        cmd, rows = self.sweep("filling_height", "Geometry/Filling height",
+                               "0.013,0.018,0.023,0.028,0.032,0.038,0.044,0.050")
+        rows = [r for r in rows if r["converged"] == 1.0]
+        exp = [r for r in experiment_surface_bands()
+               if str(r["series"]).startswith("filling_height")]
         self.out("## Surface band centre vs filling height", "",
                  "Fenistein & van Hecke's law (R_s - R_c)/R_s = (H/R_s)^(5/2) and the measured "
                  "Table 7.1 bands (glass beads, d = 1.7 mm) against the continuum surface band.",
@@ -261,14 +271,10 @@ class Report:
         self.figure(fig, "filling_height.png", cmd)
 
     def rotation_rate(self):
-        d = os.path.join(self.work, "sweep_rotation_rate")
-        values = "0.01,0.03,0.07,0.19,0.50"
-        cmd = self.run(["sweep", "parameter_files/sweep_rotation_rate.prm", "--param",
-                        "Operating conditions/Rotation frequency", "--values", values, "--out", d],
-                       os.path.join(d, "sweep.csv"))
-        rows = read_csv(os.path.join(ROOT, d, "sweep.csv"))
-        exp = read_csv(os.path.join(ROOT, "tests", "ptv", "data", "experiment_surface_bands.csv"))
-        exp = {round(r["f_rev_per_s"], 3): r for r in exp if r["series"] == "rotation_rate"}
+        cmd, rows = self.sweep("rotation_rate", "Operating conditions/Rotation frequency",
+                               "0.01,0.03,0.07,0.19,0.50")
+        exp = {round(r["f_rev_per_s"], 3): r for r in experiment_surface_bands()
+               if r["series"] == "rotation_rate"}
         self.out("## Rotation rate (H = 36 mm) against Table 7.2", "",
                  "| f [rev/s] | converged | R_c(H) [mm] | W(H) [mm] | R_c Table 7.2 [mm] | "
                  "W Table 7.2 [mm] | torque [N m] |", "| --- | --- | --- | --- | --- | --- | --- |")
@@ -280,12 +286,8 @@ class Report:
         self.out("", f"*Made by:* `{cmd}`", "")
 
     def cohesion(self):
-        d = os.path.join(self.work, "sweep_surface_tension")
-        values = "0,0.01,0.02,0.04,0.06,0.10,0.20,0.30,0.40,0.50"
-        cmd = self.run(["sweep", "parameter_files/sweep_surface_tension.prm", "--param",
-                        "Rheology/Material/Surface tension", "--values", values, "--out", d],
-                       os.path.join(d, "sweep.csv"))
-        rows = read_csv(os.path.join(ROOT, d, "sweep.csv"))
+        cmd, rows = self.sweep("surface_tension", "Rheology/Material/Surface tension",
+                               "0,0.01,0.02,0.04,0.06,0.10,0.20,0.30,0.40,0.50")
         # Global Bond number Bo_g = f_max/(p_mean d^2), p_mean = rho_p phi g H / 2 (Eq. 2.19)
         d_p, rho, phi, g, H, theta = 2.2e-3, 2000.0, 0.6, 9.81, 0.040, math.radians(20)
         p_mean = rho * phi * g * H / 2

@@ -61,32 +61,20 @@ def main():
     band_c = read_csv(os.path.join(args.continuum, "shear_band.csv"))
     z_c = [v * mm for v in band_c["z"]]
 
-    ax = axes[0]
-    ax.plot([v * mm for v in band_c["R_c"]], z_c, "-", label="continuum")
-    if args.dem:
-        err = [v * mm if isinstance(v, float) and math.isfinite(v) else 0.0
-               for v in comparison["R_c_error_dem"]]
-        ax.errorbar([v * mm for v in comparison["R_c_dem"]], z, xerr=err, fmt="o", ms=3,
-                    label="DEM")
-    for band in summary.get("experiment", []):
-        ax.errorbar([band["R_c"] * mm], [summary["continuum"]["z_surface"] * mm],
-                    xerr=[(band["R_c_error"] or 0.0) * mm], fmt="s", label=band["label"])
-    ax.set_xlabel("band centre R_c [mm]")
-    ax.set_ylabel("height z [mm]")
-    ax.legend(fontsize=7)
-
-    ax = axes[1]
-    ax.plot([v * mm for v in band_c["W"]], z_c, "-", label="continuum")
-    if args.dem:
-        err = [v * mm if isinstance(v, float) and math.isfinite(v) else 0.0
-               for v in comparison["W_error_dem"]]
-        ax.errorbar([v * mm for v in comparison["W_dem"]], z, xerr=err, fmt="o", ms=3, label="DEM")
-    for band in summary.get("experiment", []):
-        ax.errorbar([band["W"] * mm], [summary["continuum"]["z_surface"] * mm],
-                    xerr=[(band["W_error"] or 0.0) * mm], fmt="s", label=band["label"])
-    ax.set_xlabel("band width W [mm]")
-    ax.set_ylabel("height z [mm]")
-    ax.legend(fontsize=7)
+    for ax, column, label in ((axes[0], "R_c", "band centre R_c [mm]"),
+                              (axes[1], "W", "band width W [mm]")):
+        ax.plot([v * mm for v in band_c[column]], z_c, "-", label="continuum")
+        if args.dem:
+            err = [v * mm if isinstance(v, float) and math.isfinite(v) else 0.0
+                   for v in comparison[column + "_error_dem"]]
+            ax.errorbar([v * mm for v in comparison[column + "_dem"]], z, xerr=err, fmt="o", ms=3,
+                        label="DEM")
+        for band in summary.get("experiment", []):
+            ax.errorbar([band[column] * mm], [summary["continuum"]["z_surface"] * mm],
+                        xerr=[(band[column + "_error"] or 0.0) * mm], fmt="s", label=band["label"])
+        ax.set_xlabel(label)
+        ax.set_ylabel("height z [mm]")
+        ax.legend(fontsize=7)
 
     if n_panels == 3:
         ax = axes[2]

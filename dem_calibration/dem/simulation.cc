@@ -28,12 +28,12 @@ namespace granflow::dem
 {
 namespace
 {
+constexpr double degree = M_PI / 180.0;
+
 using dealii::Patterns::Bool;
 using dealii::Patterns::Double;
 using dealii::Patterns::Integer;
 using dealii::Patterns::Selection;
-
-constexpr double degree = M_PI / 180.0;
 
 // Reads an entry into @p member as the number times @p factor (read when the entry is read, so
 // an earlier entry of the list may be the factor).

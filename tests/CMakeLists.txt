@@ -79,6 +79,16 @@ function(granflow_add_number_test)
   endif()
 endfunction()
 
+# The CHECKS of a 2-rank run against the 1-rank run of the same file (summary.json ONE, TWO):
+# 2 ranks, and torque and band to 1e-6 relative. granflow_two_rank_checks(OUT ONE TWO)
+function(granflow_two_rank_checks out one two)
+  set(_checks --near json:${two}:mpi_ranks 2 0)
+  foreach(key torque_rotating_Nm R_c_mid_height_m W_mid_height_m R_c_surface_m W_surface_m)
+    list(APPEND _checks --same json:${two}:${key} json:${one}:${key} 1e-4%)
+  endforeach()
+  set(${out} ${_checks} PARENT_SCOPE)
+endfunction()
+
 # Every plot costs a Python start (1-3 s): the tests of the current directory run with
 # GRANFLOW_PLOTS=0 except those named (which check a PNG). Call at the end of a directory.
 function(granflow_tests_without_plots)

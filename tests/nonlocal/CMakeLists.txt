@@ -27,14 +27,9 @@ granflow_add_cli_test(NAME nonlocal_bad_fluidity_floor EXIT_CODE 2 LABEL nonloca
 set_tests_properties(nonlocal_prm_solve PROPERTIES FIXTURES_SETUP nonlocal_one_rank)
 find_program(GRANFLOW_NONLOCAL_MPIEXEC NAMES mpirun mpiexec)
 if(GRANFLOW_NONLOCAL_MPIEXEC)
-  set(_one ${CMAKE_CURRENT_BINARY_DIR}/output/prm/summary.json)
-  set(_two ${CMAKE_CURRENT_BINARY_DIR}/output/prm_two_ranks/summary.json)
-  set(_checks)
-  foreach(key torque_rotating_Nm R_c_mid_height_m W_mid_height_m R_c_surface_m W_surface_m)
-    list(APPEND _checks --same json:${_two}:${key} json:${_one}:${key} 1e-4%)
-  endforeach()
-  granflow_add_number_test(NAME nonlocal_prm_solve_two_ranks LABEL nonlocal
-    CHECKS --near json:${_two}:mpi_ranks 2 0 ${_checks}
+  granflow_two_rank_checks(_checks ${CMAKE_CURRENT_BINARY_DIR}/output/prm/summary.json
+                           ${CMAKE_CURRENT_BINARY_DIR}/output/prm_two_ranks/summary.json)
+  granflow_add_number_test(NAME nonlocal_prm_solve_two_ranks LABEL nonlocal CHECKS ${_checks}
     COMMAND ${GRANFLOW_NONLOCAL_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
             $<TARGET_FILE:nonlocal_solve> ${CMAKE_SOURCE_DIR}/parameter_files/split_bottom_nonlocal.prm
             --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/prm_two_ranks"

@@ -21,13 +21,9 @@ if(GRANFLOW_MPIEXEC)
   # The CLI solve under MPI: 2 ranks give the torque and band of the 1-rank run of the same
   # file (level 0 of solver_cli_refine) to 1e-6 relative.
   set(_one ${CMAKE_CURRENT_BINARY_DIR}/output/cli_refine/level_0/summary.json)
-  set(_two ${CMAKE_CURRENT_BINARY_DIR}/output/cli_two_ranks/summary.json)
-  set(_checks)
-  foreach(key torque_rotating_Nm R_c_mid_height_m W_mid_height_m R_c_surface_m W_surface_m)
-    list(APPEND _checks --same json:${_two}:${key} json:${_one}:${key} 1e-4%)
-  endforeach()
-  granflow_add_number_test(NAME solver_cli_solve_two_ranks LABEL solver
-    CHECKS --near json:${_two}:mpi_ranks 2 0 ${_checks}
+  granflow_two_rank_checks(_checks ${_one}
+                           ${CMAKE_CURRENT_BINARY_DIR}/output/cli_two_ranks/summary.json)
+  granflow_add_number_test(NAME solver_cli_solve_two_ranks LABEL solver CHECKS ${_checks}
     COMMAND ${GRANFLOW_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
             ${CMAKE_BINARY_DIR}/granflow solve ${CMAKE_SOURCE_DIR}/parameter_files/refinement_study.prm
             --set "Output/Directory=${CMAKE_CURRENT_BINARY_DIR}/output/cli_two_ranks"

@@ -9,6 +9,7 @@
 // CASES: comma-separated of dry:THREADS and wet:THREADS (default dry:1,dry:2,wet:1,wet:2).
 // The settled bed is kept in OUTDIR/settled_bed.chk: a second call with the same OUTDIR times
 // the same bed without settling again (so two builds can be compared on one bed).
+#include "dem_calibration/dem/force_loop.h"
 #include "dem_calibration/dem/simulation.h"
 
 #include <algorithm>
@@ -173,6 +174,10 @@ int main(int argc, char **argv)
       e.load(state);
       if (const char *skin = std::getenv("DEM_BENCHMARK_SKIN")) // study of the rebuild policy
         e.skin = std::atof(skin);
+      // the contact kernel's instruction set (bitwise the same results): baseline or the widest
+      if (const char *kernel = std::getenv("DEM_BENCHMARK_KERNEL"))
+        ForceLoop::vector_kernel = std::string(kernel) == "baseline" ? VectorKernel::baseline
+                                                                     : widest_vector_kernel();
       std::size_t bridges = 0;
       if (wet)
       {

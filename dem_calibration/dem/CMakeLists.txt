@@ -29,4 +29,4 @@ set_target_properties(dem_scaling PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BI
 
 # The engine's force pass, integration and list build run every time step: optimise them fully
 # (deal.II's release flags are -O2).
-set_source_files_properties(engine.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno")
+set_source_files_properties(engine.cc PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")

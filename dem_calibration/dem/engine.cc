@@ -106,6 +106,8 @@ Engine::Engine(const unsigned int n_threads_)
 {
   periodicity.setup();
   sums.resize(n_threads);
+  thread_hits.resize(n_threads);
+  pair_batches.resize(n_threads);
   thread_load.resize(n_threads);
   touched.assign(n_threads, {0, 0});
   thread_pairs.resize(n_threads);
@@ -627,7 +629,8 @@ void Engine::build_lists()
   const auto search = [&](const unsigned int t)
   {
     const std::size_t  begin = n * t / n_threads, end = n * (t + 1) / n_threads;
-    std::vector<Pair> &found = thread_pairs[t];
+    std::vector<Pair>          &found = thread_pairs[t];
+    std::vector<std::uint32_t> &hits  = thread_hits[t];
     found.clear();
     for (std::size_t a = begin; a < end; ++a)
     {
@@ -648,16 +651,25 @@ void Engine::build_lists()
           const int y = cy + dy;
           if (y < 0 || y >= nc[1])
             continue;
-          const std::size_t   row   = nc[0] * (y + nc[1] * std::size_t(z));
-          const std::uint32_t k_end = cell_start[row + x_high + 1];
-          for (std::uint32_t k = cell_start[row + x_low]; k < k_end; ++k)
+          const std::size_t   row     = nc[0] * (y + nc[1] * std::size_t(z));
+          const std::uint32_t k_begin = cell_start[row + x_low];
+          const std::uint32_t k_end   = cell_start[row + x_high + 1];
+          // Candidates marked without a branch (whether a candidate is kept is a coin toss
+          // for the branch predictor), then the kept ones appended in order.
+          hits.resize(std::max<std::size_t>(hits.size(), k_end - k_begin));
+          std::uint32_t kept = 0;
+          for (std::uint32_t k = k_begin; k < k_end; ++k)
           {
             const CellEntry &c     = cell_entry[k];
             const V3         d     = c.x - xa;
             const double     reach = ra + c.radius + range + skin;
-            if (dot(d, d) >= reach * reach || c.id <= ida || (a_fixed && c.fixed))
-              continue;
-            Pair p;
+            hits[kept]             = k;
+            kept += (dot(d, d) < reach * reach) & (c.id > ida) & !(a_fixed & c.fixed);
+          }
+          for (std::uint32_t h = 0; h < kept; ++h)
+          {
+            const CellEntry &c = cell_entry[hits[h]];
+            Pair             p;
             p.j      = c.index;
             p.image  = c.image;
             p.state  = 0;

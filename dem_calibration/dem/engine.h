@@ -1,6 +1,7 @@
 #pragma once
 
 #include "dem_calibration/dem/contact_laws/contact_law.h"
+#include "dem_calibration/dem/pair_batch.h"
 #include "dem_calibration/dem/snapshot.h"
 #include "dem_calibration/dem/vector3.h"
 
@@ -371,6 +372,7 @@ private:
     char          pad[64];
   };
   std::vector<ThreadSums>    sums;
+  std::vector<internal::PairBatch> pair_batches; ///< per thread (force_loop.h)
   std::vector<double>        thread_max_move;
   std::vector<std::size_t>   partition;
   std::vector<std::uint32_t> pair_owner;                   ///< first particle of each pair
@@ -393,6 +395,7 @@ private:
   std::vector<std::uint8_t>      build_shift;
   std::vector<std::uint32_t>     build_old_index, build_new_index;
   std::vector<std::uint32_t>     old_first, thread_first;
+  std::vector<std::vector<std::uint32_t>> thread_hits; ///< per thread: kept candidates of a row
   std::vector<Pair>              old_pairs;
   std::vector<std::vector<Pair>> thread_pairs;
   std::vector<V3>                ghost_position;

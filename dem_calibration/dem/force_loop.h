@@ -9,6 +9,25 @@
 
 namespace granflow::dem
 {
+/** @brief Instruction sets of the contact kernel (bitwise the same results). */
+enum class VectorKernel
+{
+  /** @brief What the build targets (SSE2 on x86-64: two lanes). */
+  baseline,
+  /** @brief AVX2 without FMA (four lanes), when the processor has it. */
+  avx2
+};
+
+/** @brief The widest kernel this processor runs. */
+inline VectorKernel widest_vector_kernel()
+{
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2"))
+    return VectorKernel::avx2;
+#endif
+  return VectorKernel::baseline;
+}
+
 /**
  * @brief The pair force loop of the engine, a template on the contact laws (contact_law.h):
  * one instantiation per law combination, chosen once per force pass, so the laws inline into
@@ -16,6 +35,9 @@ namespace granflow::dem
  */
 struct ForceLoop
 {
+  /** @brief The kernel of every force pass (the widest by default; benchmarks may choose). */
+  static inline VectorKernel vector_kernel = widest_vector_kernel();
+
   /** @brief A force pass of one thread over the first particles [begin, end). */
   using Pass = void (*)(Engine &, unsigned int thread, std::size_t begin, std::size_t end);
 
@@ -97,6 +119,66 @@ void Engine::use_contact_laws(const Laws &laws)
 
 
 
+namespace internal
+{
+/** @brief The lane loop of PairBatch (inlined into one function per instruction set). */
+template <class Laws>
+[[gnu::always_inline]] inline void
+contact_kernel(const Laws &laws, PairBatch &batch, const unsigned int lanes)
+{
+  const auto normal     = laws.normal;
+  const auto tangential = laws.tangential;
+  using Tangential      = std::decay_t<decltype(tangential)>;
+  PairBatch &B          = batch;
+#pragma GCC ivdep
+  for (unsigned int k = 0; k < lanes; ++k)
+  {
+    const double r     = std::sqrt(B.r2[k]);
+    const double inv_r = 1 / r;
+    const V3     n{inv_r * B.dx[k], inv_r * B.dy[k], inv_r * B.dz[k]}; // from a to b
+    const double delta = B.rs[k] - r;
+    const V3     dv{B.dvx[k], B.dvy[k], B.dvz[k]};
+    const double vn      = dot(dv, n); // rate of overlap
+    const double fn      = normal.force(delta, vn);
+    V3           fab     = (-fn) * n; // force on a by b
+    double       elastic = normal.energy(delta);
+    V3           nxf;
+    if constexpr (Tangential::active)
+    {
+      V3       spring{B.sx[k], B.sy[k], B.sz[k]};
+      const V3 vrel = dv + cross(V3{B.wx[k], B.wy[k], B.wz[k]}, n);
+      const V3 vt   = vrel - dot(vrel, n) * n;
+      const V3 ft   = tangential.force(spring, n, vt, fn);
+      elastic += tangential.energy(spring);
+      fab += ft;
+      nxf     = cross(n, ft);
+      B.sx[k] = spring.x, B.sy[k] = spring.y, B.sz[k] = spring.z;
+    }
+    B.nx[k] = n.x, B.ny[k] = n.y, B.nz[k] = n.z, B.delta[k] = delta;
+    B.fx[k] = fab.x, B.fy[k] = fab.y, B.fz[k] = fab.z;
+    B.tx[k] = nxf.x, B.ty[k] = nxf.y, B.tz[k] = nxf.z, B.elastic[k] = elastic;
+  }
+}
+
+template <class Laws>
+void contact_kernel_baseline(const Laws &laws, PairBatch &batch, const unsigned int lanes)
+{
+  contact_kernel(laws, batch, lanes);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// AVX2 without FMA: four lanes per instruction, the same roundings as the baseline
+template <class Laws>
+[[gnu::target("avx2")]] void
+contact_kernel_avx2(const Laws &laws, PairBatch &batch, const unsigned int lanes)
+{
+  contact_kernel(laws, batch, lanes);
+}
+#endif
+} // namespace internal
+
+
+
 template <class Laws>
 void ForceLoop::compute_forces_with(Engine            &e,
                                     const Laws        &laws,
@@ -116,79 +198,70 @@ void ForceLoop::compute_forces_with(Engine            &e,
   sum.bridge_liquid = 0;
   sum.bridge_events.clear();
 
-  // local copies: the laws' constants stay in registers, not re-read after every store
-  const auto normal      = laws.normal;
-  const auto tangential  = laws.tangential;
-  const auto adhesion    = laws.adhesion;
-  using Tangential       = std::decay_t<decltype(tangential)>;
+  const auto adhesion = laws.adhesion;
+  using Tangential    = std::decay_t<decltype(laws.tangential)>;
+  void (*kernel)(const Laws &, internal::PairBatch &, unsigned int) =
+      &internal::contact_kernel_baseline<Laws>;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (vector_kernel == VectorKernel::avx2)
+    kernel = &internal::contact_kernel_avx2<Laws>;
+#endif
   const auto &transforms = e.periodicity.transforms;
 
-  const V3     *x          = e.position.data();
-  const V3     *v          = e.velocity.data();
-  const V3     *w          = e.angular_velocity.data();
-  const double *R          = e.radius.data();
-  Pair         *pp         = e.pairs.data();
-  const auto   &first      = e.first;
-  auto         &pair_force = e.pair_force;
+  const V3           *x          = e.position.data();
+  const V3           *v          = e.velocity.data();
+  const V3           *w          = e.angular_velocity.data();
+  const double       *R          = e.radius.data();
+  Pair               *pp         = e.pairs.data();
+  const auto         &first      = e.first;
+  V3                 *pair_force = e.pair_force.data();
+  internal::PairBatch &B         = e.pair_batches[thread];
 
-  for (std::size_t a = begin; a < end; ++a)
+  // The force and torque on the current first particle are summed apart and added once after
+  // its last pair, as one particle at a time did (the order of the sums decides the bits).
+  std::size_t owner = end;
+  V3          fa, ta;
+  const auto  flush = [&]()
   {
-    const V3     xa = x[a], va = v[a], wa = w[a];
-    const double ra = R[a];
-    V3           fa, ta;
-    for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
+    if (owner != end)
     {
+      L[owner].force += fa;
+      L[owner].torque += ta;
+    }
+  };
+  const auto scatter = [&](const unsigned int lanes)
+  {
+    kernel(laws, B, lanes);
+    for (unsigned int k = 0; k < lanes; ++k)
+    {
+      const std::uint32_t q = B.pair[k], a = B.first[k];
+      if (a != owner)
+      {
+        flush();
+        owner = a;
+        fa = ta = V3{};
+      }
       Pair               &p       = pp[q];
       const std::uint32_t b       = p.j;
       const bool          shifted = p.image != Periodicity::identity;
-      V3                  xb      = x[b];
-      if (shifted)
-        xb = transforms[p.image].apply(xb);
-      const V3     d  = xb - xa;
-      const double r2 = dot(d, d);
-      const double rb = R[b];
-      const double rs = ra + rb;
-      if (r2 >= rs * rs && !(p.state & wet))
-      {
-        if (p.state)
-        {
-          p.state  = 0;
-          p.spring = {};
-        }
-        continue;
-      }
-      const double r     = std::sqrt(r2);
-      const V3     n     = (1 / r) * d; // from a to b
-      const double delta = rs - r;
-      V3           fab; // force on a by b
-      double       attraction = 0;
+      const double        ra = R[a], rb = R[b], rs = B.rs[k];
+      const V3            n{B.nx[k], B.ny[k], B.nz[k]};
+      const double        delta = B.delta[k];
+      V3                  fab;
+      double              attraction = 0;
       if (delta > 0)
       {
-        V3 vb = v[b], wb = w[b];
-        if (shifted)
-        {
-          vb = transforms[p.image].rotate(vb);
-          wb = transforms[p.image].rotate(wb);
-        }
-        const V3     dv = va - vb;
-        const double vn = dot(dv, n); // rate of overlap
-        const double fn = normal.force(delta, vn);
-        fab             = (-fn) * n;
-        double elastic  = normal.energy(delta);
+        fab = V3{B.fx[k], B.fy[k], B.fz[k]};
         if constexpr (Tangential::active)
         {
-          const V3 vrel = dv + cross(ra * wa + rb * wb, n);
-          const V3 vt   = vrel - dot(vrel, n) * n;
-          const V3 ft   = tangential.force(p.spring, n, vt, fn);
-          elastic += tangential.energy(p.spring);
-          fab += ft;
-          const V3 nxf = cross(n, ft);
+          p.spring = V3{B.sx[k], B.sy[k], B.sz[k]};
+          const V3 nxf{B.tx[k], B.ty[k], B.tz[k]};
           ta += ra * nxf;
           const V3 tb = rb * nxf;
           L[b].torque += shifted ? transforms[p.image].rotate_back(tb) : tb;
         }
         p.state |= touching;
-        sum.elastic += elastic;
+        sum.elastic += B.elastic[k];
         ++sum.contacts;
         attraction = adhesion.touching(p, q, ra, rb, rs, sum.bridge_events);
       }
@@ -212,8 +285,56 @@ void ForceLoop::compute_forces_with(Engine            &e,
       fa += fab;
       L[b].force -= shifted ? transforms[p.image].rotate_back(fab) : fab;
     }
-    L[a].force += fa;
-    L[a].torque += ta;
+  };
+
+  unsigned int lanes = 0;
+  for (std::size_t a = begin; a < end; ++a)
+  {
+    const V3     xa = x[a], va = v[a], wa = w[a];
+    const double ra = R[a];
+    for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
+    {
+      Pair               &p       = pp[q];
+      const std::uint32_t b       = p.j;
+      const bool          shifted = p.image != Periodicity::identity;
+      V3                  xb      = x[b];
+      if (shifted)
+        xb = transforms[p.image].apply(xb);
+      const V3     d  = xb - xa;
+      const double r2 = dot(d, d);
+      const double rb = R[b];
+      const double rs = ra + rb;
+      if (r2 >= rs * rs && !(p.state & wet))
+      {
+        if (p.state)
+        {
+          p.state  = 0;
+          p.spring = {};
+        }
+        continue;
+      }
+      V3 vb = v[b], wb = w[b];
+      if (shifted)
+      {
+        vb = transforms[p.image].rotate(vb);
+        wb = transforms[p.image].rotate(wb);
+      }
+      const V3 dv = va - vb;
+      const V3 ws = ra * wa + rb * wb;
+      B.dx[lanes] = d.x, B.dy[lanes] = d.y, B.dz[lanes] = d.z, B.r2[lanes] = r2;
+      B.dvx[lanes] = dv.x, B.dvy[lanes] = dv.y, B.dvz[lanes] = dv.z;
+      B.wx[lanes] = ws.x, B.wy[lanes] = ws.y, B.wz[lanes] = ws.z, B.rs[lanes] = rs;
+      B.sx[lanes] = p.spring.x, B.sy[lanes] = p.spring.y, B.sz[lanes] = p.spring.z;
+      B.pair[lanes]  = q;
+      B.first[lanes] = static_cast<std::uint32_t>(a);
+      if (++lanes == internal::PairBatch::capacity)
+      {
+        scatter(lanes);
+        lanes = 0;
+      }
+    }
   }
+  scatter(lanes);
+  flush();
 }
 } // namespace granflow::dem

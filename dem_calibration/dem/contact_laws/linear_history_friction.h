@@ -32,16 +32,19 @@ public:
     V3 xi = spring;
     xi -= dot(xi, n) * n; // keep the spring in the tangent plane
     xi += dt * vt;
-    V3           ft    = (-stiffness) * xi - damping * vt;
+    const V3     ft    = (-stiffness) * xi - damping * vt;
     const double limit = friction * std::max(fn, 0.0);
     const double ft2   = dot(ft, ft);
-    if (ft2 > limit * limit)
-    {
-      ft = (ft2 > 0 ? limit / std::sqrt(ft2) : 0.0) * ft; // Coulomb sliding
-      xi = (-inverse_stiffness) * (ft + damping * vt);
-    }
-    spring = xi;
-    return ft;
+    // Coulomb sliding, written as selects so that a loop over pairs vectorises (ft2 > 0 when
+    // sliding; the scale 1 of a sticking contact is exact)
+    const bool   sliding = ft2 > limit * limit;
+    const double scale   = sliding ? limit / std::sqrt(ft2) : 1.0;
+    const V3     f       = scale * ft;
+    const V3     slipped = (-inverse_stiffness) * (f + damping * vt);
+    spring               = {sliding ? slipped.x : xi.x,
+                            sliding ? slipped.y : xi.y,
+                            sliding ? slipped.z : xi.z};
+    return f;
   }
   double energy(const V3 &spring) const { return 0.5 * stiffness * dot(spring, spring); }
 

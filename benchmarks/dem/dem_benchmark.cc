@@ -176,8 +176,8 @@ int main(int argc, char **argv)
         e.skin = std::atof(skin);
       // the contact kernel's instruction set (bitwise the same results): baseline or the widest
       if (const char *kernel = std::getenv("DEM_BENCHMARK_KERNEL"))
-        ForceLoop::vector_kernel = std::string(kernel) == "baseline" ? VectorKernel::baseline
-                                                                     : widest_vector_kernel();
+        ForceLoop::vector_kernel =
+            std::string(kernel) == "baseline" ? VectorKernel::baseline : widest_vector_kernel();
       std::size_t bridges = 0;
       if (wet)
       {

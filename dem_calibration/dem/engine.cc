@@ -628,7 +628,7 @@ void Engine::build_lists()
   // over a range of first particles; concatenated in particle order (independent of threads).
   const auto search = [&](const unsigned int t)
   {
-    const std::size_t  begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+    const std::size_t           begin = n * t / n_threads, end = n * (t + 1) / n_threads;
     std::vector<Pair>          &found = thread_pairs[t];
     std::vector<std::uint32_t> &hits  = thread_hits[t];
     found.clear();

@@ -371,14 +371,14 @@ private:
     BridgeEvents  bridge_events;
     char          pad[64];
   };
-  std::vector<ThreadSums>    sums;
+  std::vector<ThreadSums>          sums;
   std::vector<internal::PairBatch> pair_batches; ///< per thread (force_loop.h)
-  std::vector<double>        thread_max_move;
-  std::vector<std::size_t>   partition;
-  std::vector<std::uint32_t> pair_owner;                   ///< first particle of each pair
-  std::vector<std::uint32_t> reverse_first, reverse_pairs; ///< pairs where a particle is j
-  bool                       reverse_valid = false;        ///< reverse_* match the lists
-  LiquidEventCounts          events;
+  std::vector<double>              thread_max_move;
+  std::vector<std::size_t>         partition;
+  std::vector<std::uint32_t>       pair_owner;                   ///< first particle of each pair
+  std::vector<std::uint32_t>       reverse_first, reverse_pairs; ///< pairs where a particle is j
+  bool                             reverse_valid = false;        ///< reverse_* match the lists
+  LiquidEventCounts                events;
 
   // scratch for list builds (kept to avoid reallocation)
   /** @brief A particle or ghost in cell order, with what the pair search reads. */
@@ -390,16 +390,16 @@ private:
     std::uint32_t index; ///< the particle (of a ghost: its original)
     std::uint8_t  image, fixed;
   };
-  std::vector<CellEntry>         cell_entry;
-  std::vector<std::uint32_t>     cell_start, build_entry_cell;
-  std::vector<std::uint8_t>      build_shift;
-  std::vector<std::uint32_t>     build_old_index, build_new_index;
-  std::vector<std::uint32_t>     old_first, thread_first;
+  std::vector<CellEntry>                  cell_entry;
+  std::vector<std::uint32_t>              cell_start, build_entry_cell;
+  std::vector<std::uint8_t>               build_shift;
+  std::vector<std::uint32_t>              build_old_index, build_new_index;
+  std::vector<std::uint32_t>              old_first, thread_first;
   std::vector<std::vector<std::uint32_t>> thread_hits; ///< per thread: kept candidates of a row
-  std::vector<Pair>              old_pairs;
-  std::vector<std::vector<Pair>> thread_pairs;
-  std::vector<V3>                ghost_position;
-  std::vector<std::uint32_t>     ghost_index;
-  std::vector<std::uint8_t>      ghost_image;
+  std::vector<Pair>                       old_pairs;
+  std::vector<std::vector<Pair>>          thread_pairs;
+  std::vector<V3>                         ghost_position;
+  std::vector<std::uint32_t>              ghost_index;
+  std::vector<std::uint8_t>               ghost_image;
 };
 } // namespace granflow::dem

@@ -208,14 +208,14 @@ void ForceLoop::compute_forces_with(Engine            &e,
 #endif
   const auto &transforms = e.periodicity.transforms;
 
-  const V3           *x          = e.position.data();
-  const V3           *v          = e.velocity.data();
-  const V3           *w          = e.angular_velocity.data();
-  const double       *R          = e.radius.data();
-  Pair               *pp         = e.pairs.data();
-  const auto         &first      = e.first;
-  V3                 *pair_force = e.pair_force.data();
-  internal::PairBatch &B         = e.pair_batches[thread];
+  const V3            *x          = e.position.data();
+  const V3            *v          = e.velocity.data();
+  const V3            *w          = e.angular_velocity.data();
+  const double        *R          = e.radius.data();
+  Pair                *pp         = e.pairs.data();
+  const auto          &first      = e.first;
+  V3                  *pair_force = e.pair_force.data();
+  internal::PairBatch &B          = e.pair_batches[thread];
 
   // The force and torque on the current first particle are summed apart and added once after
   // its last pair, as one particle at a time did (the order of the sums decides the bits).

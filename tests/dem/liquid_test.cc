@@ -369,3 +369,37 @@ TEST(DemStaticBed, BottomReactionEqualsWeight)
   const double reaction = -(f.first.z + f.second.z);
   EXPECT_NEAR(reaction / weight, 1.0, 5e-3);
 }
+
+#include "dem_calibration/dem/force_loop.h"
+
+// The contact kernel of the force pass runs on the widest instruction set of the processor
+// (force_loop.h); every lane does the operations of the baseline, so a wet, frictional,
+// periodic run with migration (many batches of pairs, sliding and sticking contacts, bridges
+// forming and rupturing) is bitwise the same with either.
+TEST(DemForceKernel, InstructionSetsGiveBitwiseEqualRuns)
+{
+  if (widest_vector_kernel() == VectorKernel::baseline)
+    GTEST_SKIP() << "the processor has no wider kernel than the baseline";
+  const auto run = [](const VectorKernel kernel)
+  {
+    ForceLoop::vector_kernel = kernel;
+    Engine e(2);
+    wet_gas(e, 20e-12);
+    e.set_films(50e-12);
+    e.run(3000);
+    ForceLoop::vector_kernel = widest_vector_kernel();
+    EXPECT_GT(e.liquid_events().ruptures, 100u);
+    std::vector<double> state;
+    for (std::size_t i = 0; i < e.size(); ++i)
+      for (const V3 &u : {e.position[i], e.velocity[i], e.angular_velocity[i]})
+        state.insert(state.end(), {u.x, u.y, u.z});
+    return state;
+  };
+  const std::vector<double> baseline = run(VectorKernel::baseline);
+  const std::vector<double> widest   = run(widest_vector_kernel());
+  ASSERT_EQ(baseline.size(), widest.size());
+  std::size_t different = 0;
+  for (std::size_t k = 0; k < baseline.size(); ++k)
+    different += baseline[k] != widest[k];
+  EXPECT_EQ(different, 0u);
+}

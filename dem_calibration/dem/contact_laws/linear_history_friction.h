@@ -41,9 +41,7 @@ public:
     const double scale   = sliding ? limit / std::sqrt(ft2) : 1.0;
     const V3     f       = scale * ft;
     const V3     slipped = (-inverse_stiffness) * (f + damping * vt);
-    spring               = {sliding ? slipped.x : xi.x,
-                            sliding ? slipped.y : xi.y,
-                            sliding ? slipped.z : xi.z};
+    spring = {sliding ? slipped.x : xi.x, sliding ? slipped.y : xi.y, sliding ? slipped.z : xi.z};
     return f;
   }
   double energy(const V3 &spring) const { return 0.5 * stiffness * dot(spring, spring); }

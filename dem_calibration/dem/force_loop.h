@@ -287,54 +287,63 @@ void ForceLoop::compute_forces_with(Engine            &e,
     }
   };
 
-  unsigned int lanes = 0;
-  for (std::size_t a = begin; a < end; ++a)
+  // The lanes of a batch are written for every pair and kept (lanes += keep) only for pairs
+  // that need a law: whether a pair in a dense bed touches is a coin toss for a branch.
+  // The velocities and springs of the kept lanes are read when the batch is full.
+  const auto complete = [&](const unsigned int lanes)
   {
-    const V3     xa = x[a], va = v[a], wa = w[a];
-    const double ra = R[a];
-    for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
+    for (unsigned int k = 0; k < lanes; ++k)
     {
-      Pair               &p       = pp[q];
-      const std::uint32_t b       = p.j;
-      const bool          shifted = p.image != Periodicity::identity;
-      V3                  xb      = x[b];
-      if (shifted)
-        xb = transforms[p.image].apply(xb);
-      const V3     d  = xb - xa;
-      const double r2 = dot(d, d);
-      const double rb = R[b];
-      const double rs = ra + rb;
-      if (r2 >= rs * rs && !(p.state & wet))
-      {
-        if (p.state)
-        {
-          p.state  = 0;
-          p.spring = {};
-        }
-        continue;
-      }
-      V3 vb = v[b], wb = w[b];
-      if (shifted)
+      const Pair         &p = pp[B.pair[k]];
+      const std::uint32_t a = B.first[k], b = p.j;
+      V3                  vb = v[b], wb = w[b];
+      if (p.image != Periodicity::identity)
       {
         vb = transforms[p.image].rotate(vb);
         wb = transforms[p.image].rotate(wb);
       }
-      const V3 dv = va - vb;
-      const V3 ws = ra * wa + rb * wb;
+      const V3 dv = v[a] - vb;
+      const V3 ws = R[a] * w[a] + R[b] * wb;
+      B.dvx[k] = dv.x, B.dvy[k] = dv.y, B.dvz[k] = dv.z;
+      B.wx[k] = ws.x, B.wy[k] = ws.y, B.wz[k] = ws.z;
+      B.sx[k] = p.spring.x, B.sy[k] = p.spring.y, B.sz[k] = p.spring.z;
+    }
+    scatter(lanes);
+  };
+  unsigned int lanes = 0;
+  for (std::size_t a = begin; a < end; ++a)
+  {
+    const V3     xa = x[a];
+    const double ra = R[a];
+    for (std::uint32_t q = first[a]; q < first[a + 1]; ++q)
+    {
+      Pair               &p  = pp[q];
+      const std::uint32_t b  = p.j;
+      V3                  xb = x[b];
+      if (p.image != Periodicity::identity)
+        xb = transforms[p.image].apply(xb);
+      const V3     d    = xb - xa;
+      const double r2   = dot(d, d);
+      const double rs   = ra + R[b];
+      const bool   keep = (r2 < rs * rs) | ((p.state & wet) != 0);
       B.dx[lanes] = d.x, B.dy[lanes] = d.y, B.dz[lanes] = d.z, B.r2[lanes] = r2;
-      B.dvx[lanes] = dv.x, B.dvy[lanes] = dv.y, B.dvz[lanes] = dv.z;
-      B.wx[lanes] = ws.x, B.wy[lanes] = ws.y, B.wz[lanes] = ws.z, B.rs[lanes] = rs;
-      B.sx[lanes] = p.spring.x, B.sy[lanes] = p.spring.y, B.sz[lanes] = p.spring.z;
+      B.rs[lanes]    = rs;
       B.pair[lanes]  = q;
       B.first[lanes] = static_cast<std::uint32_t>(a);
-      if (++lanes == internal::PairBatch::capacity)
+      lanes += keep;
+      if (!keep && p.state) // a contact that just ended loses its history
       {
-        scatter(lanes);
+        p.state  = 0;
+        p.spring = {};
+      }
+      if (lanes == internal::PairBatch::capacity)
+      {
+        complete(lanes);
         lanes = 0;
       }
     }
   }
-  scatter(lanes);
+  complete(lanes);
   flush();
 }
 } // namespace granflow::dem

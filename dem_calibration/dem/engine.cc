@@ -402,40 +402,41 @@ void Engine::build_lists()
   // 1. Bring every particle back into the domain; remember the image shift applied.
   std::vector<std::uint8_t> &shift = build_shift;
   shift.assign(n, Periodicity::identity);
-  if (P.kind == Periodicity::Kind::wedge)
-  {
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      double theta = std::atan2(position[i].y, position[i].x);
-      if (theta < 0)
-        theta += 2 * M_PI;
-      if (theta < P.angle)
-        continue;
-      const double middle = 0.5 * (P.angle + 2 * M_PI);
-      shift[i]            = make_code(theta < middle ? -1 : 1, 0, 0);
-    }
-  }
-  else if (P.kind == Periodicity::Kind::box)
-  {
-    for (std::size_t i = 0; i < n; ++i)
-    {
-      int          k[3] = {0, 0, 0};
-      const double x[3] = {position[i].x, position[i].y, position[i].z};
-      for (int d = 0; d < 3; ++d)
-        if (P.periodic[d])
-          k[d] = x[d] < 0 ? 1 : (x[d] >= P.length[d] ? -1 : 0);
-      shift[i] = make_code(k[0], k[1], k[2]);
-    }
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    if (shift[i] != Periodicity::identity)
-    {
-      const auto &T       = P.transforms[shift[i]];
-      position[i]         = T.apply(position[i]);
-      reference[i]        = T.apply(reference[i]);
-      velocity[i]         = T.rotate(velocity[i]);
-      angular_velocity[i] = T.rotate(angular_velocity[i]);
-    }
+  parallel(
+      [&](const unsigned int t)
+      {
+        const std::size_t begin = n * t / n_threads, end = n * (t + 1) / n_threads;
+        if (P.kind == Periodicity::Kind::wedge)
+          for (std::size_t i = begin; i < end; ++i)
+          {
+            double theta = std::atan2(position[i].y, position[i].x);
+            if (theta < 0)
+              theta += 2 * M_PI;
+            if (theta < P.angle)
+              continue;
+            const double middle = 0.5 * (P.angle + 2 * M_PI);
+            shift[i]            = make_code(theta < middle ? -1 : 1, 0, 0);
+          }
+        else if (P.kind == Periodicity::Kind::box)
+          for (std::size_t i = begin; i < end; ++i)
+          {
+            int          k[3] = {0, 0, 0};
+            const double x[3] = {position[i].x, position[i].y, position[i].z};
+            for (int d = 0; d < 3; ++d)
+              if (P.periodic[d])
+                k[d] = x[d] < 0 ? 1 : (x[d] >= P.length[d] ? -1 : 0);
+            shift[i] = make_code(k[0], k[1], k[2]);
+          }
+        for (std::size_t i = begin; i < end; ++i)
+          if (shift[i] != Periodicity::identity)
+          {
+            const auto &T       = P.transforms[shift[i]];
+            position[i]         = T.apply(position[i]);
+            reference[i]        = T.apply(reference[i]);
+            velocity[i]         = T.rotate(velocity[i]);
+            angular_velocity[i] = T.rotate(angular_velocity[i]);
+          }
+      });
 
   // 2. Keep the history of active pairs, keyed by ids and image (composed with the shifts).
   std::vector<History> old;
@@ -597,14 +598,17 @@ void Engine::build_lists()
   std::vector<std::uint32_t> &entry_cell = build_entry_cell;
   entry_cell.resize(n + n_ghosts);
   cell_start.assign(n_cells + 1, 0);
-  {
-    int cx, cy, cz;
-    for (std::size_t e = 0; e < n + n_ghosts; ++e)
-    {
-      entry_cell[e] = cell_of(e < n ? position[e] : ghost_position[e - n], cx, cy, cz);
-      ++cell_start[entry_cell[e] + 1];
-    }
-  }
+  parallel(
+      [&](const unsigned int t)
+      {
+        const std::size_t m     = n + n_ghosts;
+        const std::size_t begin = m * t / n_threads, end = m * (t + 1) / n_threads;
+        int               cx, cy, cz;
+        for (std::size_t e = begin; e < end; ++e)
+          entry_cell[e] = cell_of(e < n ? position[e] : ghost_position[e - n], cx, cy, cz);
+      });
+  for (std::size_t e = 0; e < n + n_ghosts; ++e)
+    ++cell_start[entry_cell[e] + 1];
   for (std::size_t c = 0; c < n_cells; ++c)
     cell_start[c + 1] += cell_start[c];
   const std::size_t n_entries = n + n_ghosts;

@@ -10,6 +10,7 @@ add_library(granflow_solver STATIC
   split_bottom_mesh.cc
   distributed_mesh.cc
   mesh_file.cc
+  discretization.cc
   swirl_solver.cc
   full_solver.cc
   shear_band.cc

@@ -1,7 +1,6 @@
 #include "solver/full_solver.h"
 
 #include "core/input_error.h"
-#include "solver/split_bottom_mesh.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -161,17 +160,8 @@ FullSolver::FullSolver(MPI_Comm                         communicator,
                        const NonlinearSolverParameters &nonlinear_,
                        const LinearSolverParameters    &linear_,
                        const bool                       quiet)
-    : mpi_communicator(communicator)
-    , geometry(geometry_)
-    , mesh_parameters(mesh)
-    , nonlinear(nonlinear_)
-    , linear(linear_)
-    , pcout(std::cout, !quiet && Utilities::MPI::this_mpi_process(communicator) == 0)
-    , tria(make_distributed_triangulation(communicator, mesh.partitioner))
+    : LocalRheologyDiscretization(communicator, geometry_, mesh, nonlinear_, linear_, quiet)
     , fe(FE_Q<2>(mesh.velocity_degree), 3, FE_Q<2>(mesh.velocity_degree - 1), 1)
-    , map(1)
-    , dofs(*tria)
-    , pressure_function([](double) { return 0.0; })
 {
   // R_i = 0 only with a mesh generator (a mesh file with the axis); checked in make_mesh().
   geometry.validate(true);
@@ -186,14 +176,15 @@ void FullSolver::set_boundary_velocity(std::function<double(const Point<2> &)> s
                                        const std::set<types::boundary_id>     &ids,
                                        const std::set<types::boundary_id>     &surface)
 {
-  boundary_velocity = [swirl](const Point<2> &x)
-  {
-    Tensor<1, 3> u;
-    u[1] = swirl(x);
-    return u;
-  };
-  dirichlet_ids = ids;
-  surface_ids   = surface;
+  set_boundary_velocity_vector(
+      [swirl](const Point<2> &x)
+      {
+        Tensor<1, 3> u;
+        u[1] = swirl(x);
+        return u;
+      },
+      ids);
+  surface_ids = surface;
 }
 
 
@@ -201,26 +192,8 @@ void FullSolver::set_boundary_velocity(std::function<double(const Point<2> &)> s
 void FullSolver::set_boundary_velocity_vector(std::function<Tensor<1, 3>(const Point<2> &)> u,
                                               const std::set<types::boundary_id>           &ids)
 {
-  boundary_velocity = std::move(u);
-  dirichlet_ids     = ids;
+  prescribe_velocity(std::make_shared<VelocityFunction>(std::move(u)), ids);
   surface_ids.clear();
-}
-
-
-
-void FullSolver::set_torque_boundaries(const std::set<types::boundary_id> &rotating,
-                                       const std::set<types::boundary_id> &stationary)
-{
-  rotating_ids   = rotating;
-  stationary_ids = stationary;
-}
-
-
-
-void FullSolver::set_viscosity(ViscosityFunction f, const double floor)
-{
-  viscosity   = std::move(f);
-  final_floor = floor;
 }
 
 
@@ -254,36 +227,6 @@ void FullSolver::set_mass_source(std::function<double(const Point<2> &)> source)
 
 
 
-void FullSolver::make_mesh()
-{
-  if (mesh_generator)
-    fill_distributed_triangulation(*tria, mesh_generator);
-  else
-  {
-    geometry.validate(false);
-    fill_distributed_triangulation(
-        *tria, [&](Triangulation<2> &t) { make_split_bottom_mesh(t, geometry, mesh_parameters); });
-  }
-  setup();
-}
-
-
-
-void FullSolver::refine_global()
-{
-  refine_distributed_triangulation(*tria);
-  setup();
-}
-
-
-
-double FullSolver::minimal_cell_diameter() const
-{
-  return GridTools::minimal_cell_diameter(*tria);
-}
-
-
-
 void FullSolver::setup()
 {
   dofs.distribute_dofs(fe);
@@ -291,23 +234,10 @@ void FullSolver::setup()
   DoFRenumbering::component_wise(dofs, block_component);
   const auto n_per_block            = DoFTools::count_dofs_per_fe_block(dofs, block_component);
   const types::global_dof_index n_u = n_per_block[0], n_p = n_per_block[1];
-  locally_owned         = dofs.locally_owned_dofs();
-  locally_relevant      = DoFTools::extract_locally_relevant_dofs(dofs);
-  owned_partitioning    = {locally_owned.get_view(0, n_u), locally_owned.get_view(n_u, n_u + n_p)};
-  relevant_partitioning = {locally_relevant.get_view(0, n_u),
-                           locally_relevant.get_view(n_u, n_u + n_p)};
 
-  hanging_constraints.clear();
-  hanging_constraints.reinit(locally_relevant);
-  DoFTools::make_hanging_node_constraints(dofs, hanging_constraints);
-  hanging_constraints.close();
-
-  const FEValuesExtractors::Vector dummy(0);
-  (void)dummy;
   const ComponentMask              velocity_mask(std::vector<bool>{true, true, true, false});
   const ComponentMask              uz_mask(std::vector<bool>{false, false, true, false});
   const ComponentMask              ut_mask(std::vector<bool>{false, true, false, false});
-  const VelocityFunction           bc(boundary_velocity);
   const Functions::ZeroFunction<2> zero(4);
 
   // The pressure is fixed up to a constant: pin p_dyn = 0 at the corner (R_o, H).
@@ -319,13 +249,8 @@ void FullSolver::setup()
         if (cell->vertex(v).distance(corner) < 1e-9 * geometry.outer_radius)
           pinned = cell->vertex_dof_index(v, 3);
 
-  make_velocity_constraints(
-      map,
-      dofs,
-      locally_relevant,
-      hanging_constraints,
-      dirichlet_ids,
-      bc,
+  // Boundary DoFs and their torque weights r_i (of the u_theta component).
+  make_constraints(
       velocity_mask,
       [&](AffineConstraints<double> &c)
       {
@@ -334,18 +259,11 @@ void FullSolver::setup()
         if (pinned != numbers::invalid_dof_index && !c.is_constrained(pinned))
           c.add_line(pinned);
       },
-      nonzero_boundary_constraints,
-      zero_boundary_constraints);
-
-  // Boundary DoFs and their torque weights r_i (of the u_theta component).
-  dirichlet_dofs = DoFTools::extract_boundary_dofs(dofs, velocity_mask, dirichlet_ids);
-  reaction_weights.reinit(map,
-                          dofs,
-                          ut_mask,
-                          rotating_ids,
-                          stationary_ids,
-                          locally_owned,
-                          [](const Point<2> &x) { return x[0]; });
+      ut_mask,
+      [](const Point<2> &x) { return x[0]; });
+  owned_partitioning    = {locally_owned.get_view(0, n_u), locally_owned.get_view(n_u, n_u + n_p)};
+  relevant_partitioning = {locally_relevant.get_view(0, n_u),
+                           locally_relevant.get_view(n_u, n_u + n_p)};
 
   BlockDynamicSparsityPattern dsp(relevant_partitioning);
   DoFTools::make_sparsity_pattern(dofs, dsp, zero_boundary_constraints, false);
@@ -629,43 +547,21 @@ unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
 
 SolveStatistics FullSolver::solve(const bool warm_start)
 {
-  AssertThrow(viscosity, ExcMessage("FullSolver: no viscosity set."));
-  last_stats = SolveStatistics();
   // The step only has to bring the residual below the stage criterion: ask for a tenth of it
   // in units of the boundary reactions; a non-finite residual ends the stage at once.
   ContinuationOptions options;
   options.name                        = "Newton (full mode)";
   options.absolute_tolerance_fraction = 0.1;
   options.stop_before_non_finite_step = true;
-  try
-  {
-    solve_continuation<LA::MPI::BlockVector>(
-        *this,
-        {present_solution, system_rhs, full_residual, newton_update, have_solution},
-        nonlinear,
-        final_floor,
-        warm_start,
-        options,
-        pcout,
-        last_stats);
-  }
-  catch (const ComputationError &)
-  {
-    have_solution = false;
-    throw;
-  }
-  return last_stats;
+  return solve_stages(warm_start, options, "FullSolver");
 }
 
 
 
 Torques FullSolver::torques() const
 {
-  Torques              t;
-  LA::MPI::BlockVector rhs(owned_partitioning, mpi_communicator),
-      full(owned_partitioning, mpi_communicator);
-  assemble(present_solution, final_floor, Linearization::newton, false, rhs, full);
-  std::tie(t.rotating, t.stationary) = reaction_weights.moments(full, 2.0 * M_PI, mpi_communicator);
+  Torques t;
+  std::tie(t.rotating, t.stationary) = reaction_moments(2.0 * M_PI);
   // The face integral is the swirl solver's diagnostic; here the reactions are reported twice.
   t.rotating_flux = t.rotating;
   t.static_flux   = t.stationary;
@@ -737,7 +633,6 @@ double FullSolver::jacobian_check(const double floor, const double epsilon) cons
 {
   // Step relative to the velocity (block 0): p_dyn in Pa is orders of magnitude larger and
   // would make the step, and the truncation error where gdot is small, that much larger.
-  return solver::jacobian_check<LA::MPI::BlockVector>(
-      *this, present_solution, floor, epsilon, present_solution.block(0).linfty_norm());
+  return check_jacobian(floor, epsilon, present_solution.block(0).linfty_norm());
 }
 } // namespace granflow::solver

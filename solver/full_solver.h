@@ -1,27 +1,15 @@
 #pragma once
 
-#include "solver/continuation_newton.h"
-#include "solver/distributed_mesh.h"
-#include "solver/flow_solver.h"
-#include "solver/linear_algebra.h"
-#include "solver/solver_parameters.h"
+#include "solver/discretization.h"
 
-#include <deal.II/base/conditional_ostream.h>
-#include <deal.II/base/index_set.h>
 #include <deal.II/base/tensor.h>
-#include <deal.II/base/timer.h>
-#include <deal.II/distributed/tria_base.h>
-#include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_system.h>
-#include <deal.II/fe/mapping_q.h>
-#include <deal.II/lac/affine_constraints.h>
 
 #include <array>
 #include <functional>
-#include <map>
-#include <memory>
 #include <set>
+#include <vector>
 
 namespace granflow::solver
 {
@@ -41,7 +29,8 @@ namespace granflow::solver
  * continuation in the strain-rate floor; FGMRES with the block preconditioner (AMG on the
  * velocity block, 1/eta-weighted pressure mass matrix for the Schur complement).
  */
-class FullSolver : private NewtonSystem<LA::MPI::BlockVector>
+class FullSolver
+    : public LocalRheologyDiscretization<LA::MPI::BlockVector, LA::MPI::BlockSparseMatrix>
 {
 public:
   FullSolver(MPI_Comm                         communicator,
@@ -59,9 +48,6 @@ public:
   void set_boundary_velocity_vector(
       std::function<dealii::Tensor<1, 3>(const dealii::Point<2> &)> velocity,
       const std::set<dealii::types::boundary_id>                   &ids);
-  void set_torque_boundaries(const std::set<dealii::types::boundary_id> &rotating,
-                             const std::set<dealii::types::boundary_id> &stationary);
-  void set_viscosity(ViscosityFunction viscosity, double final_strain_rate_floor);
   /** @brief Lithostatic p(z) [Pa]; with @p mechanical the rheology sees p(z) + p_dyn. */
   void set_pressure(std::function<double(double z)> pressure, bool mechanical);
   /** @brief Bulk density rho = rho_p phi of the inertia terms [kg/m^3]. */
@@ -71,20 +57,11 @@ public:
   /** @brief Right-hand side of the continuity equation (manufactured solutions). */
   void set_mass_source(std::function<double(const dealii::Point<2> &)> source);
 
-  /**
-   * @brief Mesh the cell with @p generator (e.g. a Cell's, for a mesh file) instead of the
-   * generated split-bottom mesh of the geometry; call before make_mesh().
-   */
-  void set_mesh_generator(MeshGenerator generator) { mesh_generator = std::move(generator); }
-  /** @brief Make the mesh (the generator's, or the generated split-bottom mesh) and setup(). */
-  void make_mesh();
-  void refine_global();
-  void setup();
+  void setup() override;
 
   /** @brief As SwirlSolver::solve(). */
-  SolveStatistics        solve(bool warm_start = false);
-  const SolveStatistics &solve_history() const { return last_stats; }
-  Torques                torques() const;
+  SolveStatistics solve(bool warm_start = false);
+  Torques         torques() const;
 
   /** @brief r-weighted L2 errors of the velocity (3 components together) and of p_dyn. */
   std::array<double, 2>
@@ -101,33 +78,17 @@ public:
    */
   double jacobian_check(double floor, double epsilon) const;
 
-  double minimal_cell_diameter() const;
-  /** @brief The mesh: p4est or METIS-partitioned (Mesh/Partitioner), by its base class. */
-  const dealii::parallel::DistributedTriangulationBase<2> &triangulation() const { return *tria; }
-  const dealii::DoFHandler<2>                             &dof_handler() const { return dofs; }
-  const dealii::Mapping<2>                                &mapping() const { return map; }
-  const LA::MPI::BlockVector &solution() const { return present_solution; }
-  MPI_Comm                    communicator() const override { return mpi_communicator; }
-
-  /** @brief Time assembly and linear solves in the sections "assembly" and "linear solve" of
-   * @p timer (none: nullptr). */
-  void set_timer(dealii::TimerOutput *t) { timer = t; }
-
 private:
-  void         assemble(const LA::MPI::BlockVector &u,
-                        double                      floor,
-                        Linearization               linearization,
-                        bool                        assemble_matrix,
-                        LA::MPI::BlockVector       &rhs,
-                        LA::MPI::BlockVector       &full) const override;
-  unsigned int solve_linear(LA::MPI::BlockVector       &x,
-                            const LA::MPI::BlockVector &b,
-                            double                      forcing,
-                            double                      absolute_tolerance) override;
-  void         apply_matrix(LA::MPI::BlockVector &y, const LA::MPI::BlockVector &x) const override
-  {
-    system_matrix.vmult(y, x);
-  }
+  void                 assemble(const LA::MPI::BlockVector &u,
+                                double                      floor,
+                                Linearization               linearization,
+                                bool                        assemble_matrix,
+                                LA::MPI::BlockVector       &rhs,
+                                LA::MPI::BlockVector       &full) const override;
+  unsigned int         solve_linear(LA::MPI::BlockVector       &x,
+                                    const LA::MPI::BlockVector &b,
+                                    double                      forcing,
+                                    double                      absolute_tolerance) override;
   LA::MPI::BlockVector owned_vector() const override
   {
     return LA::MPI::BlockVector(owned_partitioning, mpi_communicator);
@@ -136,53 +97,16 @@ private:
   {
     return LA::MPI::BlockVector(owned_partitioning, relevant_partitioning, mpi_communicator);
   }
-  const dealii::IndexSet &owned_dofs() const override { return locally_owned; }
-  const dealii::IndexSet &prescribed_dofs() const override { return dirichlet_dofs; }
-  const dealii::AffineConstraints<double> &nonzero_constraints() const override
-  {
-    return nonzero_boundary_constraints;
-  }
-  const dealii::AffineConstraints<double> &zero_constraints() const override
-  {
-    return zero_boundary_constraints;
-  }
 
+  dealii::FESystem<2> fe;
 
-  MPI_Comm                                                           mpi_communicator;
-  CellGeometry                                                       geometry;
-  MeshParameters                                                     mesh_parameters;
-  NonlinearSolverParameters                                          nonlinear;
-  LinearSolverParameters                                             linear;
-  dealii::ConditionalOStream                                         pcout;
-  MeshGenerator                                                      mesh_generator;
-  std::unique_ptr<dealii::parallel::DistributedTriangulationBase<2>> tria;
-  dealii::FESystem<2>                                                fe;
-  dealii::MappingQ<2>                                                map;
-  dealii::DoFHandler<2>                                              dofs;
-
-  std::function<dealii::Tensor<1, 3>(const dealii::Point<2> &)> boundary_velocity;
-  std::set<dealii::types::boundary_id>                          dirichlet_ids, surface_ids;
-  std::set<dealii::types::boundary_id>                          rotating_ids, stationary_ids;
-  ViscosityFunction                                             viscosity;
-  double                                                        final_floor = 1e-4;
-  std::function<double(double)>                                 pressure_function;
+  std::set<dealii::types::boundary_id>                          surface_ids;
   bool                                                          mechanical_pressure = false;
   double                                                        density             = 0.0;
   std::function<dealii::Tensor<1, 3>(const dealii::Point<2> &)> body_force;
   std::function<double(const dealii::Point<2> &)>               mass_source;
 
-  std::vector<dealii::IndexSet>     owned_partitioning, relevant_partitioning;
-  dealii::IndexSet                  locally_owned, locally_relevant;
-  dealii::AffineConstraints<double> hanging_constraints, zero_boundary_constraints,
-      nonzero_boundary_constraints;
-  ReactionWeights  reaction_weights;
-  dealii::IndexSet dirichlet_dofs;
-
-  LA::MPI::BlockSparseMatrix system_matrix, preconditioner_matrix;
-  LA::MPI::BlockVector       present_solution; // ghosted
-  LA::MPI::BlockVector       system_rhs, full_residual, newton_update;
-  bool                       have_solution = false;
-  SolveStatistics            last_stats;
-  dealii::TimerOutput       *timer = nullptr;
+  std::vector<dealii::IndexSet> owned_partitioning, relevant_partitioning;
+  LA::MPI::BlockSparseMatrix    preconditioner_matrix;
 };
 } // namespace granflow::solver

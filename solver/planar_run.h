@@ -30,24 +30,6 @@ std::unique_ptr<SwirlSolver> make_planar_solver(const SolverParameters &paramete
 
 
 /**
- * @brief The planar analogue of extract_shear_bands(): at the heights z = H k / n_heights,
- * k = 1..n_heights, sample v_y / v on @p n_across uniform points in [-L_x/2, L_x/2] and fit
- * A + B erf((x - x_c)/W) (Eq. 2.28 with x for r). The rows keep the ring columns: R_c holds the
- * band centre x_c (0 at the split), A and B refer to v_y / v (A = 0, B = 1/2 for the full jump),
- * gdot_max is the largest |grad v_y| / 2 (Eq. 2.4). Collective; every rank gets all rows.
- */
-std::vector<ShearBandRow> extract_planar_shear_bands(const dealii::DoFHandler<2> &dof_handler,
-                                                     const dealii::Mapping<2>    &mapping,
-                                                     const LA::MPI::Vector       &v_y,
-                                                     const PlanarCellGeometry    &geometry,
-                                                     unsigned int                 n_heights,
-                                                     unsigned int                 n_across,
-                                                     const std::function<double(double)> &pressure,
-                                                     const rheology::ShearViscosity &viscosity);
-
-
-
-/**
  * @brief `granflow solve` for Cell = planar: solve the planar cell and write the run directory as
  * solve_split_bottom() does (summary.json last, shear_band.csv with R_c = x_c, convergence.csv,
  * solution.pvtu/.vtu [+ .h5/.xdmf], original.prm, parameters.prm). summary.json reports the wall

@@ -16,68 +16,6 @@ namespace granflow::solver
 {
 using namespace dealii;
 
-std::vector<ShearBandRow> extract_shear_bands(const DoFHandler<2>                 &dof_handler,
-                                              const Mapping<2>                    &mapping,
-                                              const LA::MPI::Vector               &u_theta,
-                                              const CellGeometry                  &geometry,
-                                              const double                         f,
-                                              const unsigned int                   n_heights,
-                                              const unsigned int                   n_radial,
-                                              const std::function<double(double)> &pressure,
-                                              const rheology::ShearViscosity      &viscosity)
-{
-  const double R_i = geometry.inner_radius, R_o = geometry.outer_radius,
-               H = geometry.filling_height;
-  // Stay a hair inside the domain so that every point has an owning cell.
-  const double        eps = 1e-9 * (R_o - R_i);
-  std::vector<double> radii(n_radial), heights(n_heights);
-  for (unsigned int j = 0; j < n_radial; ++j)
-    radii[j] = R_i + eps + (R_o - R_i - 2 * eps) * j / (n_radial - 1.0);
-  for (unsigned int k = 0; k < n_heights; ++k)
-    heights[k] = std::min(H * (k + 1.0) / n_heights, H - eps);
-
-  std::vector<Point<2>> points;
-  points.reserve(n_radial * n_heights);
-  for (const double z : heights)
-    for (const double r : radii)
-      points.emplace_back(r, z);
-
-  Utilities::MPI::RemotePointEvaluation<2> cache;
-  const auto values = VectorTools::point_values<1>(mapping, dof_handler, u_theta, points, cache);
-  const auto grads  = VectorTools::point_gradients<1>(cache, dof_handler, u_theta);
-  if (!cache.all_points_found())
-    throw ComputationError("shear-band extraction: some sample points lie outside the mesh.");
-
-  std::vector<ShearBandRow> rows(n_heights);
-  for (unsigned int k = 0; k < n_heights; ++k)
-  {
-    ShearBandRow &row = rows[k];
-    row.z             = heights[k] < H - 2 * eps ? heights[k] : H;
-    row.p             = pressure(row.z);
-    std::vector<double> omega(n_radial), gdot(n_radial);
-    for (unsigned int j = 0; j < n_radial; ++j)
-    {
-      const unsigned int m = k * n_radial + j;
-      const double       r = radii[j];
-      omega[j]             = values[m] / (2.0 * M_PI * r * f);
-      gdot[j]              = 0.5 * std::hypot(grads[m][0] - values[m] / r, grads[m][1]); // Eq. 2.4
-      row.gdot_max         = std::max(row.gdot_max, gdot[j]);
-    }
-    if (!apply_band_rule(row, fit_erf_profile(radii, omega), radii, omega, R_i, R_o))
-      continue;
-
-    // Strain rate at the centre, linearly interpolated between samples.
-    const double s =
-        std::clamp((row.R_c - radii[0]) / (radii[1] - radii[0]), 0.0, n_radial - 1.000001);
-    const auto   j0 = static_cast<unsigned int>(s);
-    const double gc = gdot[j0] + (s - j0) * (gdot[j0 + 1] - gdot[j0]);
-    row.I_centre    = viscosity.evaluate(gc, std::max(row.p, 0.0)).numbers.I;
-  }
-  return rows;
-}
-
-
-
 bool apply_band_rule(ShearBandRow              &row,
                      const ErfProfileFit       &fit,
                      const std::vector<double> &x,

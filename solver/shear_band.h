@@ -40,27 +40,6 @@ struct ShearBandRow
 
 
 /**
- * @brief Sample omega = u_theta / (2 pi r f) and gdot on @p n_radial uniform radii at the heights
- * z = H k / n_heights, k = 1..n_heights, and fit Eq. 2.28 at each (fit_erf_profile).
- * Collective over the communicator of @p dof_handler's triangulation; every rank gets all rows.
- *
- * @param[in] u_theta scalar field (ghosted) of @p dof_handler
- * @param[in] pressure rheology pressure p(z) [Pa]
- * @param[in] viscosity rheology used for I at the centre (with its pressure floor)
- */
-std::vector<ShearBandRow> extract_shear_bands(const dealii::DoFHandler<2> &dof_handler,
-                                              const dealii::Mapping<2>    &mapping,
-                                              const LA::MPI::Vector       &u_theta,
-                                              const CellGeometry          &geometry,
-                                              double                       rotation_frequency,
-                                              unsigned int                 n_heights,
-                                              unsigned int                 n_radial,
-                                              const std::function<double(double)> &pressure,
-                                              const rheology::ShearViscosity      &viscosity);
-
-
-
-/**
  * @brief The rows as CSV: a `# units:` line, then the header
  * `z,R_c,W,A,B,gdot_max,p,I_centre,fit_rms,reason` (heights without a band: NaN cells and the
  * reason). @p centre_name names R_c in the units line (`x_c` for the planar cell).

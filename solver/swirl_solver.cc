@@ -1,7 +1,6 @@
 #include "solver/swirl_solver.h"
 
 #include "core/input_error.h"
-#include "solver/split_bottom_mesh.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -34,30 +33,14 @@ namespace granflow::solver
 {
 using namespace dealii;
 
-double Torques::relative_imbalance() const
-{
-  return std::abs(rotating + stationary) / std::max(std::abs(rotating), 1e-300);
-}
-
-
-
 SwirlSolver::SwirlSolver(MPI_Comm                         communicator,
                          const CellGeometry              &geometry_,
                          const MeshParameters            &mesh,
                          const NonlinearSolverParameters &nonlinear_,
                          const LinearSolverParameters    &linear_,
                          const bool                       quiet)
-    : mpi_communicator(communicator)
-    , geometry(geometry_)
-    , mesh_parameters(mesh)
-    , nonlinear(nonlinear_)
-    , linear(linear_)
-    , pcout(std::cout, !quiet && Utilities::MPI::this_mpi_process(communicator) == 0)
-    , tria(make_distributed_triangulation(communicator, mesh.partitioner))
+    : LocalRheologyDiscretization(communicator, geometry_, mesh, nonlinear_, linear_, quiet)
     , fe(mesh.velocity_degree)
-    , map(1)
-    , dofs(*tria)
-    , pressure_function([](double) { return 0.0; })
 {
   geometry.validate();
 }
@@ -82,7 +65,7 @@ SwirlSolver::SwirlSolver(MPI_Comm                         communicator,
 
 double SwirlSolver::volume_weight(const Point<2> &x) const
 {
-  return coordinates == CoordinateSystem::axisymmetric ? x[0] : 1.0;
+  return solver::volume_weight(coordinates == CoordinateSystem::axisymmetric, x);
 }
 
 
@@ -90,11 +73,7 @@ double SwirlSolver::volume_weight(const Point<2> &x) const
 Tensor<1, 2>
 SwirlSolver::shear_vector(const Point<2> &x, const double u, const Tensor<1, 2> &grad) const
 {
-  // Swirl: (du/dr - u/r, du/dz) (Eq. A.3); planar v_y(x, z): grad v_y.
-  Tensor<1, 2> g = grad;
-  if (coordinates == CoordinateSystem::axisymmetric)
-    g[0] -= u / x[0];
-  return g;
+  return solver::shear_vector(coordinates == CoordinateSystem::axisymmetric, x, u, grad);
 }
 
 
@@ -102,25 +81,8 @@ SwirlSolver::shear_vector(const Point<2> &x, const double u, const Tensor<1, 2> 
 void SwirlSolver::set_boundary_velocity(std::function<double(const Point<2> &)> velocity,
                                         const std::set<types::boundary_id>     &ids)
 {
-  boundary_velocity = std::move(velocity);
-  dirichlet_ids     = ids;
-}
-
-
-
-void SwirlSolver::set_torque_boundaries(const std::set<types::boundary_id> &rotating,
-                                        const std::set<types::boundary_id> &stationary)
-{
-  rotating_ids   = rotating;
-  stationary_ids = stationary;
-}
-
-
-
-void SwirlSolver::set_viscosity(ViscosityFunction f, const double final_strain_rate_floor)
-{
-  viscosity   = std::move(f);
-  final_floor = final_strain_rate_floor;
+  prescribe_velocity(std::make_shared<ScalarFunctionFromFunctionObject<2>>(std::move(velocity)),
+                     ids);
 }
 
 
@@ -135,27 +97,6 @@ void SwirlSolver::set_pressure(std::function<double(double)> pressure)
 void SwirlSolver::set_body_force(std::function<double(const Point<2> &)> force)
 {
   body_force = std::move(force);
-}
-
-
-
-void SwirlSolver::make_mesh()
-{
-  if (mesh_generator)
-    fill_distributed_triangulation(*tria, mesh_generator);
-  else
-    fill_distributed_triangulation(
-        *tria, [&](Triangulation<2> &t) { make_split_bottom_mesh(t, geometry, mesh_parameters); });
-  setup();
-}
-
-
-
-void SwirlSolver::refine_global()
-{
-  refine_distributed_triangulation(*tria);
-  have_solution = false;
-  setup();
 }
 
 
@@ -202,46 +143,12 @@ void SwirlSolver::refine_adaptively(const Vector<float>                &indicato
 
 
 
-double SwirlSolver::minimal_cell_diameter() const
-{
-  return GridTools::minimal_cell_diameter(*tria);
-}
-
-
-
 void SwirlSolver::setup()
 {
   dofs.distribute_dofs(fe);
-  locally_owned    = dofs.locally_owned_dofs();
-  locally_relevant = DoFTools::extract_locally_relevant_dofs(dofs);
-
-  hanging_constraints.clear();
-  hanging_constraints.reinit(locally_relevant);
-  DoFTools::make_hanging_node_constraints(dofs, hanging_constraints);
-  hanging_constraints.close();
-
-  AssertThrow(boundary_velocity, ExcMessage("SwirlSolver: no boundary velocity set."));
-  const ScalarFunctionFromFunctionObject<2> bc(boundary_velocity);
-  make_velocity_constraints(map,
-                            dofs,
-                            locally_relevant,
-                            hanging_constraints,
-                            dirichlet_ids,
-                            bc,
-                            ComponentMask(),
-                            {},
-                            nonzero_boundary_constraints,
-                            zero_boundary_constraints);
-
   // Boundary DoFs and their torque weights r_i (1 for the planar forces).
-  dirichlet_dofs = DoFTools::extract_boundary_dofs(dofs, ComponentMask(), dirichlet_ids);
-  reaction_weights.reinit(map,
-                          dofs,
-                          ComponentMask(),
-                          rotating_ids,
-                          stationary_ids,
-                          locally_owned,
-                          [this](const Point<2> &x) { return volume_weight(x); });
+  make_constraints(
+      ComponentMask(), {}, ComponentMask(), [this](const Point<2> &x) { return volume_weight(x); });
 
   DynamicSparsityPattern dsp(locally_relevant);
   DoFTools::make_sparsity_pattern(dofs, dsp, zero_boundary_constraints, false);
@@ -421,26 +328,7 @@ unsigned int SwirlSolver::solve_linear(LA::MPI::Vector       &x,
 
 SolveStatistics SwirlSolver::solve(const bool warm_start)
 {
-  AssertThrow(viscosity, ExcMessage("SwirlSolver: no viscosity set."));
-  last_stats = SolveStatistics();
-  try
-  {
-    solve_continuation<LA::MPI::Vector>(
-        *this,
-        {present_solution, system_rhs, full_residual, newton_update, have_solution},
-        nonlinear,
-        final_floor,
-        warm_start,
-        ContinuationOptions(),
-        pcout,
-        last_stats);
-  }
-  catch (const ComputationError &)
-  {
-    have_solution = false;
-    throw;
-  }
-  return last_stats;
+  return solve_stages(warm_start, ContinuationOptions(), "SwirlSolver");
 }
 
 
@@ -448,13 +336,9 @@ SolveStatistics SwirlSolver::solve(const bool warm_start)
 Torques SwirlSolver::torques() const
 {
   Torques t;
-  // Reactions: R_i at the prescribed DoFs is the discrete boundary traction moment.
-  LA::MPI::Vector rhs(locally_owned, mpi_communicator), full(locally_owned, mpi_communicator);
-  assemble(present_solution, final_floor, Linearization::newton, false, rhs, full);
   // Full 2 pi cell; planar: per unit length in y.
   const double cell_factor = coordinates == CoordinateSystem::axisymmetric ? 2.0 * M_PI : 1.0;
-  std::tie(t.rotating, t.stationary) =
-      reaction_weights.moments(full, cell_factor, mpi_communicator);
+  std::tie(t.rotating, t.stationary) = reaction_moments(cell_factor);
 
   // Face integral 2 pi int r^2 (s . n) dl, s = eta_s g(u) (planar: int s . n dl).
   const unsigned int        n_q = fe.degree + 1;
@@ -546,7 +430,6 @@ void SwirlSolver::for_each_quadrature_point(const QuadraturePointVisitor &visit)
 
 double SwirlSolver::jacobian_check(const double floor, const double epsilon) const
 {
-  return solver::jacobian_check<LA::MPI::Vector>(
-      *this, present_solution, floor, epsilon, present_solution.linfty_norm());
+  return check_jacobian(floor, epsilon, present_solution.linfty_norm());
 }
 } // namespace granflow::solver

@@ -1,25 +1,12 @@
 #pragma once
 
-#include "solver/continuation_newton.h"
-#include "solver/distributed_mesh.h"
-#include "solver/flow_solver.h"
-#include "solver/linear_algebra.h"
-#include "solver/solver_parameters.h"
+#include "solver/discretization.h"
 
-#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/function.h>
-#include <deal.II/base/index_set.h>
-#include <deal.II/base/timer.h>
-#include <deal.II/distributed/tria_base.h>
-#include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_q.h>
-#include <deal.II/fe/mapping_q.h>
-#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/vector.h>
 
 #include <functional>
-#include <map>
-#include <memory>
 #include <set>
 
 namespace granflow::solver
@@ -42,7 +29,7 @@ namespace granflow::solver
  * weak form with g(u) = grad u and weight 1; gdot = |grad v_y| / 2. "Torques" are then the
  * forces per unit length in y [N/m] on the prescribed boundaries.
  */
-class SwirlSolver : private NewtonSystem<LA::MPI::Vector>
+class SwirlSolver : public LocalRheologyDiscretization<LA::MPI::Vector, LA::MPI::SparseMatrix>
 {
 public:
   /** @brief Points of the half plane: (r, z) with the r weight, or planar (x, z). */
@@ -81,24 +68,11 @@ public:
   void set_boundary_velocity(std::function<double(const dealii::Point<2> &)> velocity,
                              const std::set<dealii::types::boundary_id>     &ids);
 
-  /** @brief Which prescribed boundaries count as rotating / static for the torques. */
-  void set_torque_boundaries(const std::set<dealii::types::boundary_id> &rotating,
-                             const std::set<dealii::types::boundary_id> &stationary);
-
-  /** @brief The viscosity law and the strain-rate floor of the last continuation stage. */
-  void set_viscosity(ViscosityFunction viscosity, double final_strain_rate_floor);
-
   /** @brief The rheology pressure p(z) [Pa] (lithostatic). */
   void set_pressure(std::function<double(double z)> pressure);
 
   /** @brief A body force f_theta(r, z) per volume [N/m^3] (manufactured solutions). */
   void set_body_force(std::function<double(const dealii::Point<2> &)> force);
-
-  /** @brief Generate the graded split-bottom mesh and set up the degrees of freedom. */
-  void make_mesh();
-
-  /** @brief Refine all cells once (keeps nothing of the solution). */
-  void refine_global();
 
   /**
    * @brief Refine and coarsen by the cell-wise @p indicator (one entry per active cell, the
@@ -111,7 +85,7 @@ public:
                          const AdaptiveRefinementParameters &refinement);
 
   /** @brief Distribute DoFs, build constraints, sparsity, vectors (after any mesh change). */
-  void setup();
+  void setup() override;
 
   /**
    * @brief Solve: Newtonian start, Picard steps, then Newton with line search for each stage of
@@ -120,9 +94,6 @@ public:
    * @throws ComputationError naming the criterion that failed and what to try.
    */
   SolveStatistics solve(bool warm_start = false);
-
-  /** @brief The statistics of the last solve() (also of one that failed). */
-  const SolveStatistics &solve_history() const { return last_stats; }
 
   /**
    * @brief Torques on the rotating and static boundaries of the present solution [N m]; in
@@ -156,24 +127,8 @@ public:
   /** @brief Visit all locally owned quadrature points of the present solution. */
   void for_each_quadrature_point(const QuadraturePointVisitor &visit) const;
 
-  /** @brief Smallest cell diameter [m]. */
-  double minimal_cell_diameter() const;
-
-  /** @brief The mesh: p4est or METIS-partitioned (Mesh/Partitioner), by its base class. */
-  const dealii::parallel::DistributedTriangulationBase<2> &triangulation() const { return *tria; }
-  dealii::parallel::DistributedTriangulationBase<2>       &triangulation() { return *tria; }
-  const dealii::DoFHandler<2>                             &dof_handler() const { return dofs; }
-  const dealii::Mapping<2>                                &mapping() const { return map; }
-  /** @brief The present u_theta with ghost values. */
-  const LA::MPI::Vector &solution() const { return present_solution; }
   /** @brief The rheology pressure at height @p z. */
   double pressure(double z) const { return pressure_function(z); }
-  /** @brief The MPI communicator. */
-  MPI_Comm communicator() const override { return mpi_communicator; }
-
-  /** @brief Time assembly and linear solves in the sections "assembly" and "linear solve" of
-   * @p timer (none: nullptr). */
-  void set_timer(dealii::TimerOutput *t) { timer = t; }
 
 private:
   /** @brief Residual (interior into @p rhs as -R, all into @p full) and optionally the matrix. */
@@ -190,10 +145,6 @@ private:
                             double                 forcing,
                             double                 absolute_tolerance) override;
 
-  void apply_matrix(LA::MPI::Vector &y, const LA::MPI::Vector &x) const override
-  {
-    system_matrix.vmult(y, x);
-  }
   LA::MPI::Vector owned_vector() const override
   {
     return LA::MPI::Vector(locally_owned, mpi_communicator);
@@ -201,16 +152,6 @@ private:
   LA::MPI::Vector ghosted_vector() const override
   {
     return LA::MPI::Vector(locally_owned, locally_relevant, mpi_communicator);
-  }
-  const dealii::IndexSet &owned_dofs() const override { return locally_owned; }
-  const dealii::IndexSet &prescribed_dofs() const override { return dirichlet_dofs; }
-  const dealii::AffineConstraints<double> &nonzero_constraints() const override
-  {
-    return nonzero_boundary_constraints;
-  }
-  const dealii::AffineConstraints<double> &zero_constraints() const override
-  {
-    return zero_boundary_constraints;
   }
 
   /** @brief Volume weight of the half plane at @p x: r (axisymmetric) or 1. */
@@ -220,38 +161,8 @@ private:
   dealii::Tensor<1, 2>
   shear_vector(const dealii::Point<2> &x, double u, const dealii::Tensor<1, 2> &grad) const;
 
-  MPI_Comm                   mpi_communicator;
-  CoordinateSystem           coordinates = CoordinateSystem::axisymmetric;
-  MeshGenerator              mesh_generator;
-  CellGeometry               geometry;
-  MeshParameters             mesh_parameters;
-  NonlinearSolverParameters  nonlinear;
-  LinearSolverParameters     linear;
-  dealii::ConditionalOStream pcout;
-  std::unique_ptr<dealii::parallel::DistributedTriangulationBase<2>> tria;
-  dealii::FE_Q<2>                                                    fe;
-  dealii::MappingQ<2>                                                map;
-  dealii::DoFHandler<2>                                              dofs;
-
-  std::function<double(const dealii::Point<2> &)> boundary_velocity;
-  std::set<dealii::types::boundary_id>            dirichlet_ids;
-  std::set<dealii::types::boundary_id>            rotating_ids, stationary_ids;
-  ViscosityFunction                               viscosity;
-  double                                          final_floor = 1e-4;
-  std::function<double(double)>                   pressure_function;
+  CoordinateSystem                                coordinates = CoordinateSystem::axisymmetric;
+  dealii::FE_Q<2>                                 fe;
   std::function<double(const dealii::Point<2> &)> body_force;
-
-  dealii::IndexSet                  locally_owned, locally_relevant;
-  dealii::AffineConstraints<double> hanging_constraints, zero_boundary_constraints,
-      nonzero_boundary_constraints;
-  ReactionWeights  reaction_weights;
-  dealii::IndexSet dirichlet_dofs;
-
-  LA::MPI::SparseMatrix system_matrix;
-  LA::MPI::Vector       present_solution; // ghosted
-  LA::MPI::Vector       system_rhs, full_residual, newton_update;
-  bool                  have_solution = false;
-  SolveStatistics       last_stats;
-  dealii::TimerOutput  *timer = nullptr;
 };
 } // namespace granflow::solver

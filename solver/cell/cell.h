@@ -90,16 +90,28 @@ public:
   /** @brief gdot (Eq. 2.4) from the point, the velocity and its gradient. */
   virtual LocalRheologyFields::StrainRate strain_rate() const = 0;
 
+  /** @brief Where the band rows sample across the cell (r or x). */
+  struct BandSamples
+  {
+    std::vector<double> across;    ///< the sample positions [m], a hair inside the walls
+    double              lo  = 0.0; ///< the walls: the range of the band rule [m]
+    double              hi  = 0.0;
+    double              eps = 0.0; ///< the hair [m] (also below the free surface)
+  };
+  /** @brief @p n uniform sample positions between the walls of the cell. */
+  virtual BandSamples band_samples(unsigned int n) const = 0;
+
   /**
-   * @brief The shear-band rows: the erf fit of the normalised velocity at the band sample
-   * heights (Output/Shear band heights, Output/Radial samples). Collective.
+   * @brief The shear-band rows: at the heights z = H k / n, k = 1..n (Output/Shear band
+   * heights), the normalised velocity (omega or v_y / v) at the band_samples() (Output/Radial
+   * samples) fitted with A + B erf((x - R_c)/W) (Eq. 2.28), the band rule, p(z) and I at the
+   * centre from the strain_rate() (Eq. 2.4) there. Collective; every rank gets all rows.
    */
-  virtual std::vector<ShearBandRow>
-  shear_bands(const dealii::DoFHandler<2>         &dofs,
-              const dealii::Mapping<2>            &mapping,
-              const LA::MPI::Vector               &velocity,
-              const std::function<double(double)> &pressure,
-              const rheology::ShearViscosity      &viscosity) const = 0;
+  std::vector<ShearBandRow> shear_bands(const dealii::DoFHandler<2>         &dofs,
+                                        const dealii::Mapping<2>            &mapping,
+                                        const LA::MPI::Vector               &velocity,
+                                        const std::function<double(double)> &pressure,
+                                        const rheology::ShearViscosity      &viscosity) const;
   /** @brief What R_c means in shear_band.csv (the band normalisation). */
   virtual std::string band_centre_note() const = 0;
   /**

@@ -10,9 +10,6 @@
 #include "solver/run.h"
 #include "solver/staged_viscosity.h"
 
-#include <deal.II/base/mpi_remote_point_evaluation.h>
-#include <deal.II/numerics/vector_tools_evaluate.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -131,20 +128,14 @@ public:
     return [](const Point<2> &, double, const Tensor<1, 2> &grad) { return 0.5 * grad.norm(); };
   }
 
-  std::vector<ShearBandRow> shear_bands(const DoFHandler<2>                 &dofs,
-                                        const Mapping<2>                    &mapping,
-                                        const LA::MPI::Vector               &velocity,
-                                        const std::function<double(double)> &pressure,
-                                        const rheology::ShearViscosity &viscosity) const override
+  BandSamples band_samples(const unsigned int n) const override
   {
-    return extract_planar_shear_bands(dofs,
-                                      mapping,
-                                      velocity,
-                                      geo,
-                                      parameters.output.band_heights,
-                                      parameters.output.radial_samples,
-                                      pressure,
-                                      viscosity);
+    // A hair inside the domain so that every point has an owning cell; symmetric about x = 0.
+    const double half = 0.5 * geo.width;
+    BandSamples  s{std::vector<double>(n), -half, half, 1e-9 * geo.width};
+    for (unsigned int j = 0; j < n; ++j)
+      s.across[j] = (half - s.eps) * (2.0 * j / (n - 1.0) - 1.0);
+    return s;
   }
 
   std::string band_centre_note() const override
@@ -222,63 +213,6 @@ std::unique_ptr<SwirlSolver> make_planar_solver(const SolverParameters &paramete
       comm);
   solver->make_mesh();
   return solver;
-}
-
-
-
-std::vector<ShearBandRow> extract_planar_shear_bands(const DoFHandler<2>                 &dofs,
-                                                     const Mapping<2>                    &mapping,
-                                                     const LA::MPI::Vector               &v_y,
-                                                     const PlanarCellGeometry            &geo,
-                                                     const unsigned int                   n_heights,
-                                                     const unsigned int                   n_across,
-                                                     const std::function<double(double)> &pressure,
-                                                     const rheology::ShearViscosity      &viscosity)
-{
-  const double half = 0.5 * geo.width, H = geo.height;
-  // A hair inside the domain so that every point has an owning cell; symmetric about x = 0.
-  const double        eps = 1e-9 * geo.width;
-  std::vector<double> xs(n_across), heights(n_heights);
-  for (unsigned int j = 0; j < n_across; ++j)
-    xs[j] = (half - eps) * (2.0 * j / (n_across - 1.0) - 1.0);
-  for (unsigned int k = 0; k < n_heights; ++k)
-    heights[k] = std::min(H * (k + 1.0) / n_heights, H - eps);
-
-  std::vector<Point<2>> points;
-  points.reserve(n_across * n_heights);
-  for (const double z : heights)
-    for (const double x : xs)
-      points.emplace_back(x, z);
-  Utilities::MPI::RemotePointEvaluation<2> cache;
-  const auto values = VectorTools::point_values<1>(mapping, dofs, v_y, points, cache);
-  const auto grads  = VectorTools::point_gradients<1>(cache, dofs, v_y);
-  if (!cache.all_points_found())
-    throw ComputationError(
-        "planar shear-band extraction: some sample points lie outside the mesh.");
-
-  std::vector<ShearBandRow> rows(n_heights);
-  for (unsigned int k = 0; k < n_heights; ++k)
-  {
-    ShearBandRow &row = rows[k];
-    row.z             = heights[k] < H - 2 * eps ? heights[k] : H;
-    row.p             = pressure(row.z);
-    std::vector<double> u(n_across), gdot(n_across);
-    for (unsigned int j = 0; j < n_across; ++j)
-    {
-      const unsigned int m = k * n_across + j;
-      u[j]                 = values[m] / geo.wall_velocity;
-      gdot[j]              = 0.5 * grads[m].norm(); // Eq. 2.4, planar
-      row.gdot_max         = std::max(row.gdot_max, gdot[j]);
-    }
-    if (!apply_band_rule(row, fit_erf_profile(xs, u), xs, u, -half, half))
-      continue;
-
-    const double s  = std::clamp((row.R_c - xs[0]) / (xs[1] - xs[0]), 0.0, n_across - 1.000001);
-    const auto   j0 = static_cast<unsigned int>(s);
-    const double gc = gdot[j0] + (s - j0) * (gdot[j0 + 1] - gdot[j0]);
-    row.I_centre    = viscosity.evaluate(gc, std::max(row.p, 0.0)).numbers.I;
-  }
-  return rows;
 }
 
 

@@ -129,21 +129,14 @@ public:
     { return 0.5 * std::hypot(grad[0] - u / x[0], grad[1]); };
   }
 
-  std::vector<ShearBandRow> shear_bands(const DoFHandler<2>                 &dofs,
-                                        const Mapping<2>                    &mapping,
-                                        const LA::MPI::Vector               &velocity,
-                                        const std::function<double(double)> &pressure,
-                                        const rheology::ShearViscosity &viscosity) const override
+  BandSamples band_samples(const unsigned int n) const override
   {
-    return extract_shear_bands(dofs,
-                               mapping,
-                               velocity,
-                               geo,
-                               f,
-                               parameters.output.band_heights,
-                               parameters.output.radial_samples,
-                               pressure,
-                               viscosity);
+    const double R_i = geo.inner_radius, R_o = geo.outer_radius;
+    // Stay a hair inside the domain so that every point has an owning cell.
+    BandSamples s{std::vector<double>(n), R_i, R_o, 1e-9 * (R_o - R_i)};
+    for (unsigned int j = 0; j < n; ++j)
+      s.across[j] = R_i + s.eps + (R_o - R_i - 2 * s.eps) * j / (n - 1.0);
+    return s;
   }
 
   std::string band_centre_note() const override { return "band centre R_c"; }

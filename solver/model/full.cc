@@ -3,9 +3,7 @@
 #include "core/input_error.h"
 #include "solver/cell/cell.h"
 #include "solver/full_solver.h"
-#include "solver/model/flow_model.h"
-#include "solver/run.h"
-#include "solver/run_output.h"
+#include "solver/model/model_base.h"
 
 namespace granflow::solver
 {
@@ -13,13 +11,11 @@ using namespace dealii;
 
 namespace
 {
-class FullModel : public FlowModel
+class FullModel : public LocalRheologyModel<FullSolver>
 {
 public:
   FullModel(const SolverParameters &parameters, const MPI_Comm comm)
-      : parameters(parameters)
-      , comm(comm)
-      , staged(std::make_shared<StagedViscosity>(parameters.rheology))
+      : LocalRheologyModel(parameters, comm)
   {
   }
 
@@ -56,37 +52,14 @@ public:
     solver->make_mesh();
   }
 
-  const Triangulation<2> &triangulation() const override { return solver->triangulation(); }
-  unsigned int            n_dofs() const override { return solver->dof_handler().n_dofs(); }
-  double minimal_cell_diameter() const override { return solver->minimal_cell_diameter(); }
-
   void solve(SolveReport &report) override
   {
     report.statistics = solver->solve(false);
     solver->extract_swirl(swirl_dofs, swirl_field);
   }
 
-  std::string convergence_csv(const SolveReport &report) const override
-  {
-    return solver::convergence_csv(report.statistics);
-  }
-  std::string failed_convergence_csv() const override
-  {
-    return solver::convergence_csv(solver->solve_history());
-  }
-
-  Torques                       torques() const override { return solver->torques(); }
-  const DoFHandler<2>          &velocity_dofs() const override { return swirl_dofs; }
-  const LA::MPI::Vector        &velocity() const override { return swirl_field; }
-  const Mapping<2>             &mapping() const override { return solver->mapping(); }
-  std::function<double(double)> pressure() const override
-  {
-    return [p = lithostatic](const double z) { return (*p)(z); };
-  }
-  const rheology::ShearViscosity &band_viscosity() override
-  {
-    return staged->at(parameters.rheology.regularization.strain_rate_floor);
-  }
+  const DoFHandler<2>   &velocity_dofs() const override { return swirl_dofs; }
+  const LA::MPI::Vector &velocity() const override { return swirl_field; }
 
   void add_fields(DataOut<2> &data_out, const Cell &c) override
   {
@@ -102,17 +75,9 @@ public:
     j["volume_fraction_iterations"] = report.pressure_iterations;
   }
 
-  std::string linear_solver() const override { return parameters.linear.type; }
-
 private:
-  const SolverParameters              &parameters;
-  MPI_Comm                             comm;
-  std::shared_ptr<StagedViscosity>     staged;
-  std::shared_ptr<LithostaticPressure> lithostatic;
-  std::unique_ptr<FullSolver>          solver;
-  DoFHandler<2>                        swirl_dofs; // u_theta as a scalar field
-  LA::MPI::Vector                      swirl_field;
-  std::unique_ptr<LocalRheologyFields> fields;
+  DoFHandler<2>   swirl_dofs; // u_theta as a scalar field
+  LA::MPI::Vector swirl_field;
 };
 } // namespace
 

@@ -2,13 +2,9 @@
 // staggered/Newton iteration of NonlocalSolver with its continuation in A and delta_0.
 #include "core/input_error.h"
 #include "solver/cell/cell.h"
-#include "solver/model/flow_model.h"
+#include "solver/model/model_base.h"
 #include "solver/nonlocal/nonlocal_run.h"
 #include "solver/nonlocal/nonlocal_solver.h"
-#include "solver/run.h"
-#include "solver/run_output.h"
-
-#include <deal.II/grid/grid_tools.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
 #include <cmath>
@@ -120,15 +116,14 @@ SolveStatistics as_solve_statistics(const nonlocal::NonlocalStatistics &n)
 
 
 
-class NonlocalModel : public FlowModel
+class NonlocalModel : public DiscretizedFlowModel<nonlocal::NonlocalSolver>
 {
 public:
   NonlocalModel(const SolverParameters                   &parameters,
                 const nonlocal::NonlocalSolverParameters &nonlocal,
                 const MPI_Comm                            comm)
-      : parameters(parameters)
+      : DiscretizedFlowModel(parameters, comm)
       , nonlocal(nonlocal)
-      , comm(comm)
   {
   }
 
@@ -176,13 +171,6 @@ public:
     solver->setup();
   }
 
-  const Triangulation<2> &triangulation() const override { return solver->triangulation(); }
-  unsigned int            n_dofs() const override { return solver->dof_handler().n_dofs(); }
-  double                  minimal_cell_diameter() const override
-  {
-    return GridTools::minimal_cell_diameter(solver->triangulation());
-  }
-
   void solve(SolveReport &report) override
   {
     stats             = solver->solve();
@@ -199,14 +187,8 @@ public:
     return nonlocal_convergence_csv(solver->solve_history());
   }
 
-  Torques                       torques() const override { return solver->torques(); }
-  const DoFHandler<2>          &velocity_dofs() const override { return scalar_dofs; }
-  const LA::MPI::Vector        &velocity() const override { return u_theta; }
-  const Mapping<2>             &mapping() const override { return solver->mapping(); }
-  std::function<double(double)> pressure() const override
-  {
-    return [p = lithostatic](const double z) { return (*p)(z); };
-  }
+  const DoFHandler<2>            &velocity_dofs() const override { return scalar_dofs; }
+  const LA::MPI::Vector          &velocity() const override { return u_theta; }
   const rheology::ShearViscosity &band_viscosity() override
   {
     // The band rows report I of the local law at the band centre.
@@ -248,16 +230,12 @@ public:
   }
 
 private:
-  const SolverParameters                   &parameters;
-  nonlocal::NonlocalSolverParameters        nonlocal;
-  MPI_Comm                                  comm;
-  std::shared_ptr<LithostaticPressure>      lithostatic;
-  std::unique_ptr<nonlocal::NonlocalSolver> solver;
-  nonlocal::NonlocalStatistics              stats;
-  DoFHandler<2>                             scalar_dofs;
-  LA::MPI::Vector                           u_theta, g;
-  std::optional<rheology::ShearViscosity>   local_viscosity;
-  std::unique_ptr<FluidityFields>           fields;
+  nonlocal::NonlocalSolverParameters      nonlocal;
+  nonlocal::NonlocalStatistics            stats;
+  DoFHandler<2>                           scalar_dofs;
+  LA::MPI::Vector                         u_theta, g;
+  std::optional<rheology::ShearViscosity> local_viscosity;
+  std::unique_ptr<FluidityFields>         fields;
 };
 } // namespace
 

@@ -3,9 +3,7 @@
 // that support it, the volume-fraction closure iterates the lithostatic pressure.
 #include "core/input_error.h"
 #include "solver/cell/cell.h"
-#include "solver/model/flow_model.h"
-#include "solver/run.h"
-#include "solver/run_output.h"
+#include "solver/model/model_base.h"
 
 #include <deal.II/base/utilities.h>
 
@@ -135,13 +133,11 @@ std::vector<double> averaged_volume_fraction(const SwirlSolver                  
 
 
 
-class SwirlModel : public FlowModel
+class SwirlModel : public LocalRheologyModel<SwirlSolver>
 {
 public:
   SwirlModel(const SolverParameters &parameters, const MPI_Comm comm)
-      : parameters(parameters)
-      , comm(comm)
-      , staged(std::make_shared<StagedViscosity>(parameters.rheology))
+      : LocalRheologyModel(parameters, comm)
       , pcout(std::cout, Utilities::MPI::this_mpi_process(comm) == 0 && !parameters.output.quiet)
   {
   }
@@ -167,10 +163,6 @@ public:
     solver->set_timer(&timings);
     solver->make_mesh();
   }
-
-  const Triangulation<2> &triangulation() const override { return solver->triangulation(); }
-  unsigned int            n_dofs() const override { return solver->dof_handler().n_dofs(); }
-  double minimal_cell_diameter() const override { return solver->minimal_cell_diameter(); }
 
   void solve(SolveReport &report) override
   {
@@ -213,27 +205,8 @@ public:
     warm_start = true;
   }
 
-  std::string convergence_csv(const SolveReport &report) const override
-  {
-    return solver::convergence_csv(report.statistics);
-  }
-  std::string failed_convergence_csv() const override
-  {
-    return solver::convergence_csv(solver->solve_history());
-  }
-
-  Torques                       torques() const override { return solver->torques(); }
-  const DoFHandler<2>          &velocity_dofs() const override { return solver->dof_handler(); }
-  const LA::MPI::Vector        &velocity() const override { return solver->solution(); }
-  const Mapping<2>             &mapping() const override { return solver->mapping(); }
-  std::function<double(double)> pressure() const override
-  {
-    return [p = lithostatic](const double z) { return (*p)(z); };
-  }
-  const rheology::ShearViscosity &band_viscosity() override
-  {
-    return staged->at(parameters.rheology.regularization.strain_rate_floor);
-  }
+  const DoFHandler<2>   &velocity_dofs() const override { return solver->dof_handler(); }
+  const LA::MPI::Vector &velocity() const override { return solver->solution(); }
 
   void add_fields(DataOut<2> &data_out, const Cell &c) override
   {
@@ -253,19 +226,11 @@ public:
       j["volume_fraction_iterations"] = report.pressure_iterations;
   }
 
-  std::string linear_solver() const override { return parameters.linear.type; }
-
 private:
-  const SolverParameters              &parameters;
-  MPI_Comm                             comm;
-  std::shared_ptr<StagedViscosity>     staged;
-  std::shared_ptr<LithostaticPressure> lithostatic;
-  ConditionalOStream                   pcout;
-  const Cell                          *cell       = nullptr;
-  bool                                 closure    = false;
-  bool                                 warm_start = false;
-  std::unique_ptr<SwirlSolver>         solver;
-  std::unique_ptr<LocalRheologyFields> fields;
+  ConditionalOStream pcout;
+  const Cell        *cell       = nullptr;
+  bool               closure    = false;
+  bool               warm_start = false;
 };
 } // namespace
 

@@ -37,9 +37,9 @@ namespace
 class VelocityOnly : public Function<2>
 {
 public:
-  explicit VelocityOnly(const std::function<double(const Point<2> &)> &f)
+  explicit VelocityOnly(std::function<double(const Point<2> &)> f)
       : Function<2>(2)
-      , f(f)
+      , f(std::move(f))
   {
   }
   double value(const Point<2> &x, const unsigned int component) const override
@@ -48,7 +48,7 @@ public:
   }
 
 private:
-  const std::function<double(const Point<2> &)> &f;
+  std::function<double(const Point<2> &)> f;
 };
 } // namespace
 
@@ -61,17 +61,13 @@ NonlocalSolver::NonlocalSolver(MPI_Comm                          communicator,
                                const NonlocalSolverParameters   &parameters,
                                const bool                        quiet,
                                const MeshParameters::Partitioner partitioner)
-    : mpi_communicator(communicator)
+    : Discretization(communicator, quiet, partitioner)
     , geom(geometry)
     , fluidity(model)
     , prm(parameters)
-    , pcout(std::cout, !quiet && Utilities::MPI::this_mpi_process(communicator) == 0)
-    , tria(make_distributed_triangulation(communicator, partitioner))
     // Q_k velocity, Q_1 fluidity: a bilinear g is positive wherever its nodal values are, so
     // the positivity projection of the nodes keeps eta = p/(2g) finite at every point.
     , fe(FE_Q<2>(degree), 1, FE_Q<2>(1), 1)
-    , map(1)
-    , dofs(*tria)
     , pressure_function([](const Point<2> &) { return 0.0; })
 {
   prm.validate();
@@ -82,17 +78,7 @@ NonlocalSolver::NonlocalSolver(MPI_Comm                          communicator,
 void NonlocalSolver::set_boundary_velocity(std::function<double(const Point<2> &)> velocity,
                                            const std::set<types::boundary_id>     &ids)
 {
-  boundary_velocity = std::move(velocity);
-  dirichlet_ids     = ids;
-}
-
-
-
-void NonlocalSolver::set_torque_boundaries(const std::set<types::boundary_id> &rotating,
-                                           const std::set<types::boundary_id> &stationary)
-{
-  rotating_ids   = rotating;
-  stationary_ids = stationary;
+  prescribe_velocity(std::make_shared<VelocityOnly>(std::move(velocity)), ids);
 }
 
 
@@ -106,43 +92,18 @@ void NonlocalSolver::set_pressure(std::function<double(const Point<2> &)> pressu
 
 void NonlocalSolver::setup()
 {
-  AssertThrow(boundary_velocity, ExcMessage("NonlocalSolver: no boundary velocity set."));
   dofs.distribute_dofs(fe);
-  locally_owned    = dofs.locally_owned_dofs();
-  locally_relevant = DoFTools::extract_locally_relevant_dofs(dofs);
   const ComponentMask u_mask(std::vector<bool>{true, false});
   u_dofs = DoFTools::extract_dofs(dofs, u_mask);
-
-  hanging_constraints.clear();
-  hanging_constraints.reinit(locally_relevant);
-  DoFTools::make_hanging_node_constraints(dofs, hanging_constraints);
-  hanging_constraints.close();
-
-  const VelocityOnly bc(boundary_velocity);
-  make_velocity_constraints(map,
-                            dofs,
-                            locally_relevant,
-                            hanging_constraints,
-                            dirichlet_ids,
-                            bc,
-                            u_mask,
-                            {},
-                            nonzero_constraints,
-                            zero_constraints);
-
   // Torque weights r_i of the prescribed velocity DoFs.
-  dirichlet_dofs = DoFTools::extract_boundary_dofs(dofs, u_mask, dirichlet_ids);
-  reaction_weights.reinit(map,
-                          dofs,
-                          u_mask,
-                          rotating_ids,
-                          stationary_ids,
-                          locally_owned,
-                          [this](const Point<2> &x)
-                          { return geom == Geometry::axisymmetric ? x[0] : 1.0; });
+  make_constraints(u_mask,
+                   {},
+                   u_mask,
+                   [this](const Point<2> &x)
+                   { return volume_weight(geom == Geometry::axisymmetric, x); });
 
   DynamicSparsityPattern dsp(locally_relevant);
-  DoFTools::make_sparsity_pattern(dofs, dsp, zero_constraints, false);
+  DoFTools::make_sparsity_pattern(dofs, dsp, zero_boundary_constraints, false);
   SparsityTools::distribute_sparsity_pattern(
       dsp, locally_owned, mpi_communicator, locally_relevant);
   system_matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
@@ -213,12 +174,9 @@ void NonlocalSolver::assemble(const LA::MPI::Vector &point,
     fv[g_ex].get_function_gradients(point, dg_q);
     for (unsigned int q = 0; q < nq; ++q)
     {
-      const Point<2> &x  = fv.quadrature_point(q);
-      const double    r  = axisymmetric ? x[0] : 1.0;
-      const double    rw = r * fv.JxW(q);
-      Tensor<1, 2>    G  = du_q[q];
-      if (axisymmetric)
-        G[0] -= u_q[q] / r;                         // du/dr - u/r
+      const Point<2>     &x       = fv.quadrature_point(q);
+      const double        rw      = volume_weight(axisymmetric, x) * fv.JxW(q);
+      const Tensor<1, 2>  G       = shear_vector(axisymmetric, x, u_q[q], du_q[q]);
       const double        gdot    = 0.5 * G.norm(); // Eq. 2.4
       const double        g       = g_q[q];
       const FluidityPoint fp      = fluidity.evaluate(gdot, g, pressure_function(x));
@@ -233,10 +191,7 @@ void NonlocalSolver::assemble(const LA::MPI::Vector &point,
 
       for (unsigned int i = 0; i < n; ++i)
       {
-        const double phi_u = fv[u_ex].value(i, q);
-        G_i[i]             = fv[u_ex].gradient(i, q);
-        if (axisymmetric)
-          G_i[i][0] -= phi_u / r;
+        G_i[i]    = shear_vector(axisymmetric, x, fv[u_ex].value(i, q), fv[u_ex].gradient(i, q));
         phi_g[i]  = fv[g_ex].value(i, q);
         grad_g[i] = fv[g_ex].gradient(i, q);
       }
@@ -290,9 +245,10 @@ void NonlocalSolver::assemble(const LA::MPI::Vector &point,
       for (unsigned int i = 0; i < n; ++i)
         cell_rhs(i) = -cell_residual(i);
       if (assemble_matrix)
-        zero_constraints.distribute_local_to_global(cell_matrix, cell_rhs, indices, matrix, rhs);
+        zero_boundary_constraints.distribute_local_to_global(
+            cell_matrix, cell_rhs, indices, matrix, rhs);
       else
-        zero_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
+        zero_boundary_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
       hanging_constraints.distribute_local_to_global(cell_residual, indices, full);
       if (scale != nullptr)
         hanging_constraints.distribute_local_to_global(cell_scale, indices, *scale);
@@ -364,7 +320,7 @@ void NonlocalSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b)
   if (!std::isfinite(x.l2_norm()))
     throw ComputationError("the nonlocal solver's linear solve returned a non-finite update; try "
                            "a larger 'Nonlocal solver/Fluidity floor' or 'Friction floor'.");
-  zero_constraints.distribute(x);
+  zero_boundary_constraints.distribute(x);
 }
 
 
@@ -379,7 +335,7 @@ void NonlocalSolver::initial_guess()
     if (!u_dofs.is_element(i))
       owned[i] = 1.0; // g = 1/s
   owned.compress(VectorOperation::insert);
-  nonzero_constraints.distribute(owned);
+  nonzero_boundary_constraints.distribute(owned);
   present_solution = owned;
   assemble(present_solution, Linearization::staggered_u, true, system_rhs, full_residual, nullptr);
   solve_linear(update, system_rhs);
@@ -388,7 +344,7 @@ void NonlocalSolver::initial_guess()
       update[i] = 0.0;
   update.compress(VectorOperation::insert);
   owned.add(1.0, update);
-  nonzero_constraints.distribute(owned);
+  nonzero_boundary_constraints.distribute(owned);
   present_solution = owned;
 
   // Volume-weighted mean local fluidity.
@@ -411,10 +367,8 @@ void NonlocalSolver::initial_guess()
       for (unsigned int q = 0; q < u_q.size(); ++q)
       {
         const Point<2> &x = fv.quadrature_point(q);
-        const double    r = axisymmetric ? x[0] : 1.0;
-        Tensor<1, 2>    G = du_q[q];
-        if (axisymmetric)
-          G[0] -= u_q[q] / r;
+        const double    r = volume_weight(axisymmetric, x);
+        const auto      G = shear_vector(axisymmetric, x, u_q[q], du_q[q]);
         sums[0] +=
             fluidity.local_fluidity_of_rate(0.5 * G.norm(), pressure_function(x)) * r * fv.JxW(q);
         sums[1] += r * fv.JxW(q);
@@ -427,7 +381,7 @@ void NonlocalSolver::initial_guess()
     if (!u_dofs.is_element(i))
       owned[i] = g0;
   owned.compress(VectorOperation::insert);
-  nonzero_constraints.distribute(owned);
+  nonzero_boundary_constraints.distribute(owned);
   present_solution = owned;
   pcout << "  nonlocal start: uniform fluidity " << g0 << " 1/s" << std::endl;
 }
@@ -653,9 +607,9 @@ std::pair<double, double> NonlocalSolver::jacobian_check(const double epsilon)
     direction[i]   = u_dofs.is_element(i) ? s * 1e-2 * u_scale : s * 1e-2 * present_solution[i];
   }
   direction.compress(VectorOperation::insert);
-  zero_constraints.distribute(direction);
+  zero_boundary_constraints.distribute(direction);
   for (const auto i : locally_owned)
-    if (zero_constraints.is_constrained(i))
+    if (zero_boundary_constraints.is_constrained(i))
       direction[i] = 0.0;
   direction.compress(VectorOperation::insert);
 
@@ -677,7 +631,7 @@ std::pair<double, double> NonlocalSolver::jacobian_check(const double epsilon)
   double sums[4] = {0.0, 0.0, 0.0, 0.0};
   for (const auto i : locally_owned)
   {
-    if (zero_constraints.is_constrained(i))
+    if (zero_boundary_constraints.is_constrained(i))
       continue;
     const double fd = (r_minus[i] - r_plus[i]) / (2.0 * epsilon); // rhs holds -R
     const int    b  = u_dofs.is_element(i) ? 0 : 2;
@@ -729,20 +683,16 @@ void NonlocalSolver::set_initial_state(const DoFHandler<2>   &scalar_dofs,
             owned[indices[k]] = u_q[k];
             continue;
           }
-          const Point<2> &x = fv.quadrature_point(k);
-          const double    r = axisymmetric ? x[0] : 1.0;
-          Tensor<1, 2>    G = du_q[k];
-          if (axisymmetric)
-            G[0] -= u_q[k] / r;
-          const double gdot = 0.5 * G.norm();
-          owned[indices[k]] = fluidity.local_fluidity_of_rate(
+          const Point<2> &x    = fv.quadrature_point(k);
+          const double    gdot = 0.5 * shear_vector(axisymmetric, x, u_q[k], du_q[k]).norm();
+          owned[indices[k]]    = fluidity.local_fluidity_of_rate(
               std::sqrt(gdot * gdot + strain_rate_floor * strain_rate_floor), pressure_function(x));
         }
     }
     ++scalar_cell;
   }
   owned.compress(VectorOperation::insert);
-  nonzero_constraints.distribute(owned);
+  nonzero_boundary_constraints.distribute(owned);
   project_positive(owned);
   present_solution   = owned;
   have_initial_state = true;
@@ -792,11 +742,9 @@ Torques NonlocalSolver::torques() const
         for (unsigned int q = 0; q < nq; ++q)
         {
           const Point<2> &x = fv.quadrature_point(q);
-          const double    r = axisymmetric ? x[0] : 1.0;
-          Tensor<1, 2>    G = du_q[q];
-          if (axisymmetric)
-            G[0] -= u_q[q] / r;
-          const auto p = fluidity.evaluate(0.5 * G.norm(), g_q[q], pressure_function(x));
+          const double    r = volume_weight(axisymmetric, x);
+          const auto      G = shear_vector(axisymmetric, x, u_q[q], du_q[q]);
+          const auto      p = fluidity.evaluate(0.5 * G.norm(), g_q[q], pressure_function(x));
           sum += r * r * p.eta * (G * fv.normal_vector(q)) * fv.JxW(q);
         }
         return sum;

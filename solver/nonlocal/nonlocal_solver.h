@@ -1,27 +1,17 @@
 #pragma once
 
-#include "solver/distributed_mesh.h"
-#include "solver/flow_solver.h"
-#include "solver/linear_algebra.h"
+#include "solver/discretization.h"
 #include "solver/nonlocal/fluidity_model.h"
 #include "solver/nonlocal/nonlocal_parameters.h"
-#include "solver/reactions.h"
 
-#include <deal.II/base/conditional_ostream.h>
-#include <deal.II/base/index_set.h>
 #include <deal.II/base/timer.h>
-#include <deal.II/distributed/tria_base.h>
-#include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
-#include <deal.II/fe/mapping_q.h>
-#include <deal.II/lac/affine_constraints.h>
 
 #include <array>
 #include <functional>
-#include <map>
-#include <memory>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace granflow::solver::nonlocal
@@ -79,7 +69,7 @@ struct NonlocalStatistics
  * line search and the exact Jacobian, for each stage of a continuation in the friction floor
  * delta_0; sparse direct linear solves (the Jacobian is nonsymmetric).
  */
-class NonlocalSolver
+class NonlocalSolver : public Discretization
 {
 public:
   NonlocalSolver(MPI_Comm                        communicator,
@@ -90,9 +80,6 @@ public:
                  bool                            quiet,
                  MeshParameters::Partitioner     partitioner = MeshParameters::Partitioner::p4est);
 
-  /** @brief The mesh to fill (before setup()); p4est or METIS-partitioned, by its base class. */
-  dealii::parallel::DistributedTriangulationBase<2>       &triangulation() { return *tria; }
-  const dealii::parallel::DistributedTriangulationBase<2> &triangulation() const { return *tria; }
   /** @brief Fill the mesh with @p generator's (either partitioner; before setup()). */
   void make_mesh(const MeshGenerator &generator)
   {
@@ -102,9 +89,6 @@ public:
   /** @brief Prescribe u = @p velocity(x) on the boundaries @p ids. */
   void set_boundary_velocity(std::function<double(const dealii::Point<2> &)> velocity,
                              const std::set<dealii::types::boundary_id>     &ids);
-  /** @brief Which prescribed boundaries count as rotating / static for the torques. */
-  void set_torque_boundaries(const std::set<dealii::types::boundary_id> &rotating,
-                             const std::set<dealii::types::boundary_id> &stationary);
   /** @brief The rheology pressure p(x) [Pa]. */
   void set_pressure(std::function<double(const dealii::Point<2> &)> pressure);
 
@@ -148,16 +132,10 @@ public:
                          const LA::MPI::Vector       &u,
                          double                       strain_rate_floor);
 
-  const dealii::DoFHandler<2> &dof_handler() const { return dofs; }
-  const dealii::Mapping<2>    &mapping() const { return map; }
-  const LA::MPI::Vector       &solution() const { return present_solution; }
-  const FluidityModel         &model() const { return fluidity; }
-  double   pressure(const dealii::Point<2> &x) const { return pressure_function(x); }
-  Geometry geometry() const { return geom; }
-
-  /** @brief Time assembly and linear solves in the sections "assembly" and "linear solve" of
-   * @p timer (none: nullptr). */
-  void set_timer(dealii::TimerOutput *t) { timer = t; }
+  const LA::MPI::Vector &solution() const { return present_solution; }
+  const FluidityModel   &model() const { return fluidity; }
+  double                 pressure(const dealii::Point<2> &x) const { return pressure_function(x); }
+  Geometry               geometry() const { return geom; }
 
 private:
   enum class Linearization
@@ -185,24 +163,13 @@ private:
   void
   run_stage(unsigned int stage, double amplitude, double floor, bool last, dealii::Timer &timer);
 
-  MPI_Comm                                                           mpi_communicator;
-  Geometry                                                           geom;
-  FluidityModel                                                      fluidity;
-  NonlocalSolverParameters                                           prm;
-  dealii::ConditionalOStream                                         pcout;
-  std::unique_ptr<dealii::parallel::DistributedTriangulationBase<2>> tria;
-  dealii::FESystem<2>                                                fe;
-  dealii::MappingQ<2>                                                map;
-  dealii::DoFHandler<2>                                              dofs;
+  Geometry                 geom;
+  FluidityModel            fluidity;
+  NonlocalSolverParameters prm;
+  dealii::FESystem<2>      fe;
 
-  std::function<double(const dealii::Point<2> &)> boundary_velocity;
   std::function<double(const dealii::Point<2> &)> pressure_function;
-  std::set<dealii::types::boundary_id>            dirichlet_ids, rotating_ids, stationary_ids;
-
-  dealii::IndexSet                  locally_owned, locally_relevant;
-  dealii::IndexSet                  u_dofs, dirichlet_dofs;
-  dealii::AffineConstraints<double> hanging_constraints, zero_constraints, nonzero_constraints;
-  ReactionWeights                   reaction_weights;
+  dealii::IndexSet                                u_dofs;
 
   LA::MPI::SparseMatrix system_matrix;
   LA::MPI::Vector       present_solution; // ghosted
@@ -211,6 +178,5 @@ private:
   double                damping            = 0.0; ///< pseudo-time term theta/(A d)^2 in the g-block
   bool                  exact_jacobian     = false; ///< include d xi / d mu in the matrix
   bool                  have_initial_state = false;
-  dealii::TimerOutput  *timer              = nullptr;
 };
 } // namespace granflow::solver::nonlocal

@@ -5,6 +5,8 @@
 #include <deal.II/base/utilities.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
 
 #include <cmath>
 
@@ -91,14 +93,30 @@ void Discretization::make_constraints(const ComponentMask                       
 
 
 
+void Discretization::reinit_system(LA::MPI::SparseMatrix                &matrix,
+                                   LA::MPI::Vector                      &ghosted,
+                                   const std::vector<LA::MPI::Vector *> &owned) const
+{
+  DynamicSparsityPattern dsp(locally_relevant);
+  DoFTools::make_sparsity_pattern(dofs, dsp, zero_boundary_constraints, false);
+  SparsityTools::distribute_sparsity_pattern(
+      dsp, locally_owned, mpi_communicator, locally_relevant);
+  matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
+  ghosted.reinit(locally_owned, locally_relevant, mpi_communicator);
+  for (LA::MPI::Vector *v : owned)
+    v->reinit(locally_owned, mpi_communicator);
+}
+
+
+
 template <typename VectorType, typename MatrixType>
 LocalRheologyDiscretization<VectorType, MatrixType>::LocalRheologyDiscretization(
     MPI_Comm                         communicator,
+    const bool                       quiet,
     const CellGeometry              &geometry_,
     const MeshParameters            &mesh,
     const NonlinearSolverParameters &nonlinear_,
-    const LinearSolverParameters    &linear_,
-    const bool                       quiet)
+    const LinearSolverParameters    &linear_)
     : Discretization(communicator, quiet, mesh.partitioner)
     , geometry(geometry_)
     , mesh_parameters(mesh)

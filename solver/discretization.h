@@ -17,11 +17,14 @@
 #include <deal.II/fe/component_mask.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
 
 #include <functional>
 #include <memory>
 #include <set>
 #include <utility>
+#include <vector>
 
 namespace granflow::solver
 {
@@ -95,6 +98,37 @@ protected:
    * @p mask (plus what @p extra adds to each), the prescribed DoFs, and the reaction weights of
    * the components @p reaction_mask with the moment arm @p arm (r, or 1 for the planar forces).
    */
+  /**
+   * @brief A scalar-block system (one sparse matrix): the sparsity of the zero constraints in
+   * @p matrix, @p ghosted with ghosts and each of @p owned on the locally owned DoFs.
+   */
+  void reinit_system(LA::MPI::SparseMatrix                &matrix,
+                     LA::MPI::Vector                      &ghosted,
+                     const std::vector<LA::MPI::Vector *> &owned) const;
+
+  /**
+   * @brief The finished cell: -@p cell_residual into @p rhs (zero constraints; with
+   * @p cell_matrix also the matrix), @p cell_residual into @p full (hanging nodes only: the
+   * prescribed DoFs keep their reactions).
+   */
+  template <typename MatrixType, typename VectorType>
+  void add_cell(const std::vector<dealii::types::global_dof_index> &indices,
+                const dealii::Vector<double>                       &cell_residual,
+                const dealii::FullMatrix<double>                   *cell_matrix,
+                MatrixType                                         &matrix,
+                VectorType                                         &rhs,
+                VectorType                                         &full) const
+  {
+    dealii::Vector<double> cell_rhs(cell_residual);
+    cell_rhs *= -1.0;
+    if (cell_matrix == nullptr)
+      zero_boundary_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
+    else
+      zero_boundary_constraints.distribute_local_to_global(
+          *cell_matrix, cell_rhs, indices, matrix, rhs);
+    hanging_constraints.distribute_local_to_global(cell_residual, indices, full);
+  }
+
   void make_constraints(const dealii::ComponentMask                                    &mask,
                         const std::function<void(dealii::AffineConstraints<double> &)> &extra,
                         const dealii::ComponentMask                           &reaction_mask,
@@ -156,12 +190,13 @@ public:
   MPI_Comm communicator() const override { return mpi_communicator; }
 
 protected:
+  /** @brief As Discretization(), with the parameters of the cell and the solvers. */
   LocalRheologyDiscretization(MPI_Comm                         communicator,
+                              bool                             quiet,
                               const CellGeometry              &geometry,
                               const MeshParameters            &mesh,
                               const NonlinearSolverParameters &nonlinear,
-                              const LinearSolverParameters    &linear,
-                              bool                             quiet);
+                              const LinearSolverParameters    &linear);
   ~LocalRheologyDiscretization() = default;
 
   /**

@@ -160,7 +160,7 @@ FullSolver::FullSolver(MPI_Comm                         communicator,
                        const NonlinearSolverParameters &nonlinear_,
                        const LinearSolverParameters    &linear_,
                        const bool                       quiet)
-    : LocalRheologyDiscretization(communicator, geometry_, mesh, nonlinear_, linear_, quiet)
+    : LocalRheologyDiscretization(communicator, quiet, geometry_, mesh, nonlinear_, linear_)
     , fe(FE_Q<2>(mesh.velocity_degree), 3, FE_Q<2>(mesh.velocity_degree - 1), 1)
 {
   // R_i = 0 only with a mesh generator (a mesh file with the axis); checked in make_mesh().

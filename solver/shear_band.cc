@@ -95,7 +95,7 @@ std::string omega_profiles_csv(const DoFHandler<2>       &dof_handler,
   AssertThrow(n_radial >= 2, ExcMessage("omega_profiles_csv: need at least two radii."));
   const double R_i = geometry.inner_radius, R_o = geometry.outer_radius,
                H = geometry.filling_height;
-  // As extract_shear_bands(): a hair inside the domain so every point has an owning cell.
+  // As Cell::shear_bands(): a hair inside the domain so every point has an owning cell.
   const double          eps = 1e-9 * (R_o - R_i);
   std::vector<Point<2>> points;
   points.reserve(n_radial * heights.size());

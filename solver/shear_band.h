@@ -83,7 +83,7 @@ std::string band_length_text(double value);
  * @brief omega(r) = u_theta / r [rad/s] on @p n_radial uniform radii in [R_i, R_o] at each of
  * @p heights (clamped a hair inside [0, H], so z = 0 samples the bottom boundary values) as CSV
  * with the header `z,r,omega` (comment line with the units first). The rotating outer bottom
- * gives omega = 2 pi f there. Collective like extract_shear_bands().
+ * gives omega = 2 pi f there. Collective like Cell::shear_bands().
  */
 std::string omega_profiles_csv(const dealii::DoFHandler<2> &dof_handler,
                                const dealii::Mapping<2>    &mapping,

@@ -1,6 +1,7 @@
 #include "solver/swirl_solver.h"
 
 #include "core/input_error.h"
+#include "solver/direct_solve.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -18,12 +19,6 @@
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/vector_tools.h>
 
-#ifdef GRANFLOW_LA_PETSC
-#include <deal.II/lac/petsc_solver.h>
-#else
-#include <deal.II/lac/trilinos_solver.h>
-#endif
-
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -39,7 +34,7 @@ SwirlSolver::SwirlSolver(MPI_Comm                         communicator,
                          const NonlinearSolverParameters &nonlinear_,
                          const LinearSolverParameters    &linear_,
                          const bool                       quiet)
-    : LocalRheologyDiscretization(communicator, geometry_, mesh, nonlinear_, linear_, quiet)
+    : LocalRheologyDiscretization(communicator, quiet, geometry_, mesh, nonlinear_, linear_)
     , fe(mesh.velocity_degree)
 {
   geometry.validate();
@@ -150,16 +145,7 @@ void SwirlSolver::setup()
   make_constraints(
       ComponentMask(), {}, ComponentMask(), [this](const Point<2> &x) { return volume_weight(x); });
 
-  DynamicSparsityPattern dsp(locally_relevant);
-  DoFTools::make_sparsity_pattern(dofs, dsp, zero_boundary_constraints, false);
-  SparsityTools::distribute_sparsity_pattern(
-      dsp, locally_owned, mpi_communicator, locally_relevant);
-  system_matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
-
-  present_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
-  system_rhs.reinit(locally_owned, mpi_communicator);
-  full_residual.reinit(locally_owned, mpi_communicator);
-  newton_update.reinit(locally_owned, mpi_communicator);
+  reinit_system(system_matrix, present_solution, {&system_rhs, &full_residual, &newton_update});
   have_solution = false;
 }
 
@@ -188,7 +174,7 @@ void SwirlSolver::assemble(const LA::MPI::Vector &u,
   const unsigned int nq = quadrature.size();
 
   FullMatrix<double>                   cell_matrix(n, n);
-  Vector<double>                       cell_residual(n), cell_rhs(n);
+  Vector<double>                       cell_residual(n);
   std::vector<types::global_dof_index> indices(n);
   std::vector<double>                  u_q(nq);
   std::vector<Tensor<1, 2>>            grad_q(nq);
@@ -241,18 +227,12 @@ void SwirlSolver::assemble(const LA::MPI::Vector &u,
         }
       }
       cell->get_dof_indices(indices);
-      for (unsigned int i = 0; i < n; ++i)
-        cell_rhs(i) = -cell_residual(i);
-      if (assemble_matrix)
-        zero_boundary_constraints.distribute_local_to_global(
-            cell_matrix,
-            cell_rhs,
-            indices,
-            const_cast<LA::MPI::SparseMatrix &>(system_matrix),
-            rhs);
-      else
-        zero_boundary_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
-      hanging_constraints.distribute_local_to_global(cell_residual, indices, full);
+      add_cell(indices,
+               cell_residual,
+               assemble_matrix ? &cell_matrix : nullptr,
+               const_cast<LA::MPI::SparseMatrix &>(system_matrix),
+               rhs,
+               full);
     }
   if (assemble_matrix)
     const_cast<LA::MPI::SparseMatrix &>(system_matrix).compress(VectorOperation::add);
@@ -278,16 +258,7 @@ unsigned int SwirlSolver::solve_linear(LA::MPI::Vector       &x,
   try
   {
     if (linear.type == "direct")
-    {
-#ifdef GRANFLOW_LA_PETSC
-      PETScWrappers::SparseDirectMUMPS direct(control, mpi_communicator);
-      direct.solve(system_matrix, x, b);
-#else
-      TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Klu");
-      TrilinosWrappers::SolverDirect                 direct(control, data);
-      direct.solve(system_matrix, x, b);
-#endif
-    }
+      solve_direct(system_matrix, x, b, control, mpi_communicator);
     else
     {
       LA::MPI::PreconditionAMG                 amg;

@@ -1,6 +1,7 @@
 #include "solver/nonlocal/nonlocal_solver.h"
 
 #include "core/input_error.h"
+#include "solver/direct_solve.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -14,12 +15,6 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/vector_tools.h>
-
-#ifdef GRANFLOW_LA_PETSC
-#include <deal.II/lac/petsc_solver.h>
-#else
-#include <deal.II/lac/trilinos_solver.h>
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -102,17 +97,8 @@ void NonlocalSolver::setup()
                    [this](const Point<2> &x)
                    { return volume_weight(geom == Geometry::axisymmetric, x); });
 
-  DynamicSparsityPattern dsp(locally_relevant);
-  DoFTools::make_sparsity_pattern(dofs, dsp, zero_boundary_constraints, false);
-  SparsityTools::distribute_sparsity_pattern(
-      dsp, locally_owned, mpi_communicator, locally_relevant);
-  system_matrix.reinit(locally_owned, locally_owned, dsp, mpi_communicator);
-
-  present_solution.reinit(locally_owned, locally_relevant, mpi_communicator);
-  system_rhs.reinit(locally_owned, mpi_communicator);
-  full_residual.reinit(locally_owned, mpi_communicator);
-  residual_scale.reinit(locally_owned, mpi_communicator);
-  update.reinit(locally_owned, mpi_communicator);
+  reinit_system(
+      system_matrix, present_solution, {&system_rhs, &full_residual, &residual_scale, &update});
 }
 
 
@@ -149,7 +135,7 @@ void NonlocalSolver::assemble(const LA::MPI::Vector &point,
   FEValues<2>            fv_lobatto(map, fe, lobatto, flags);
 
   FullMatrix<double>                   cell_matrix(n, n);
-  Vector<double>                       cell_residual(n), cell_rhs(n), cell_scale(n);
+  Vector<double>                       cell_residual(n), cell_scale(n);
   std::vector<types::global_dof_index> indices(n);
   std::vector<double>                  u_q, g_q;
   std::vector<Tensor<1, 2>>            du_q, dg_q;
@@ -242,14 +228,7 @@ void NonlocalSolver::assemble(const LA::MPI::Vector &point,
         add_terms(fv_lobatto, false, true);
       }
       cell->get_dof_indices(indices);
-      for (unsigned int i = 0; i < n; ++i)
-        cell_rhs(i) = -cell_residual(i);
-      if (assemble_matrix)
-        zero_boundary_constraints.distribute_local_to_global(
-            cell_matrix, cell_rhs, indices, matrix, rhs);
-      else
-        zero_boundary_constraints.distribute_local_to_global(cell_rhs, indices, rhs);
-      hanging_constraints.distribute_local_to_global(cell_residual, indices, full);
+      add_cell(indices, cell_residual, assemble_matrix ? &cell_matrix : nullptr, matrix, rhs, full);
       if (scale != nullptr)
         hanging_constraints.distribute_local_to_global(cell_scale, indices, *scale);
     }
@@ -302,14 +281,7 @@ void NonlocalSolver::solve_linear(LA::MPI::Vector &x, const LA::MPI::Vector &b)
   SolverControl control(1, 0.0);
   try
   {
-#ifdef GRANFLOW_LA_PETSC
-    PETScWrappers::SparseDirectMUMPS direct(control, mpi_communicator);
-    direct.solve(system_matrix, x, b);
-#else
-    TrilinosWrappers::SolverDirect::AdditionalData data(false, "Amesos_Klu");
-    TrilinosWrappers::SolverDirect                 direct(control, data);
-    direct.solve(system_matrix, x, b);
-#endif
+    solve_direct(system_matrix, x, b, control, mpi_communicator);
   }
   catch (const dealii::ExceptionBase &e)
   {

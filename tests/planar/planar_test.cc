@@ -7,6 +7,7 @@
 #include "solver/planar_run.h"
 #include "solver/solver_parameters.h"
 #include "solver/swirl_solver.h"
+#include "tests/solver/parameter_case.h"
 
 #ifdef GRANFLOW_PLANAR_WITH_MIGRATION
 #include "solver/migration/liquid_front.h"
@@ -68,24 +69,7 @@ private:
 
 
 
-/** The parameters of parameter_files/@p file with @p overrides, output in the build tree. */
-struct Case
-{
-  dealii::ParameterHandler prm;
-  ParameterInput           input;
-  SolverParameters         parameters;
-
-  Case(const std::string &file, std::vector<std::string> overrides, const std::string &name)
-  {
-    SolverParameters::declare_parameters(prm);
-    input.parameter_file = source_dir + "/parameter_files/" + file;
-    overrides.push_back("Output/Directory=" + output_dir + "/" + name);
-    overrides.push_back("Output/Quiet=true");
-    input.overrides = overrides;
-    read_parameters(prm, input);
-    parameters.parse_parameters(prm);
-  }
-};
+using test::Case; // a shipped parameter file, quiet, no field files, output in the build tree
 
 // A coarser planar Table 6.1 cell for the tests (the ready file is finer).
 const std::vector<std::string> coarse{"Mesh/Radial cells=32",

@@ -133,30 +133,39 @@ TEST(Friction, Limits)
 TEST(Friction, SwitchesTurnFactorsToOne)
 {
   const DimensionlessNumbers n{1e-3, 2e-3, 5.0, 0.3};
-  auto                       off = [&](auto set)
+  // One switch off: its factor (mu_I for the inertial one: mu_o) and mu = the others' product.
+  const struct
+  {
+    bool FactorSwitches::*switched_off;
+    double FrictionResult::*factor;
+    double                  factor_value;
+    double                  mu;
+  } single[] = {
+      // mu = 0.16 f_q f_p f_g f_c
+      {&FactorSwitches::inertial, &FrictionResult::mu_I, thesis.mu_o, 0.21432958876631927},
+      // mu = mu_I f_p f_g f_c
+      {&FactorSwitches::creep, &FrictionResult::f_q, 1.0, 0.2219482352650387},
+      // mu = mu_I f_q f_g f_c
+      {&FactorSwitches::softness, &FrictionResult::f_p, 1.0, 0.22968514000554663},
+      // mu = mu_I f_q f_p f_c
+      {&FactorSwitches::surface, &FrictionResult::f_g, 1.0, 0.22120890383704248},
+      // mu = mu_I f_q f_p f_g
+      {&FactorSwitches::cohesion, &FrictionResult::f_c, 1.0, 0.15187902752937754},
+  };
+  for (const auto &c : single)
   {
     FactorSwitches s;
-    set(s);
-    return generalized(s).evaluate(n);
-  };
-  const auto no_inertial = off([](FactorSwitches &s) { s.inertial = false; });
-  EXPECT_EQ(no_inertial.mu_I, thesis.mu_o);
-  EXPECT_NEAR(no_inertial.mu, 0.21432958876631927, 1e-14); // 0.16 f_q f_p f_g f_c
-  const auto no_creep = off([](FactorSwitches &s) { s.creep = false; });
-  EXPECT_EQ(no_creep.f_q, 1.0);
-  EXPECT_NEAR(no_creep.mu, 0.2219482352650387, 1e-14); // mu_I f_p f_g f_c
-  const auto no_soft = off([](FactorSwitches &s) { s.softness = false; });
-  EXPECT_EQ(no_soft.f_p, 1.0);
-  EXPECT_NEAR(no_soft.mu, 0.22968514000554663, 1e-14); // mu_I f_q f_g f_c
-  const auto no_surface = off([](FactorSwitches &s) { s.surface = false; });
-  EXPECT_EQ(no_surface.f_g, 1.0);
-  EXPECT_NEAR(no_surface.mu, 0.22120890383704248, 1e-14); // mu_I f_q f_p f_c
-  const auto no_cohesion = off([](FactorSwitches &s) { s.cohesion = false; });
-  EXPECT_EQ(no_cohesion.f_c, 1.0);
-  EXPECT_NEAR(no_cohesion.mu, 0.15187902752937754, 1e-14); // mu_I f_q f_p f_g
-  EXPECT_EQ(no_cohesion.dmu_dBo, 0.0);
-  const auto none = off([](FactorSwitches &s) { s = {false, false, false, false, false}; });
-  EXPECT_EQ(none.mu, thesis.mu_o);
+    s.*c.switched_off      = false;
+    const FrictionResult r = generalized(s).evaluate(n);
+    EXPECT_EQ(r.*c.factor, c.factor_value) << "factor " << &c - single;
+    EXPECT_NEAR(r.mu, c.mu, 1e-14) << "factor " << &c - single;
+    if (c.switched_off == &FactorSwitches::cohesion)
+    {
+      EXPECT_EQ(r.dmu_dBo, 0.0);
+    }
+  }
+  const FactorSwitches none{false, false, false, false, false};
+  EXPECT_EQ(generalized(none).evaluate(n).mu, thesis.mu_o);
 }
 
 

@@ -10,6 +10,7 @@
 #include "solver/split_bottom_run.h"
 #include "solver/staged_viscosity.h"
 #include "solver/swirl_solver.h"
+#include "tests/solver/parameter_case.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
@@ -71,30 +72,7 @@ ViscosityFunction carreau(const double gc, const double power)
   };
 }
 
-/** The split-bottom parameters of @p file with @p overrides; output in the build tree. */
-struct Case
-{
-  dealii::ParameterHandler prm;
-  ParameterInput           input;
-  SolverParameters         parameters;
-
-  Case(const std::string &file, std::vector<std::string> overrides, const std::string &name)
-  {
-    SolverParameters::declare_parameters(prm);
-    input.parameter_file = source_dir + "/parameter_files/" + file;
-    overrides.push_back("Output/Directory=" + output_dir + "/" + name);
-    overrides.push_back("Output/Quiet=true");
-    overrides.push_back("Output/Write fields=false");
-    input.overrides = overrides;
-    read_parameters(prm, input);
-    parameters.parse_parameters(prm);
-  }
-
-  SolveReport solve(MPI_Comm comm = MPI_COMM_WORLD)
-  {
-    return solve_split_bottom(parameters, prm, input, comm);
-  }
-};
+using test::Case; // a shipped parameter file, quiet, no field files, output in the build tree
 
 
 

@@ -71,10 +71,10 @@ Vector<float> refinement_indicator(const AdaptiveRefinementParameters::Indicator
     {
       fe_values.reinit(c);
       fe_values.get_function_values(u, u_q);
+      fe_values.get_function_gradients(u, grad_q);
       double value = 0.0;
       if (kind == Indicator::strain_rate)
       {
-        fe_values.get_function_gradients(u, grad_q);
         double sum = 0.0, area = 0.0;
         for (unsigned int q = 0; q < quadrature.size(); ++q)
         {
@@ -89,7 +89,7 @@ Vector<float> refinement_indicator(const AdaptiveRefinementParameters::Indicator
         double lo = std::numeric_limits<double>::max(), hi = -lo;
         for (unsigned int q = 0; q < quadrature.size(); ++q)
         {
-          const double w = normalised(fe_values.quadrature_point(q), u_q[q]);
+          const double w = normalised(fe_values.quadrature_point(q), u_q[q], grad_q[q]);
           lo             = std::min(lo, w);
           hi             = std::max(hi, w);
         }

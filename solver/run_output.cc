@@ -207,7 +207,7 @@ void LocalRheologyFields::evaluate_scalar_field(const DataPostprocessorInputs::S
     const double              p    = std::max(pressure(x[1]), 0.0);
     const auto                v    = viscosity.evaluate(gdot, p);
     const auto               &fr   = v.friction;
-    const std::vector<double> values{velocity(x, u),
+    const std::vector<double> values{velocity(x, u, in.solution_gradients[q]),
                                      gdot,
                                      p,
                                      fr.mu,

@@ -70,8 +70,10 @@ private:
 class LocalRheologyFields : public dealii::DataPostprocessor<2>
 {
 public:
-  /** @brief The first field from the point and the unknown (u_theta or v_y). */
-  using VelocityMeasure = std::function<double(const dealii::Point<2> &, double)>;
+  /** @brief The first field from the point, the unknown (u_theta or v_y) and its gradient
+   * (the gradient gives the limit on the axis r = 0 of a disk cell). */
+  using VelocityMeasure =
+      std::function<double(const dealii::Point<2> &, double, const dealii::Tensor<1, 2> &)>;
   /** @brief gdot (Eq. 2.4) from the point, the unknown and its gradient. */
   using StrainRate =
       std::function<double(const dealii::Point<2> &, double, const dealii::Tensor<1, 2> &)>;

@@ -52,7 +52,7 @@ std::vector<ShearBandRow> Cell::shear_bands(const DoFHandler<2>                 
     for (unsigned int j = 0; j < n_across; ++j)
     {
       const unsigned int m = k * n_across + j;
-      u[j]                 = measure(points[m], values[m]);
+      u[j]                 = measure(points[m], values[m], grads[m]);
       gdot[j]              = rate(points[m], values[m], grads[m]);
       row.gdot_max         = std::max(row.gdot_max, gdot[j]);
     }

@@ -119,7 +119,8 @@ public:
   std::pair<std::string, LocalRheologyFields::VelocityMeasure> normalised_velocity() const override
   {
     const double v = geo.wall_velocity;
-    return {"v_y_over_v", [v](const Point<2> &, const double u) { return u / v; }};
+    return {"v_y_over_v",
+            [v](const Point<2> &, const double u, const Tensor<1, 2> &) { return u / v; }};
   }
 
   LocalRheologyFields::StrainRate strain_rate() const override

@@ -118,15 +118,18 @@ public:
   std::pair<std::string, LocalRheologyFields::VelocityMeasure> normalised_velocity() const override
   {
     const double F = f;
-    return {"omega",
-            [F](const Point<2> &x, const double u) { return u / (2.0 * M_PI * x[0] * F); }};
+    // On the axis r = 0 of a disk cell (u_theta = 0 there) u_theta / r is its limit du/dr.
+    return {"omega", [F](const Point<2> &x, const double u, const Tensor<1, 2> &grad) {
+              return (x[0] > 0 ? u / x[0] : grad[0]) / (2.0 * M_PI * F);
+            }};
   }
 
   LocalRheologyFields::StrainRate strain_rate() const override
   {
-    // Eq. 2.4 in swirl form: gdot = |(du/dr - u/r, du/dz)| / 2.
+    // Eq. 2.4 in swirl form: gdot = |(du/dr - u/r, du/dz)| / 2; on the axis r = 0 of a disk
+    // cell (u_theta = 0 there) u/r is its limit du/dr, and the DataOut vertices lie on it.
     return [](const Point<2> &x, const double u, const Tensor<1, 2> &grad)
-    { return 0.5 * std::hypot(grad[0] - u / x[0], grad[1]); };
+    { return 0.5 * std::hypot(grad[0] - (x[0] > 0 ? u / x[0] : grad[0]), grad[1]); };
   }
 
   BandSamples band_samples(const unsigned int n) const override

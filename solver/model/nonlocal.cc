@@ -60,8 +60,16 @@ public:
       const double    p    = solver.pressure(x);
       const auto      v    = solver.model().evaluate(gdot, g, p);
       const double    I    = rheology::dimensionless_numbers(material, gdot, v.p_eff).value.I;
-      const std::vector<double> values{
-          g, velocity.second(x, u), gdot, p, v.mu, v.mu_s, v.xi, v.g_loc, v.eta, I};
+      const std::vector<double> values{g,
+                                       velocity.second(x, u, in.solution_gradients[q][0]),
+                                       gdot,
+                                       p,
+                                       v.mu,
+                                       v.mu_s,
+                                       v.xi,
+                                       v.g_loc,
+                                       v.eta,
+                                       I};
       for (unsigned int c = 0; c < values.size(); ++c)
         out[q](c) = values[c];
     }

@@ -62,7 +62,8 @@ granflow_add_number_test(NAME meshes_disk_converges LABEL meshes
     --near json:${_disk}/summary.json:inner_radius_m 0 0
     --max json:${_disk}/summary.json:torque_relative_imbalance 1e-6
     --near json:${_disk}/summary.json:R_c_surface_m 0.0763986 0.0015
-  COMMAND ${G} solve ${P}/split_bottom_disk.prm ${COARSE} --set "Output/Directory=${_disk}")
+  COMMAND ${G} solve ${P}/split_bottom_disk.prm ${COARSE} --set "Output/Directory=${_disk}"
+          --set "Output/Write fields=true")
 
 # Bad mesh files: exit 2, the message names Mesh/File and says what is wrong.
 # A mesh file of tests/meshes/data the thesis cell must refuse with exit 2 and MATCH.

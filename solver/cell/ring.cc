@@ -120,7 +120,7 @@ public:
     const double F = f;
     // On the axis r = 0 of a disk cell (u_theta = 0 there) u_theta / r is its limit du/dr.
     return {"omega", [F](const Point<2> &x, const double u, const Tensor<1, 2> &grad) {
-              return (x[0] > 0 ? u / x[0] : grad[0]) / (2.0 * M_PI * F);
+              return x[0] > 0 ? u / (2.0 * M_PI * x[0] * F) : grad[0] / (2.0 * M_PI * F);
             }};
   }
 

@@ -151,6 +151,70 @@ private:
   const LA::MPI::PreconditionJacobi &jacobi;
   mutable LA::MPI::Vector            utmp;
 };
+
+
+
+/**
+ * @brief The block-balanced system S K S with S = diag(I, s I) (ASPECT's pressure scaling): the
+ * pressure unknown is p / s and the continuity rows are multiplied by s, i.e. B and B^T are
+ * both scaled by s and the structure of the saddle point stays symmetric.
+ */
+class BalancedSystem
+{
+public:
+  BalancedSystem(const LA::MPI::BlockSparseMatrix &system, const double scaling)
+      : system(system)
+      , scaling(scaling)
+  {
+  }
+
+  void vmult(LA::MPI::BlockVector &dst, const LA::MPI::BlockVector &src) const
+  {
+    if (tmp.size() != src.size())
+      tmp.reinit(src, true);
+    tmp = src;
+    tmp.block(1) *= scaling;
+    system.vmult(dst, tmp);
+    dst.block(1) *= scaling;
+  }
+
+private:
+  const LA::MPI::BlockSparseMatrix &system;
+  const double                      scaling;
+  mutable LA::MPI::BlockVector      tmp;
+};
+
+
+
+/**
+ * @brief The block preconditioner P of K for the balanced system S K S: S^-1 P S^-1. This is
+ * exactly the upper block-triangular preconditioner of the balanced blocks (B^T by s, Schur
+ * approximation s^2 M_p(1/eta)), written with the unscaled matrices.
+ */
+class BalancedPreconditioner
+{
+public:
+  BalancedPreconditioner(const BlockPreconditioner &preconditioner, const double scaling)
+      : preconditioner(preconditioner)
+      , scaling(scaling)
+  {
+  }
+
+  void vmult(LA::MPI::BlockVector &dst, const LA::MPI::BlockVector &src) const
+  {
+    if (tmp.size() != src.size())
+      tmp.reinit(src, true);
+    tmp = src;
+    tmp.block(1) /= scaling;
+    preconditioner.vmult(dst, tmp);
+    dst.block(1) /= scaling;
+  }
+
+private:
+  const BlockPreconditioner   &preconditioner;
+  const double                 scaling;
+  mutable LA::MPI::BlockVector tmp;
+};
 } // namespace
 
 
@@ -557,23 +621,26 @@ unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
 {
   const std::optional<dealii::TimerOutput::Scope> timing = timed_section(timer, "linear solve");
   x                                                      = 0.0;
+  // Block balance: the continuity rows [m^3/s] are ~1e-5 of the momentum rows [N] in the l2
+  // norm. FGMRES solves the balanced system S K S y = S b, x = S y (S = diag(I, s), s =
+  // pressure_scaling()), so that one tolerance relative to the whole right-hand side solves the
+  // momentum balance and the divergence of the Newton update alike; relative to the unbalanced
+  // whole the divergence was left almost unsolved and the Newton direction stalled the
+  // full-model predictions (docs/validation.md, "Calibrated prediction"). The preconditioner is
+  // the same operator (S^-1 P S^-1); only the norm FGMRES minimizes and stops on is balanced.
+  const double         scaling = pressure_scaling();
+  LA::MPI::BlockVector balanced_b(b);
+  balanced_b.block(1) *= scaling;
   // Eisenstat-Walker-type forcing: loose early, 'Relative tolerance' near convergence; never
   // below what the Newton criterion can see (on fine meshes the relative tolerance of the last
-  // step asks for a residual below round-off and FGMRES stagnates). The factor applies to each
-  // block: the continuity rows [m^3/s] are ~1e-5 of the momentum rows [N] in the l2 norm, and a
-  // tolerance relative to the whole right-hand side left the divergence of the Newton update
-  // almost unsolved (reduced by ~10 instead of 1e3): the Newton direction was then no descent
-  // direction once the strain-rate floor is low (docs/validation.md, "Calibrated prediction").
+  // step asks for a residual below round-off and FGMRES stagnates). The factor is that of the
+  // unbalanced right-hand side and applies to the balanced one.
   const double whole  = b.l2_norm();
   const double factor = std::max({linear.relative_tolerance,
                                   std::min(1e-3, forcing),
                                   whole > 0.0 ? absolute_tolerance / whole : 0.0});
-  // A block whose residual is already at round-off (the continuity rows after a converged
-  // stage, 1e-19) would ask for the impossible: no block below 1e-7 of the whole.
-  double smallest = whole;
-  for (unsigned int block = 0; block < b.n_blocks(); ++block)
-    smallest = std::min(smallest, std::max(b.block(block).l2_norm(), 1e-7 * whole));
-  SolverControl control(linear.max_iterations, std::max(factor * smallest, 1e-300));
+
+  SolverControl control(linear.max_iterations, std::max(factor * balanced_b.l2_norm(), 1e-300));
 
   LA::MPI::PreconditionAMG                 amg;
   LA::MPI::PreconditionAMG::AdditionalData data;
@@ -603,7 +670,11 @@ unsigned int FullSolver::solve_linear(LA::MPI::BlockVector       &x,
   {
     SolverFGMRES<LA::MPI::BlockVector> fgmres(
         control, SolverFGMRES<LA::MPI::BlockVector>::AdditionalData(100));
-    fgmres.solve(system_matrix, x, b, preconditioner);
+    fgmres.solve(BalancedSystem(system_matrix, scaling),
+                 x,
+                 balanced_b,
+                 BalancedPreconditioner(preconditioner, scaling));
+    x.block(1) *= scaling;
   }
   catch (const SolverControl::NoConvergence &e)
   {
@@ -731,6 +802,47 @@ void FullSolver::extract_swirl(DoFHandler<2> &scalar_dofs, LA::MPI::Vector &u_th
   u_theta.reinit(owned, relevant, mpi_communicator);
   u_theta = tmp;
 }
+
+
+
+double FullSolver::pressure_scaling() const
+{
+  // s^2 = (geometric mean of diag A) / (geometric mean of diag M_p(1/eta)) over the
+  // unconstrained rows: diag A ~ eta r and diag M_p ~ r h^2 / eta, so s ~ eta_ref / h_ref
+  // (ASPECT's reference viscosity / length scale) with eta_ref the geometric mean of the
+  // viscosity of the present linearization (eleven decades in the last continuation stage) and
+  // h_ref that of the cell sizes; then s M_p s ~ A and the continuity rows s B du ~ A du.
+  const auto &A       = system_matrix.block(0, 0);
+  const auto &M       = preconditioner_matrix.block(1, 1);
+  const auto  n_u     = A.m();
+  double      sums[4] = {0.0, 0.0, 0.0, 0.0}; // log-sums and counts of the two blocks
+  for (const auto i : owned_partitioning[0])
+    if (!zero_boundary_constraints.is_constrained(i))
+    {
+      const double d = std::abs(A.diag_element(i));
+      if (d > 0.0)
+      {
+        sums[0] += std::log(d);
+        sums[1] += 1.0;
+      }
+    }
+  for (const auto i : owned_partitioning[1])
+    if (!zero_boundary_constraints.is_constrained(n_u + i))
+    {
+      const double d = std::abs(M.diag_element(i));
+      if (d > 0.0)
+      {
+        sums[2] += std::log(d);
+        sums[3] += 1.0;
+      }
+    }
+  Utilities::MPI::sum(
+      ArrayView<const double>(sums, 4), mpi_communicator, ArrayView<double>(sums, 4));
+  if (sums[1] == 0.0 || sums[3] == 0.0)
+    return 1.0;
+  return std::exp(0.5 * (sums[0] / sums[1] - sums[2] / sums[3]));
+}
+
 
 
 double FullSolver::jacobian_check(const double floor, const double epsilon) const

@@ -147,6 +147,13 @@ private:
     return zero_boundary_constraints;
   }
 
+  /**
+   * @brief The scaling s of the pressure unknown and the continuity rows that balances the
+   * blocks of the linear system (ASPECT's reference viscosity / length scale), from the
+   * diagonals of the assembled velocity block and 1/eta-weighted pressure mass matrix.
+   */
+  double pressure_scaling() const;
+
 
   MPI_Comm                                                           mpi_communicator;
   CellGeometry                                                       geometry;

@@ -527,9 +527,11 @@ TEST(FullSolver, GeneralizedLawJacobianIsExact)
 // Full mode with the generalized law and inertia (calibration cell, 24 x 8 mesh, 0.7 rev/s,
 // rho = 1200 kg/m^3, floors 0.1 -> 1e-4 1/s) converges. The continuity rows of the residual are
 // ~1e-5 of the momentum rows in the l2 norm; with the linear tolerance relative to the whole
-// right-hand side the divergence of the Newton update was left almost unsolved and the last
-// stage stalled (60 steps, residual ratio 6.9e-6, exit as not converged). With the forcing
-// applied to each block: 22 Newton steps in all, 5 in the last stage, residual ratio 6.6e-12.
+// unbalanced right-hand side the divergence of the Newton update was left almost unsolved and
+// the last stage stalled (60 steps, residual ratio 6.9e-6, exit as not converged). With the
+// blocks balanced (pressure scaling s, FullSolver::pressure_scaling()): 22 Newton steps in all,
+// 5 in the last stage, residual ratio 7.0e-12 (the same with s x 0.1 and s x 10; s x 0.01 needs
+// 24 and 7; s x 1e-4, which is nearly the unbalanced system, stalls at 6.9e-6 as before).
 TEST(FullSolver, GeneralizedLawWithInertiaConverges)
 {
   NonlinearSolverParameters n;
@@ -561,11 +563,14 @@ TEST(FullSolver, GeneralizedLawWithInertiaConverges)
       ++last_stage_steps;
   std::cout << "full mode, generalized law with inertia: " << stats.newton_iterations
             << " Newton steps, " << last_stage_steps << " in the last stage, residual ratio "
-            << stats.final_residual << std::endl;
+            << stats.final_residual << ", " << stats.total_linear_iterations << " FGMRES iterations"
+            << std::endl;
   EXPECT_TRUE(stats.converged);
   EXPECT_LT(stats.final_residual, 1e-10);
   EXPECT_LE(stats.newton_iterations, 30u); // measured 22
   EXPECT_LE(last_stage_steps, 8u);         // measured 5 (60, not converged, before)
+  // measured 654 with the balanced blocks (the cost of solving both blocks)
+  EXPECT_LE(stats.total_linear_iterations, 800u);
 }
 
 

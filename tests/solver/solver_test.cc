@@ -509,13 +509,14 @@ TEST(FullSolver, GeneralizedLawJacobianIsExact)
     // Measured 5.9e-8 (lithostatic and mechanical) at 1e-8, and a ratio of 100 per
     // decade of step (the h^2 truncation error; 50-200 allowed): an inexact tangent leaves a
     // step-independent difference and a ratio near 1. With the PETSc backend the 4 Newton steps
-    // end at another state, where the mechanical case reads 1.9e-6, 1.9e-8, 5.9e-10: the last
-    // decade then meets the round-off of the central difference (ratio 32), so the second
-    // ratio is asserted only above 1e-9.
+    // end at another state, where the mechanical case reads 1.9e-6, 1.9e-8 and then 5.9e-10
+    // (per-block linear tolerance) or 1.7e-9 (balanced blocks): the last decade then meets the
+    // round-off of the central difference (ratio 32 or 11), so the second ratio is asserted
+    // only above 1e-8.
     EXPECT_LT(fd8, 1e-7);
     EXPECT_GT(fd6 / fd7, 50.0);
     EXPECT_LT(fd6 / fd7, 200.0);
-    if (fd8 > 1e-9)
+    if (fd8 > 1e-8)
     {
       EXPECT_GT(fd7 / fd8, 50.0);
     }

@@ -98,6 +98,13 @@ private:
     return LA::MPI::BlockVector(owned_partitioning, relevant_partitioning, mpi_communicator);
   }
 
+  /**
+   * @brief The scaling s of the pressure unknown and the continuity rows that balances the
+   * blocks of the linear system (ASPECT's reference viscosity / length scale), from the
+   * diagonals of the assembled velocity block and 1/eta-weighted pressure mass matrix.
+   */
+  double pressure_scaling() const;
+
   dealii::FESystem<2> fe;
 
   std::set<dealii::types::boundary_id>                          surface_ids;

@@ -154,15 +154,19 @@ private:
 
 
 /**
- * @brief The block-balanced system S K S with S = diag(I, s I) (ASPECT's pressure scaling): the
- * pressure unknown is p / s and the continuity rows are multiplied by s, i.e. B and B^T are
- * both scaled by s and the structure of the saddle point stays symmetric.
+ * @brief An operator with its pressure block scaled on both sides (ASPECT's pressure scaling,
+ * S = diag(I, s I)): with multiply = true the block-balanced system S K S (the pressure unknown
+ * is p / s, the continuity rows are multiplied by s: B and B^T are both scaled by s and the
+ * saddle point stays symmetric); with multiply = false the preconditioner S^-1 P S^-1 of it,
+ * which is exactly the upper block-triangular preconditioner of the balanced blocks (B^T by s,
+ * Schur approximation s^2 M_p(1/eta)) written with the unscaled matrices.
  */
-class BalancedSystem
+template <class Operator, bool multiply>
+class PressureScaled
 {
 public:
-  BalancedSystem(const LA::MPI::BlockSparseMatrix &system, const double scaling)
-      : system(system)
+  PressureScaled(const Operator &op, const double scaling)
+      : op(op)
       , scaling(scaling)
   {
   }
@@ -172,48 +176,26 @@ public:
     if (tmp.size() != src.size())
       tmp.reinit(src, true);
     tmp = src;
-    tmp.block(1) *= scaling;
-    system.vmult(dst, tmp);
-    dst.block(1) *= scaling;
+    scale(tmp.block(1));
+    op.vmult(dst, tmp);
+    scale(dst.block(1));
   }
 
 private:
-  const LA::MPI::BlockSparseMatrix &system;
-  const double                      scaling;
-  mutable LA::MPI::BlockVector      tmp;
-};
-
-
-
-/**
- * @brief The block preconditioner P of K for the balanced system S K S: S^-1 P S^-1. This is
- * exactly the upper block-triangular preconditioner of the balanced blocks (B^T by s, Schur
- * approximation s^2 M_p(1/eta)), written with the unscaled matrices.
- */
-class BalancedPreconditioner
-{
-public:
-  BalancedPreconditioner(const BlockPreconditioner &preconditioner, const double scaling)
-      : preconditioner(preconditioner)
-      , scaling(scaling)
+  void scale(LA::MPI::Vector &pressure) const
   {
+    if constexpr (multiply)
+      pressure *= scaling;
+    else
+      pressure /= scaling;
   }
 
-  void vmult(LA::MPI::BlockVector &dst, const LA::MPI::BlockVector &src) const
-  {
-    if (tmp.size() != src.size())
-      tmp.reinit(src, true);
-    tmp = src;
-    tmp.block(1) /= scaling;
-    preconditioner.vmult(dst, tmp);
-    dst.block(1) /= scaling;
-  }
-
-private:
-  const BlockPreconditioner   &preconditioner;
+  const Operator              &op;
   const double                 scaling;
   mutable LA::MPI::BlockVector tmp;
 };
+using BalancedSystem         = PressureScaled<LA::MPI::BlockSparseMatrix, true>;
+using BalancedPreconditioner = PressureScaled<BlockPreconditioner, false>;
 } // namespace
 
 
